@@ -1,0 +1,54 @@
+# CFD-DEM validation harness. See README.md.
+SHELL := /bin/bash
+.SHELLFLAGS := -euo pipefail -c
+
+VENV        ?= .venv
+CACHE_DIR   ?= .cache
+OPENFOAM_SRC = $(abspath $(CACHE_DIR))/openfoam-src/OpenFOAM-v1912
+HARNESS      = $(VENV)/bin/harness
+PYTEST_ARGS ?=
+TIER        ?= smoke
+SCHEDULER   ?= local
+
+export OPENFOAM_SRC
+
+.PHONY: setup setup-system setup-openfoam setup-python setup-coupling \
+        test report nightly release bench clean
+
+## setup: everything a fresh Debian 12 machine needs (run as root); idempotent
+setup: setup-system setup-openfoam setup-python setup-coupling
+	@echo "setup: done"
+
+setup-system:
+	harness/setup/system-packages.sh
+
+setup-openfoam: setup-system
+	harness/setup/openfoam-source.sh $(CACHE_DIR)/openfoam-src
+
+setup-python: setup-system
+	harness/setup/python-env.sh $(VENV)
+
+setup-coupling: setup-openfoam
+	coupling/Allwmake
+
+## test: the whole test suite (unit, verification, toolchain, integration)
+test:
+	@[ -x $(VENV)/bin/python ] || { echo "make test: run 'make setup' first" >&2; exit 1; }
+	$(VENV)/bin/python -m pytest $(PYTEST_ARGS)
+
+## report: run the $(TIER) campaign, post-process it and write the report
+report:
+	$(HARNESS) report --campaign campaigns/$(TIER)
+
+nightly:
+	@echo "make nightly: needs the statistics/report issue (harness compare)" >&2; exit 3
+
+release:
+	@echo "make release: needs the statistics/report issue (Slurm release campaign)" >&2; exit 3
+
+bench:
+	$(HARNESS) bench --json bench.json
+
+clean:
+	rm -rf coupling/platforms
+	find coupling -type d -path '*/Make/linux64*' -prune -exec rm -rf {} +

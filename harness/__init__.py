@@ -1,0 +1,3 @@
+"""CFD-DEM validation harness: case specs -> run folders -> local/Slurm runs -> campaign state."""
+
+__version__ = "0.1.0"
