@@ -3,16 +3,31 @@
 from __future__ import annotations
 
 import argparse
-
-from harness.commands._notimpl import not_implemented
+import sys
+from pathlib import Path
 
 HELP = "compare a campaign with the committed baseline of its tier"
+
+EXIT_PASS, EXIT_FAIL, EXIT_BAD_INPUT = 0, 1, 2
 
 
 def add_arguments(parser: argparse.ArgumentParser) -> None:
     parser.add_argument("--campaign", required=True, help="campaign folder")
-    parser.add_argument("--baseline", help="baseline folder (default: the tier baseline under cases/)")
+    parser.add_argument(
+        "--baseline",
+        help="baseline folder holding results.json (or the file itself); "
+        "default: cases/baselines/<tier>/results.json",
+    )
 
 
 def run(args: argparse.Namespace) -> int:
-    return not_implemented("compare", "statistics and report")
+    from report.campaign import CampaignError
+    from report.regression_cli import BaselineError, run_compare
+
+    try:
+        comparison, written = run_compare(Path(args.campaign), Path(args.baseline) if args.baseline else None)
+    except (BaselineError, CampaignError) as err:
+        print(f"harness compare: {err}", file=sys.stderr)
+        return EXIT_BAD_INPUT
+    print(f"harness compare: wrote {written}")
+    return EXIT_PASS if comparison["passed"] else EXIT_FAIL

@@ -1,0 +1,248 @@
+"""Regression of a campaign against a baseline (DESIGN.md section 8).
+
+A baseline is a campaign ``results.json`` (postproc/RESULTS.md) that was accepted.
+Quantities are matched by (case, run_id, name) and point index. A point is flagged
+
+* when both sides carry a 95 % CI and the intervals no longer overlap:
+  ``|mean - mean_b| > ci95 + ci95_b``;
+* when it is *deterministic* and moves beyond its tolerance:
+  ``|mean - mean_b| > max(abs_tol(quantity), rel_tol(quantity) * |mean_b|)``.
+  Deterministic means: the campaign is of the ``smoke`` tier (same inputs, same
+  binaries and decomposition reproduce a short run; its few batches give CIs too
+  wide to catch a regression), or the point has no CI on either side (a curve
+  without replicates).
+
+A run is flagged for performance when its wall time exceeds
+``PERFORMANCE_LIMIT`` times the baseline's wall time.
+
+Everything here is a pure function of the two results dicts, so it is tested on
+synthetic campaigns without running anything.
+"""
+
+from __future__ import annotations
+
+import math
+from dataclasses import dataclass
+from typing import Any
+
+PERFORMANCE_LIMIT = 1.2  # DESIGN.md section 8: "more than 1.2 x slower"
+
+
+@dataclass(frozen=True)
+class Tolerance:
+    """Allowed drift of a deterministic quantity: max(absolute, relative * |baseline|)."""
+
+    absolute: float
+    relative: float
+    why: str
+
+    def allowed(self, baseline_value: float) -> float:
+        return max(self.absolute, self.relative * abs(baseline_value))
+
+
+# Per quantity kind, in the quantity's unit. Chosen a few times above what a
+# rebuilt binary or a different MPI reduction order moves a smoke-tier mean
+# (round-off grows through the chaotic particle dynamics over the short run), and
+# well below the effect of a changed model (a drag law or contact change shifts
+# these by several times the tolerance).
+TOLERANCES: dict[str, Tolerance] = {
+    "void_fraction": Tolerance(0.01, 0.0, "gas volume fraction, absolute 0.01"),
+    "particle_velocity": Tolerance(0.02, 0.05, "m/s: 0.02 absolute or 5 %"),
+    "particle_velocity_fluctuation": Tolerance(0.02, 0.05, "m/s: 0.02 absolute or 5 %"),
+    "particle_temperature": Tolerance(0.2, 0.0, "K: 0.2 absolute"),
+    "segregation_index": Tolerance(0.03, 0.0, "dimensionless: 0.03 absolute"),
+    "mean_height": Tolerance(0.5e-3, 0.01, "m: 0.5 mm or 1 %"),
+}
+DEFAULT_TOLERANCE = Tolerance(0.0, 0.02, "any other quantity: 2 % of the baseline value")
+
+
+def tolerance_for(quantity: str) -> Tolerance:
+    for key, tol in TOLERANCES.items():
+        if quantity == key or quantity.startswith(key):
+            return tol
+    return DEFAULT_TOLERANCE
+
+
+def _as_list(value: Any) -> list[float | None]:
+    if value is None:
+        return []
+    if isinstance(value, (int, float)):
+        return [float(value)]
+    return [None if v is None else float(v) for v in value]
+
+
+def _finite(x: float | None) -> bool:
+    return x is not None and math.isfinite(x)
+
+
+def _abscissa(q: dict[str, Any]) -> list[float | None]:
+    return _as_list(q.get("x") if q.get("x") is not None else q.get("t"))
+
+
+def _aligned(current: dict[str, Any], base: dict[str, Any]) -> tuple[list, list, list, list, str | None]:
+    """Means and CIs of both sides on the baseline's points.
+
+    Points are matched by index (RESULTS.md). A curve sampled at other times (a
+    resumed run with another write interval) is interpolated to the baseline's
+    times inside its range; a profile with another number of points is an error.
+    """
+    m, c = _as_list(current.get("mean")), _as_list(current.get("ci95"))
+    mb, cb = _as_list(base.get("mean")), _as_list(base.get("ci95"))
+    c = c if c else [None] * len(m)
+    cb = cb if cb else [None] * len(mb)
+    if len(m) == len(mb):
+        return m, c, mb, cb, None
+    xb, x = _abscissa(base), _abscissa(current)
+    if current.get("kind") == "curve" and len(x) == len(m) and len(xb) == len(mb) and len(x) > 1:
+        import numpy as np
+
+        xs = np.asarray(x, dtype=float)
+        order = np.argsort(xs)
+        xs = xs[order]
+        ys = np.asarray([np.nan if v is None else v for v in m], dtype=float)[order]
+        cs = np.asarray([np.nan if v is None else v for v in c], dtype=float)[order]
+        mi, ci = [], []
+        for t in xb:
+            if t is None or t < xs[0] or t > xs[-1]:
+                mi.append(None)
+                ci.append(None)
+            else:
+                mi.append(float(np.interp(t, xs, ys)))
+                ci.append(float(np.interp(t, xs, cs)))
+        return mi, ci, mb, cb, None
+    return [], [], mb, cb, f"{len(m)} points, baseline has {len(mb)}"
+
+
+def compare_quantity(
+    current: dict[str, Any] | None, base: dict[str, Any], deterministic_tier: bool
+) -> dict[str, Any]:
+    """Verdict for one quantity: pass, fail (with reasons) or missing."""
+    quantity = str(base.get("quantity") or base.get("name"))
+    tol = tolerance_for(quantity)
+    out: dict[str, Any] = {
+        "name": base.get("name"),
+        "kind": base.get("kind"),
+        "quantity": quantity,
+        "unit": base.get("unit"),
+        "tolerance": {"absolute": tol.absolute, "relative": tol.relative},
+        "n_points": len(_as_list(base.get("mean"))),
+        "n_flagged": 0,
+        "max_abs_difference": None,
+        "reasons": [],
+    }
+    if current is None:
+        out["verdict"] = "fail"
+        out["reasons"].append("quantity missing from the campaign")
+        return out
+    m, c, mb, cb, problem = _aligned(current, base)
+    if problem:
+        out["verdict"] = "fail"
+        out["reasons"].append(problem)
+        return out
+    flagged_ci: list[int] = []
+    flagged_tol: list[int] = []
+    flagged_missing: list[int] = []
+    max_diff = 0.0
+    for i, (mi, ci, mbi, cbi) in enumerate(zip(m, c, mb, cb)):
+        if not _finite(mbi) and not _finite(mi):
+            continue  # both empty (e.g. a box no particle visited): nothing to compare
+        if not _finite(mi) or not _finite(mbi):
+            flagged_missing.append(i)
+            continue
+        diff = abs(mi - mbi)
+        max_diff = max(max_diff, diff)
+        has_ci = _finite(ci) and _finite(cbi)
+        if has_ci and diff > ci + cbi:
+            flagged_ci.append(i)
+        if (deterministic_tier or not has_ci) and diff > tol.allowed(mbi):
+            flagged_tol.append(i)
+    out["max_abs_difference"] = max_diff
+    flagged = sorted(set(flagged_ci) | set(flagged_tol) | set(flagged_missing))
+    out["n_flagged"] = len(flagged)
+    if flagged_ci:
+        out["reasons"].append(f"95% CIs no longer overlap at {len(flagged_ci)} point(s), first index {flagged_ci[0]}")
+    if flagged_tol:
+        out["reasons"].append(
+            f"moved beyond tolerance ({tol.why}) at {len(flagged_tol)} point(s), first index {flagged_tol[0]}"
+        )
+    if flagged_missing:
+        out["reasons"].append(f"value present on one side only at {len(flagged_missing)} point(s)")
+    out["verdict"] = "fail" if flagged else "pass"
+    return out
+
+
+def compare_performance(current: dict[str, Any] | None, base: dict[str, Any]) -> dict[str, Any]:
+    wall = (current or {}).get("wall_time_s")
+    wall_b = base.get("wall_time_s")
+    out: dict[str, Any] = {
+        "case": base.get("case"),
+        "run_id": base.get("run_id"),
+        "wall_time_s": wall,
+        "baseline_wall_time_s": wall_b,
+        "ratio": None,
+        "limit": PERFORMANCE_LIMIT,
+    }
+    if not isinstance(wall, (int, float)) or not isinstance(wall_b, (int, float)) or wall_b <= 0:
+        out["verdict"] = "not measured"
+        return out
+    out["ratio"] = wall / wall_b
+    out["verdict"] = "fail" if out["ratio"] > PERFORMANCE_LIMIT else "pass"
+    return out
+
+
+def compare_results(current: dict[str, Any], baseline: dict[str, Any]) -> dict[str, Any]:
+    """The whole comparison as written to ``<campaign>/comparison.json``."""
+    tier = str(current.get("tier") or baseline.get("tier") or "")
+    deterministic_tier = tier == "smoke"
+    runs_now = {(r.get("case"), r.get("run_id")): r for r in current.get("runs", [])}
+    quantities: list[dict[str, Any]] = []
+    performance: list[dict[str, Any]] = []
+
+    for base_run in baseline.get("runs", []):
+        key = (base_run.get("case"), base_run.get("run_id"))
+        run_now = runs_now.get(key)
+        by_name = {q.get("name"): q for q in (run_now or {}).get("quantities", [])}
+        for base_q in base_run.get("quantities", []):
+            verdict = compare_quantity(by_name.get(base_q.get("name")), base_q, deterministic_tier)
+            if run_now is None:
+                verdict["reasons"] = ["run missing from the campaign"]
+            quantities.append({"case": key[0], "run_id": key[1], **verdict})
+        performance.append(compare_performance(run_now, base_run))
+
+    groups_now = {(g.get("case"), g.get("group")): g for g in current.get("replicate_groups", []) or []}
+    for base_g in baseline.get("replicate_groups", []) or []:
+        key = (base_g.get("case"), base_g.get("group"))
+        by_name = {q.get("name"): q for q in (groups_now.get(key) or {}).get("quantities", [])}
+        for base_q in base_g.get("quantities", []):
+            # Replicate means carry a t-based CI over seeds: compare those by overlap
+            # (a replicate mean is not deterministic across seeds' chaotic runs).
+            verdict = compare_quantity(by_name.get(base_q.get("name")), base_q, deterministic_tier=False)
+            quantities.append({"case": key[0], "run_id": f"group {key[1]}", **verdict})
+
+    base_keys = {(r.get("case"), r.get("run_id")) for r in baseline.get("runs", [])}
+    new_runs = [f"{c}/{r}" for (c, r) in runs_now if (c, r) not in base_keys]
+    n_fail = sum(q["verdict"] == "fail" for q in quantities) + sum(p["verdict"] == "fail" for p in performance)
+    return {
+        "schema": 1,
+        "campaign": current.get("campaign"),
+        "tier": tier,
+        "deterministic_tier": deterministic_tier,
+        "performance_limit": PERFORMANCE_LIMIT,
+        "tolerances": {k: {"absolute": t.absolute, "relative": t.relative, "why": t.why} for k, t in TOLERANCES.items()}
+        | {"default": {"absolute": DEFAULT_TOLERANCE.absolute, "relative": DEFAULT_TOLERANCE.relative, "why": DEFAULT_TOLERANCE.why}},
+        "passed": n_fail == 0,
+        "n_failed": n_fail,
+        "quantities": quantities,
+        "performance": performance,
+        "runs_not_in_baseline": new_runs,
+    }
+
+
+def verdict_lookup(comparison: dict[str, Any] | None) -> dict[tuple[str, str, str], str]:
+    """(case, run_id, quantity name) -> verdict, for the report's summary table."""
+    if not comparison:
+        return {}
+    return {
+        (str(q.get("case")), str(q.get("run_id")), str(q.get("name"))): str(q.get("verdict"))
+        for q in comparison.get("quantities", [])
+    }

@@ -1,0 +1,93 @@
+"""File handling and the printed table of `harness compare` (the logic is in regression.py)."""
+
+from __future__ import annotations
+
+import json
+import os
+from pathlib import Path
+from typing import Any
+
+from report.campaign import ensure_results, read_json
+from report.paths import REPO_ROOT, baseline_results
+from report.regression import compare_results
+
+
+class BaselineError(RuntimeError):
+    """No usable baseline (exit status 2 of `harness compare`)."""
+
+
+def locate_baseline(baseline: Path | None, tier: str) -> Path:
+    if baseline is None:
+        path = baseline_results(tier)
+        if not path.is_file():
+            raise BaselineError(
+                f"no baseline for tier {tier!r}: {path.relative_to(REPO_ROOT)} does not exist "
+                "(commit one with `cases/baselines/<tier>/command` beside it, or pass --baseline)"
+            )
+        return path
+    path = baseline / "results.json" if baseline.is_dir() else baseline
+    if not path.is_file():
+        raise BaselineError(f"baseline {path} does not exist")
+    return path
+
+
+def format_table(comparison: dict[str, Any]) -> str:
+    rows = [("case", "run", "quantity", "points flagged", "max |diff|", "verdict")]
+    for q in comparison["quantities"]:
+        diff = q.get("max_abs_difference")
+        rows.append(
+            (
+                str(q["case"]),
+                str(q["run_id"]),
+                str(q["name"]),
+                f"{q['n_flagged']}/{q['n_points']}",
+                "-" if diff is None else f"{diff:.3g}",
+                q["verdict"].upper() if q["verdict"] == "fail" else q["verdict"],
+            )
+        )
+    for p in comparison["performance"]:
+        ratio = p.get("ratio")
+        rows.append(
+            (
+                str(p["case"]),
+                str(p["run_id"]),
+                "wall time",
+                "-",
+                "-" if ratio is None else f"x{ratio:.2f} (limit x{p['limit']})",
+                p["verdict"].upper() if p["verdict"] == "fail" else p["verdict"],
+            )
+        )
+    widths = [max(len(r[i]) for r in rows) for i in range(len(rows[0]))]
+    lines = ["  ".join(cell.ljust(w) for cell, w in zip(row, widths)).rstrip() for row in rows]
+    lines.insert(1, "  ".join("-" * w for w in widths))
+    for q in comparison["quantities"]:
+        for reason in q["reasons"] if q["verdict"] != "pass" else []:
+            lines.append(f"  {q['case']}/{q['run_id']} {q['name']}: {reason}")
+    verdict = "PASS" if comparison["passed"] else f"FAIL ({comparison['n_failed']} flagged)"
+    lines.append(f"verdict: {verdict}")
+    return "\n".join(lines)
+
+
+def write_json_atomically(path: Path, data: Any) -> None:
+    tmp = path.with_name(f".{path.name}.tmp")
+    tmp.write_text(json.dumps(data, indent=1))
+    os.replace(tmp, path)
+
+
+def run_compare(campaign_dir: Path, baseline: Path | None) -> tuple[dict[str, Any], Path]:
+    """Compare, print the table, write <campaign>/comparison.json."""
+    current = read_json(ensure_results(campaign_dir))
+    tier = str(current.get("tier") or "")
+    baseline_file = locate_baseline(baseline, tier)
+    base = read_json(baseline_file)
+    if not isinstance(base, dict) or not isinstance(base.get("runs"), list):
+        raise BaselineError(f"baseline {baseline_file}: expected a results.json with a 'runs' list")
+    comparison = compare_results(current, base)
+    comparison["baseline"] = str(baseline_file)
+    command_file = baseline_file.parent / "command"
+    if command_file.is_file():
+        comparison["baseline_command"] = command_file.read_text().strip()
+    print(format_table(comparison))
+    out = campaign_dir / "comparison.json"
+    write_json_atomically(out, comparison)
+    return comparison, out

@@ -1,0 +1,137 @@
+"""`harness compare`: regression of a campaign against a baseline (DESIGN.md section 8).
+
+The campaigns are synthetic (report.synthetic writes run folders per
+harness/RUN_FOLDER.md and a results.json per postproc/RESULTS.md); the command is
+run for real as a subprocess.
+"""
+
+from __future__ import annotations
+
+import copy
+import json
+import subprocess
+import sys
+from pathlib import Path
+from typing import Any
+
+import pytest
+
+from report.regression import compare_quantity, compare_results, tolerance_for
+from report.synthetic import write_campaign, write_contract_results
+
+
+@pytest.fixture(scope="module")
+def campaign(tmp_path_factory: pytest.TempPathFactory) -> Path:
+    root = write_campaign(tmp_path_factory.mktemp("cmp") / "smoke")
+    write_contract_results(root)
+    return root
+
+
+def _compare(campaign: Path, baseline: Path | None) -> subprocess.CompletedProcess[str]:
+    cmd = [sys.executable, "-m", "harness", "compare", "--campaign", str(campaign)]
+    if baseline is not None:
+        cmd += ["--baseline", str(baseline)]
+    return subprocess.run(cmd, capture_output=True, text=True, timeout=120)
+
+
+def _baseline_copy(campaign: Path, tmp_path: Path) -> tuple[Path, dict[str, Any]]:
+    folder = tmp_path / "baseline"
+    folder.mkdir()
+    data = json.loads((campaign / "results.json").read_text())
+    return folder, data
+
+
+def _write(folder: Path, data: dict[str, Any]) -> Path:
+    (folder / "results.json").write_text(json.dumps(data))
+    return folder
+
+
+def test_campaign_against_itself_passes(campaign: Path, tmp_path: Path) -> None:
+    folder, data = _baseline_copy(campaign, tmp_path)
+    proc = _compare(campaign, _write(folder, data))
+    assert proc.returncode == 0, proc.stdout + proc.stderr
+    comparison = json.loads((campaign / "comparison.json").read_text())
+    assert comparison["passed"] is True
+    n_quantities = sum(len(r["quantities"]) for r in data["runs"])
+    assert len([q for q in comparison["quantities"] if not q["run_id"].startswith("group ")]) == n_quantities
+    assert all(p["verdict"] == "pass" and p["ratio"] == pytest.approx(1.0) for p in comparison["performance"])
+    assert "verdict: PASS" in proc.stdout
+
+
+def test_edited_baseline_quantity_fails(campaign: Path, tmp_path: Path) -> None:
+    folder, data = _baseline_copy(campaign, tmp_path)
+    muller = next(r for r in data["runs"] if r["case"] == "muller" and r["run_id"] == "U0.6")
+    q = next(q for q in muller["quantities"] if q["quantity"] == "void_fraction")
+    # Move one point by far more than both CIs and the smoke tolerance.
+    q["mean"][3] = q["mean"][3] + 10 * q["ci95"][3] + 0.1
+    proc = _compare(campaign, _write(folder, data))
+    assert proc.returncode == 1, proc.stdout + proc.stderr
+    comparison = json.loads((campaign / "comparison.json").read_text())
+    failed = [x for x in comparison["quantities"] if x["verdict"] == "fail"]
+    assert [(x["case"], x["run_id"], x["name"]) for x in failed] == [("muller", "U0.6", q["name"])]
+    assert failed[0]["n_flagged"] == 1
+    assert any("no longer overlap" in r for r in failed[0]["reasons"])
+    assert "FAIL" in proc.stdout
+
+
+def test_slowdown_of_1_3_fails_performance(campaign: Path, tmp_path: Path) -> None:
+    folder, data = _baseline_copy(campaign, tmp_path)
+    link = next(r for r in data["runs"] if r["case"] == "link" and r["run_id"] == "B2")
+    link["wall_time_s"] = link["wall_time_s"] / 1.3  # the campaign is now 1.3x slower than this
+    proc = _compare(campaign, _write(folder, data))
+    assert proc.returncode == 1, proc.stdout + proc.stderr
+    comparison = json.loads((campaign / "comparison.json").read_text())
+    perf = {(p["case"], p["run_id"]): p for p in comparison["performance"]}
+    assert perf[("link", "B2")]["verdict"] == "fail"
+    assert perf[("link", "B2")]["ratio"] == pytest.approx(1.3)
+    assert all(p["verdict"] == "pass" for k, p in perf.items() if k != ("link", "B2"))
+    assert all(q["verdict"] == "pass" for q in comparison["quantities"])
+
+
+def test_slowdown_within_limit_passes(campaign: Path, tmp_path: Path) -> None:
+    folder, data = _baseline_copy(campaign, tmp_path)
+    for run in data["runs"]:
+        run["wall_time_s"] = run["wall_time_s"] / 1.15
+    proc = _compare(campaign, _write(folder, data))
+    assert proc.returncode == 0, proc.stdout + proc.stderr
+
+
+def test_missing_baseline_is_bad_input(campaign: Path, tmp_path: Path) -> None:
+    proc = _compare(campaign, tmp_path / "nowhere")
+    assert proc.returncode == 2
+    assert "does not exist" in proc.stderr
+
+
+def test_quantity_missing_from_campaign_fails(campaign: Path) -> None:
+    current = json.loads((campaign / "results.json").read_text())
+    baseline = copy.deepcopy(current)
+    patil = next(r for r in current["runs"] if r["case"] == "patil")
+    patil["quantities"] = patil["quantities"][1:]
+    result = compare_results(current, baseline)
+    assert result["passed"] is False
+    missing = [q for q in result["quantities"] if q["verdict"] == "fail"]
+    assert len(missing) == 1 and "missing" in missing[0]["reasons"][0]
+
+
+def _profile(mean: list[float], ci: list[float] | None) -> dict[str, Any]:
+    return {"name": "p", "kind": "profile", "quantity": "void_fraction", "x": [0.0, 1.0], "mean": mean, "ci95": ci}
+
+
+def test_deterministic_smoke_tolerance_catches_shift_inside_wide_ci() -> None:
+    # Smoke tier: CIs from 3-4 batches are wide; a shift of 0.03 in void fraction
+    # overlaps them but exceeds the documented 0.01 tolerance.
+    base = _profile([0.50, 0.60], [0.1, 0.1])
+    moved = _profile([0.53, 0.60], [0.1, 0.1])
+    assert compare_quantity(moved, base, deterministic_tier=True)["verdict"] == "fail"
+    assert compare_quantity(moved, base, deterministic_tier=False)["verdict"] == "pass"
+    within = _profile([0.505, 0.60], [0.1, 0.1])
+    assert compare_quantity(within, base, deterministic_tier=True)["verdict"] == "pass"
+    assert tolerance_for("void_fraction").allowed(0.5) == pytest.approx(0.01)
+
+
+def test_both_sides_empty_point_is_not_a_regression() -> None:
+    nan = float("nan")
+    base = _profile([nan, 0.6], [nan, 0.01])
+    assert compare_quantity(_profile([nan, 0.6], [nan, 0.01]), base, True)["verdict"] == "pass"
+    assert compare_quantity(_profile([0.5, 0.6], [0.01, 0.01]), base, True)["verdict"] == "fail"
+
