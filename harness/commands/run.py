@@ -3,8 +3,13 @@
 from __future__ import annotations
 
 import argparse
+import sys
+from pathlib import Path
 
-from harness.commands._notimpl import not_implemented
+from harness.campaign import load_manifest
+from harness.execution.discover import GenerateUnavailable, campaign_runs, default_campaign
+from harness.execution.local import LocalRunner, TierMismatch, prepare_manifest
+from harness.execution.runfolder import RunFolderError
 
 HELP = "run a campaign locally with mpirun (resumes an interrupted one)"
 
@@ -12,9 +17,43 @@ HELP = "run a campaign locally with mpirun (resumes an interrupted one)"
 def add_arguments(parser: argparse.ArgumentParser) -> None:
     parser.add_argument("--tier", default="smoke", choices=["smoke", "nightly", "release"])
     parser.add_argument("--case", help="only this case")
-    parser.add_argument("--np", type=int, default=1, help="MPI ranks per run")
-    parser.add_argument("--campaign", help="campaign folder")
+    parser.add_argument("--np", type=int, default=1,
+                        help="MPI ranks per run (used when the campaign is generated)")
+    parser.add_argument("--campaign", type=Path, help="campaign folder (default campaigns/<tier>)")
+    parser.add_argument("--cores", type=int,
+                        help="cores to fill with runs (default: all of this machine's)")
+    parser.add_argument("--no-progress", action="store_true", help="plain lines, no progress bars")
 
 
 def run(args: argparse.Namespace) -> int:
-    return not_implemented("run", "case specs and harness")
+    campaign: Path = args.campaign or default_campaign(args.tier)
+    try:
+        runs = campaign_runs(campaign, args.tier, args.case, args.np)
+        if not runs:
+            what = f"case {args.case!r}" if args.case else "any case"
+            print(f"harness run: {campaign} has no run folders of {what}", file=sys.stderr)
+            return 2
+        prepare_manifest(campaign, args.tier, runs)
+    except GenerateUnavailable as err:
+        print(f"harness run: {err}", file=sys.stderr)
+        return 3
+    except (RunFolderError, TierMismatch) as err:
+        print(f"harness run: {err}", file=sys.stderr)
+        return 2
+
+    runner = LocalRunner(campaign, runs, cores=args.cores, progress=not args.no_progress)
+    try:
+        ok = runner.run()
+    except KeyboardInterrupt:
+        print("harness run: interrupted; `harness run` again resumes the campaign",
+              file=sys.stderr)
+        return 130
+    manifest = load_manifest(campaign)
+    assert manifest is not None
+    print(f"campaign {campaign}: {len(runner.finished)} run(s) finished now, "
+          f"{len(runner.failed)} failed, {len(runs) - len(runner.finished) - len(runner.failed)} "
+          "were already finished")
+    for key in runner.failed:
+        record = manifest.runs[key]
+        print(f"  FAILED {key}: {record.failure}")
+    return 0 if ok else 1

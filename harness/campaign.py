@@ -1,0 +1,230 @@
+"""The campaign manifest, ``<campaign>/campaign.json``.
+
+One file per campaign folder says what was run, with what, where and how it went:
+tier, git commit (and whether the tree was dirty), the OpenFOAM / LIGGGHTS / MPI
+package versions, host, cores, start and end times, and one record per run (state,
+wall time, exit status, the tail of the log of a failed run, Slurm job id).
+
+Several processes update it at once (the local runner and each run's task, or the
+tasks of a Slurm job array), so every update is a read-modify-write under an
+exclusive ``flock`` on ``campaign.json.lock``, and every write is atomic: a temp file
+in the same folder, fsync, ``os.replace``. A reader therefore always sees either the
+old or the new complete file, even if a writer is killed half-way.
+"""
+
+from __future__ import annotations
+
+import contextlib
+import datetime as dt
+import enum
+import fcntl
+import json
+import os
+import socket
+import subprocess
+import tempfile
+from collections.abc import Callable, Iterator
+from pathlib import Path
+from typing import Any
+
+from pydantic import BaseModel, ConfigDict, Field
+
+MANIFEST_NAME = "campaign.json"
+LOCK_NAME = "campaign.json.lock"
+SCHEMA = 1
+
+# Debian packages whose versions identify the toolchain of a campaign.
+TOOLCHAIN_PACKAGES: tuple[str, ...] = ("openfoam", "liggghts", "openmpi-bin")
+
+
+class RunState(str, enum.Enum):
+    pending = "pending"
+    running = "running"
+    finished = "finished"
+    failed = "failed"
+
+
+class RunRecord(BaseModel):
+    """The manifest's view of one run (key: run folder relative to the campaign)."""
+
+    model_config = ConfigDict(extra="forbid")
+
+    case: str
+    run_id: str
+    np: int = 1
+    state: RunState = RunState.pending
+    attempts: int = 0
+    host: str | None = None
+    started: str | None = None
+    ended: str | None = None
+    wall_time_s: float = 0.0
+    exit_status: int | None = None
+    failure: str | None = None
+    log_tail: str | None = None
+    job_id: str | None = None
+
+
+class Submission(BaseModel):
+    """One ``harness submit``: a scheduler job array and the runs of its tasks."""
+
+    model_config = ConfigDict(extra="forbid")
+
+    scheduler: str
+    job_id: str
+    submitted: str
+    script: str
+    runs: list[str]
+
+
+class GitInfo(BaseModel):
+    model_config = ConfigDict(extra="forbid")
+
+    commit: str | None
+    dirty: bool | None
+
+
+class Manifest(BaseModel):
+    model_config = ConfigDict(extra="forbid")
+
+    schema_: int = Field(SCHEMA, alias="schema")
+    tier: str
+    git: GitInfo
+    versions: dict[str, str | None]
+    host: str
+    cores: int
+    started: str
+    ended: str | None = None
+    runs: dict[str, RunRecord] = Field(default_factory=dict)
+    submissions: list[Submission] = Field(default_factory=list)
+
+    def to_json(self) -> dict[str, Any]:
+        return self.model_dump(mode="json", by_alias=True)
+
+
+def now_iso() -> str:
+    """Local time with offset, to the second: readable and unambiguous."""
+    return dt.datetime.now().astimezone().isoformat(timespec="seconds")
+
+
+def atomic_write_json(path: Path, data: Any) -> None:
+    """Write ``data`` as JSON so that ``path`` is never seen half-written.
+
+    The temp file lives in the same folder (``os.replace`` is atomic only within one
+    file system) and is fsynced before the rename, and the folder after it, so a
+    crash leaves either the old or the new file.
+    """
+    path = Path(path)
+    fd, tmp = tempfile.mkstemp(prefix=f".{path.name}.", suffix=".tmp", dir=path.parent)
+    try:
+        with os.fdopen(fd, "w", encoding="utf-8") as f:
+            json.dump(data, f, indent=2, sort_keys=False)
+            f.write("\n")
+            f.flush()
+            os.fsync(f.fileno())
+        os.replace(tmp, path)
+    except BaseException:
+        with contextlib.suppress(FileNotFoundError):
+            os.unlink(tmp)
+        raise
+    dir_fd = os.open(path.parent, os.O_RDONLY)
+    try:
+        os.fsync(dir_fd)
+    finally:
+        os.close(dir_fd)
+
+
+def git_info(repo: Path) -> GitInfo:
+    """HEAD commit and whether tracked files differ from it (None outside git)."""
+    try:
+        commit = subprocess.run(
+            ["git", "-C", str(repo), "rev-parse", "HEAD"],
+            capture_output=True, text=True, check=True,
+        ).stdout.strip()
+        dirty = subprocess.run(
+            ["git", "-C", str(repo), "status", "--porcelain", "--untracked-files=no"],
+            capture_output=True, text=True, check=True,
+        ).stdout.strip() != ""
+    except (OSError, subprocess.CalledProcessError):
+        return GitInfo(commit=None, dirty=None)
+    return GitInfo(commit=commit, dirty=dirty)
+
+
+def package_versions(packages: tuple[str, ...] = TOOLCHAIN_PACKAGES) -> dict[str, str | None]:
+    """Installed Debian package versions (None for a package that is not installed)."""
+    versions: dict[str, str | None] = {}
+    for pkg in packages:
+        try:
+            proc = subprocess.run(
+                ["dpkg-query", "-W", "-f=${Version}", pkg],
+                capture_output=True, text=True, check=False,
+            )
+            version = proc.stdout.strip() if proc.returncode == 0 else ""
+            versions[pkg] = version or None
+        except OSError:
+            versions[pkg] = None
+    return versions
+
+
+def new_manifest(tier: str, repo: Path) -> Manifest:
+    return Manifest(
+        schema=SCHEMA,
+        tier=tier,
+        git=git_info(repo),
+        versions=package_versions(),
+        host=socket.gethostname(),
+        cores=os.cpu_count() or 1,
+        started=now_iso(),
+    )
+
+
+def manifest_path(campaign: Path) -> Path:
+    return Path(campaign) / MANIFEST_NAME
+
+
+def load_manifest(campaign: Path) -> Manifest | None:
+    """The campaign's manifest, or None when it has none yet."""
+    path = manifest_path(campaign)
+    if not path.is_file():
+        return None
+    return Manifest.model_validate(json.loads(path.read_text(encoding="utf-8")))
+
+
+@contextlib.contextmanager
+def _locked(campaign: Path) -> Iterator[None]:
+    lock_path = Path(campaign) / LOCK_NAME
+    with open(lock_path, "a+") as lock:
+        fcntl.flock(lock.fileno(), fcntl.LOCK_EX)
+        try:
+            yield
+        finally:
+            fcntl.flock(lock.fileno(), fcntl.LOCK_UN)
+
+
+def update_manifest(
+    campaign: Path,
+    change: Callable[[Manifest | None], Manifest],
+) -> Manifest:
+    """Read the manifest, apply ``change`` (which gets None if there is none) and
+    write the result atomically, all under the campaign lock."""
+    campaign = Path(campaign)
+    campaign.mkdir(parents=True, exist_ok=True)
+    with _locked(campaign):
+        manifest = change(load_manifest(campaign))
+        atomic_write_json(manifest_path(campaign), manifest.to_json())
+    return manifest
+
+
+def update_run(campaign: Path, key: str, **fields: Any) -> Manifest:
+    """Set fields of one run's record (creating the record if the run is new;
+    ``case`` and ``run_id`` must then be among the fields)."""
+
+    def change(manifest: Manifest | None) -> Manifest:
+        if manifest is None:
+            raise FileNotFoundError(f"{manifest_path(campaign)}: no campaign manifest")
+        record = manifest.runs.get(key)
+        data = record.model_dump() if record is not None else {}
+        data.update(fields)
+        manifest.runs[key] = RunRecord.model_validate(data)
+        return manifest
+
+    return update_manifest(campaign, change)

@@ -1,0 +1,49 @@
+"""Finding (and, for a new campaign, generating) the run folders of a campaign."""
+
+from __future__ import annotations
+
+import importlib
+from pathlib import Path
+
+from harness.execution.runfolder import find_run_folders, load_run_spec
+
+
+class GenerateUnavailable(RuntimeError):
+    """`harness.generate.generate_campaign` (the case-spec issue) is not there yet."""
+
+
+def default_campaign(tier: str) -> Path:
+    return Path("campaigns") / tier
+
+
+def generate_runs(tier: str, out: Path, case: str | None, np: int) -> list[Path]:
+    """Write the campaign's run folders with the generator, imported only when
+    needed so that running an existing campaign does not depend on it."""
+    try:
+        generate = importlib.import_module("harness.generate")
+        generate_campaign = generate.generate_campaign
+    except (ImportError, AttributeError) as err:
+        raise GenerateUnavailable(
+            f"{out} has no run folders and harness.generate.generate_campaign is not "
+            f"available ({err}); generate the campaign first (harness generate --tier "
+            f"{tier} --out {out}) once the case specs have landed"
+        ) from None
+    return [Path(p) for p in generate_campaign(tier, out, case=case, np=np)]
+
+
+def campaign_runs(
+    campaign: Path, tier: str, case: str | None = None, np: int = 1, generate: bool = True
+) -> list[Path]:
+    """The campaign's run folders (only those of ``case`` when given), generating
+    the campaign first when it has none."""
+    def selected() -> list[Path]:
+        runs = find_run_folders(campaign)
+        if case is None:
+            return runs
+        return [r for r in runs if load_run_spec(r).case == case]
+
+    runs = selected()
+    if not runs and generate:
+        generate_runs(tier, campaign, case, np)
+        runs = selected()
+    return runs

@@ -1,0 +1,221 @@
+"""Run the unfinished runs of a campaign on this machine, several at a time.
+
+Each run is executed by its own ``python -m harness.execution.task`` process (the
+same code path as a Slurm array task), so a crash of one run cannot take the others
+down. Runs start, largest estimated cost first, while the sum of their MPI ranks
+fits the cores; a run wider than the machine runs alone. Progress: one bar per
+active run (simulated time / end time, read from the ``Time = <t>`` lines of its
+solver log as it grows, with tqdm's ETA) and one for the campaign.
+
+The child processes stay in the runner's process group on purpose: killing the
+group (Ctrl-C, or SIGKILL of the group) stops the solvers too, and the next
+``harness run`` resumes from what they wrote.
+"""
+
+from __future__ import annotations
+
+import os
+import signal
+import subprocess
+import sys
+import time
+from collections.abc import Callable
+from dataclasses import dataclass, field
+from pathlib import Path
+from typing import TextIO
+
+from tqdm import tqdm
+
+from harness.campaign import Manifest, RunRecord, RunState, new_manifest, now_iso, update_manifest
+from harness.execution.logwatch import LogWatcher, log_tail
+from harness.execution.runfolder import (
+    RunSpec,
+    latest_written_time,
+    load_run_spec,
+    load_run_state,
+    run_key,
+    save_run_state,
+    solver_log_path,
+)
+from harness.foam import REPO_ROOT
+
+POLL_S = 0.5
+TASK_LOG = "log.harness"
+
+
+class TierMismatch(ValueError):
+    pass
+
+
+@dataclass
+class _Active:
+    run_dir: Path
+    key: str
+    spec: RunSpec
+    proc: subprocess.Popen[bytes]
+    watcher: LogWatcher
+    bar: tqdm | None  # type: ignore[type-arg]
+    started: float = field(default_factory=time.monotonic)
+
+
+def prepare_manifest(campaign: Path, tier: str, run_dirs: list[Path]) -> Manifest:
+    """Create or refresh campaign.json: one record per run, its state taken from the
+    run folder (a run left 'running' by a killed harness becomes 'pending')."""
+
+    def change(manifest: Manifest | None) -> Manifest:
+        if manifest is None:
+            manifest = new_manifest(tier, REPO_ROOT)
+        elif manifest.tier != tier:
+            raise TierMismatch(
+                f"{campaign}/campaign.json: campaign is tier {manifest.tier!r}, not {tier!r}"
+            )
+        manifest.ended = None
+        for run_dir in run_dirs:
+            spec = load_run_spec(run_dir)
+            state = load_run_state(run_dir)
+            key = run_key(campaign, run_dir)
+            record = manifest.runs.get(key) or RunRecord(case=spec.case, run_id=spec.run_id)
+            record.np = spec.np
+            record.state = RunState.pending if state.state == RunState.running else state.state
+            manifest.runs[key] = record
+        return manifest
+
+    return update_manifest(campaign, change)
+
+
+def _is_finished(run_dir: Path) -> bool:
+    return load_run_state(run_dir).state == RunState.finished
+
+
+def _bar_format() -> str:
+    return "{desc}: {percentage:3.0f}%|{bar}| t={n:.4g}/{total:.4g} s [{elapsed}<{remaining}]"
+
+
+class LocalRunner:
+    def __init__(
+        self,
+        campaign: Path,
+        run_dirs: list[Path],
+        cores: int | None = None,
+        progress: bool = True,
+        out: TextIO | None = None,
+    ) -> None:
+        self.campaign = Path(campaign).resolve()
+        self.run_dirs = [Path(r).resolve() for r in run_dirs]
+        self.cores = cores or os.cpu_count() or 1
+        self.progress = progress
+        self.out = out if out is not None else sys.stderr
+        self.failed: list[str] = []
+        self.finished: list[str] = []
+
+    def _print(self, text: str) -> None:
+        if self.progress:
+            tqdm.write(text, file=self.out)
+        else:
+            print(text, file=self.out, flush=True)
+
+    def _launch(self, run_dir: Path, spec: RunSpec) -> _Active:
+        key = run_key(self.campaign, run_dir)
+        log = solver_log_path(run_dir, spec)
+        offset = log.stat().st_size if log.exists() else 0
+        with open(run_dir / TASK_LOG, "ab") as task_log:
+            proc = subprocess.Popen(
+                [sys.executable, "-m", "harness.execution.task", str(run_dir),
+                 "--campaign", str(self.campaign)],
+                stdout=task_log, stderr=subprocess.STDOUT, cwd=run_dir,
+            )
+        bar = None
+        if self.progress:
+            bar = tqdm(total=spec.end_time, initial=latest_written_time(run_dir), desc=key,
+                       bar_format=_bar_format(), leave=False, file=self.out, mininterval=1.0)
+        return _Active(run_dir, key, spec, proc, LogWatcher(log, offset=offset), bar)
+
+    def _finish(self, active: _Active) -> None:
+        if active.bar is not None:
+            active.bar.close()
+        state = load_run_state(active.run_dir)
+        if state.state == RunState.finished:
+            self.finished.append(active.key)
+            self._print(f"{active.key}: finished ({state.wall_time_s:.1f} s wall)")
+            return
+        if state.state == RunState.running:
+            # The task process died before it could record anything (e.g. killed).
+            state.state = RunState.failed
+            state.failure = f"task process ended with status {active.proc.returncode}"
+            state.log_tail = log_tail(active.run_dir / TASK_LOG)
+            state.ended = now_iso()
+            save_run_state(active.run_dir, state)
+            update_manifest(self.campaign, _set_failed(active.key, state.failure, state.log_tail))
+        self.failed.append(active.key)
+        tail = (state.log_tail or "").rstrip()
+        indented = "\n".join(f"    {line}" for line in tail.splitlines())
+        self._print(f"{active.key}: FAILED: {state.failure}\n  last lines of its log:\n{indented}")
+
+    def run(self) -> bool:
+        """Run every unfinished run; True when all of them finished."""
+        todo = [r for r in self.run_dirs if not _is_finished(r)]
+        specs = {r: load_run_spec(r) for r in todo}
+        todo.sort(key=lambda r: -(specs[r].estimated_cost_s or 0.0))
+        done_before = len(self.run_dirs) - len(todo)
+        campaign_bar = None
+        if self.progress:
+            campaign_bar = tqdm(total=len(self.run_dirs), initial=done_before, desc="campaign",
+                                unit="run", position=0, leave=True, file=self.out)
+        active: list[_Active] = []
+        previous = signal.signal(signal.SIGTERM, _raise_keyboard_interrupt)
+        try:
+            while todo or active:
+                used = sum(a.spec.np for a in active)
+                while todo and (not active or used + specs[todo[0]].np <= self.cores):
+                    run_dir = todo.pop(0)
+                    active.append(self._launch(run_dir, specs[run_dir]))
+                    used += specs[run_dir].np
+                time.sleep(POLL_S)
+                for a in list(active):
+                    a.watcher.poll()
+                    if a.bar is not None and a.watcher.sim_time is not None:
+                        # update() (not assigning n) so that tqdm's rate and ETA follow.
+                        advance = min(a.watcher.sim_time, a.spec.end_time) - a.bar.n
+                        if advance > 0:
+                            a.bar.update(advance)
+                    if a.proc.poll() is not None:
+                        active.remove(a)
+                        self._finish(a)
+                        if campaign_bar is not None:
+                            campaign_bar.update(1)
+        except KeyboardInterrupt:
+            for a in active:
+                if a.proc.poll() is None:
+                    a.proc.terminate()
+            for a in active:
+                a.proc.wait()
+            raise
+        finally:
+            signal.signal(signal.SIGTERM, previous)
+            if campaign_bar is not None:
+                campaign_bar.close()
+            update_manifest(self.campaign, _set_ended)
+        return not self.failed
+
+
+def _raise_keyboard_interrupt(_signum: int, _frame: object) -> None:
+    raise KeyboardInterrupt
+
+
+def _set_ended(manifest: Manifest | None) -> Manifest:
+    assert manifest is not None
+    manifest.ended = now_iso()
+    return manifest
+
+
+def _set_failed(key: str, failure: str, tail: str | None) -> Callable[[Manifest | None], Manifest]:
+    def change(manifest: Manifest | None) -> Manifest:
+        assert manifest is not None
+        record = manifest.runs[key]
+        record.state = RunState.failed
+        record.failure = failure
+        record.log_tail = tail
+        record.ended = now_iso()
+        return manifest
+
+    return change

@@ -1,0 +1,152 @@
+"""What the execution side reads from a run folder (harness/RUN_FOLDER.md) and the
+per-run state file it keeps there.
+
+``run.json`` is written by ``harness generate``; this module reads only the keys
+execution needs and ignores the rest (postproc and the report read those).
+``harness-run.json`` is owned by execution: whether the prepare steps ran, the
+state of the last attempt, and accumulated wall time. It lives in the run folder so
+that a run carries its own state wherever it is executed (local or Slurm node).
+"""
+
+from __future__ import annotations
+
+import json
+import math
+import os
+from pathlib import Path
+
+from pydantic import BaseModel, ConfigDict, Field, ValidationError
+
+from harness.campaign import RunState, atomic_write_json
+
+RUN_JSON = "run.json"
+STATE_FILE = "harness-run.json"
+
+
+class RunFolderError(ValueError):
+    """A run folder is missing or its run.json is not what the contract says."""
+
+
+class MonitorSpec(BaseModel):
+    model_config = ConfigDict(extra="ignore")
+
+    name: str
+    file: str
+    interval: float = Field(gt=0)
+
+
+class Commands(BaseModel):
+    model_config = ConfigDict(extra="forbid")
+
+    prepare: list[list[str]] = Field(default_factory=list)
+    solve: list[list[str]] = Field(min_length=1)
+
+
+class RunSpec(BaseModel):
+    """The part of run.json that running a run needs."""
+
+    model_config = ConfigDict(extra="ignore")
+
+    case: str
+    run_id: str
+    tier: str | None = None
+    np: int = Field(1, ge=1)
+    solver: str | None = None
+    end_time: float = Field(gt=0)
+    commands: Commands
+    monitors: list[MonitorSpec] = Field(default_factory=list)
+    estimated_cost_s: float | None = None
+    expected_outputs: list[str] = Field(default_factory=list)
+
+    @property
+    def solver_name(self) -> str:
+        """Name of the solver, for its log file: run.json's ``solver``, else the
+        last word of the last solve command that is not an option."""
+        if self.solver:
+            return self.solver
+        words = [w for w in self.commands.solve[-1] if not w.startswith("-")]
+        return Path(words[-1]).name if words else "solver"
+
+
+class RunStateFile(BaseModel):
+    """Contents of ``harness-run.json``."""
+
+    model_config = ConfigDict(extra="forbid")
+
+    schema_: int = Field(1, alias="schema")
+    prepared: bool = False
+    prepared_at: str | None = None
+    state: RunState = RunState.pending
+    attempts: int = 0
+    started: str | None = None
+    ended: str | None = None
+    wall_time_s: float = 0.0
+    exit_status: int | None = None
+    failure: str | None = None
+    log_tail: str | None = None
+
+
+def load_run_spec(run_dir: Path) -> RunSpec:
+    path = Path(run_dir) / RUN_JSON
+    try:
+        return RunSpec.model_validate(json.loads(path.read_text(encoding="utf-8")))
+    except FileNotFoundError:
+        raise RunFolderError(f"{path}: no run.json (is this a run folder?)") from None
+    except json.JSONDecodeError as err:
+        raise RunFolderError(f"{path}: not valid JSON: {err}") from None
+    except ValidationError as err:
+        first = err.errors()[0]
+        where = ".".join(str(p) for p in first["loc"])
+        raise RunFolderError(f"{path}: key {where!r}: {first['msg']}") from None
+
+
+def load_run_state(run_dir: Path) -> RunStateFile:
+    path = Path(run_dir) / STATE_FILE
+    if not path.is_file():
+        return RunStateFile(schema=1)
+    return RunStateFile.model_validate(json.loads(path.read_text(encoding="utf-8")))
+
+
+def save_run_state(run_dir: Path, state: RunStateFile) -> None:
+    atomic_write_json(Path(run_dir) / STATE_FILE, state.model_dump(mode="json", by_alias=True))
+
+
+def solver_log_path(run_dir: Path, spec: RunSpec) -> Path:
+    """Where the solve command's output goes (``log.<solver>``, RUN_FOLDER.md)."""
+    return Path(run_dir) / f"log.{spec.solver_name}"
+
+
+def _time_value(name: str) -> float | None:
+    try:
+        value = float(name)
+    except ValueError:
+        return None
+    return value if math.isfinite(value) else None
+
+
+def latest_written_time(run_dir: Path) -> float:
+    """The time the solver restarts from: the largest numeric time folder in the
+    case root or in processor0/ (a decomposed case writes only there), excluding 0;
+    0.0 when nothing has been written yet."""
+    latest = 0.0
+    for folder in (Path(run_dir), Path(run_dir) / "processor0"):
+        if not folder.is_dir():
+            continue
+        with os.scandir(folder) as entries:
+            for entry in entries:
+                if not entry.is_dir():
+                    continue
+                value = _time_value(entry.name)
+                if value is not None and value > latest:
+                    latest = value
+    return latest
+
+
+def find_run_folders(campaign: Path) -> list[Path]:
+    """Every ``<campaign>/<case>/<run_id>/`` holding a run.json, sorted."""
+    return sorted(p.parent for p in Path(campaign).glob(f"*/*/{RUN_JSON}"))
+
+
+def run_key(campaign: Path, run_dir: Path) -> str:
+    """A run's key in the campaign manifest: its folder relative to the campaign."""
+    return Path(run_dir).resolve().relative_to(Path(campaign).resolve()).as_posix()

@@ -1,0 +1,252 @@
+"""Execute one run: the single code path behind ``harness run`` and ``harness submit``.
+
+``python -m harness.execution.task <run folder> [--campaign DIR]`` runs the prepare
+steps once (recorded in the run's ``harness-run.json``), cuts the monitor CSVs back
+to the restart time, runs the solve commands with their output in ``log.<solver>``
+while watching that log for divergence, and records the outcome in the run's state
+file and, with ``--campaign``, in the campaign manifest. The local runner starts one
+such process per run; a Slurm array task runs the same command on its node.
+
+Exit status: 0 finished (or already finished), 1 failed, 2 bad run folder.
+"""
+
+from __future__ import annotations
+
+import argparse
+import os
+import signal
+import socket
+import subprocess
+import sys
+import time
+from collections.abc import Mapping
+from pathlib import Path
+
+from harness.campaign import RunState, now_iso, update_run
+from harness.execution.logwatch import LogWatcher, log_tail
+from harness.execution.resume import truncate_monitors
+from harness.execution.runfolder import (
+    RunFolderError,
+    RunSpec,
+    RunStateFile,
+    latest_written_time,
+    load_run_spec,
+    load_run_state,
+    run_key,
+    save_run_state,
+    solver_log_path,
+)
+
+LOG_TAIL_LINES = 30
+POLL_S = 0.25
+# After asking a diverged solver to stop, wait this long before killing it.
+TERMINATE_GRACE_S = 10.0
+
+
+class Interrupted(Exception):
+    def __init__(self, signum: int) -> None:
+        super().__init__(signal.Signals(signum).name)
+        self.signum = signum
+
+
+def _raise_interrupted(signum: int, _frame: object) -> None:
+    raise Interrupted(signum)
+
+
+def _describe_exit(returncode: int) -> str:
+    if returncode < 0:
+        try:
+            return f"killed by signal {signal.Signals(-returncode).name}"
+        except ValueError:
+            return f"killed by signal {-returncode}"
+    return f"exit status {returncode}"
+
+
+def _stop(proc: subprocess.Popen[bytes]) -> None:
+    if proc.poll() is not None:
+        return
+    proc.terminate()
+    try:
+        proc.wait(TERMINATE_GRACE_S)
+    except subprocess.TimeoutExpired:
+        proc.kill()
+        proc.wait()
+
+
+def _job_id() -> str | None:
+    array_job = os.environ.get("SLURM_ARRAY_JOB_ID")
+    if array_job:
+        return f"{array_job}_{os.environ.get('SLURM_ARRAY_TASK_ID', '')}"
+    return os.environ.get("SLURM_JOB_ID")
+
+
+class RunExecutor:
+    """Runs one run folder once through (prepare if needed, then solve)."""
+
+    def __init__(
+        self,
+        run_dir: Path,
+        campaign: Path | None = None,
+        env: Mapping[str, str] | None = None,
+    ) -> None:
+        self.run_dir = Path(run_dir).resolve()
+        self.campaign = Path(campaign).resolve() if campaign is not None else None
+        self.spec: RunSpec = load_run_spec(self.run_dir)
+        self.state: RunStateFile = load_run_state(self.run_dir)
+        self._env = env
+
+    # --- bookkeeping -------------------------------------------------------
+    def _record(self, **manifest_fields: object) -> None:
+        save_run_state(self.run_dir, self.state)
+        if self.campaign is not None:
+            update_run(
+                self.campaign,
+                run_key(self.campaign, self.run_dir),
+                case=self.spec.case,
+                run_id=self.spec.run_id,
+                np=self.spec.np,
+                state=self.state.state,
+                attempts=self.state.attempts,
+                started=self.state.started,
+                ended=self.state.ended,
+                wall_time_s=round(self.state.wall_time_s, 3),
+                exit_status=self.state.exit_status,
+                failure=self.state.failure,
+                log_tail=self.state.log_tail,
+                **manifest_fields,
+            )
+
+    def _environment(self) -> dict[str, str]:
+        if self._env is not None:
+            return dict(self._env)
+        from harness.foam import foam_environment
+
+        return foam_environment()
+
+    # --- steps -------------------------------------------------------------
+    def _run_logged(
+        self, command: list[str], log: Path, env: Mapping[str, str], append: bool
+    ) -> tuple[int, str | None, int]:
+        """Run a command with its output in ``log``; returns (returncode,
+        divergence reason or None, byte offset where this command's output starts)."""
+        mode = "ab" if append else "wb"
+        with open(log, mode) as out:
+            start = out.tell()
+            out.write(
+                f"// harness: {' '.join(command)} (attempt {self.state.attempts}, "
+                f"{now_iso()}, host {socket.gethostname()})\n".encode()
+            )
+            out.flush()
+            watcher = LogWatcher(log, offset=out.tell())
+            proc = subprocess.Popen(
+                command, cwd=self.run_dir, env=dict(env), stdout=out, stderr=subprocess.STDOUT
+            )
+            try:
+                while proc.poll() is None:
+                    time.sleep(POLL_S)
+                    watcher.poll()
+                    if watcher.divergence is not None:
+                        _stop(proc)
+                        break
+                watcher.poll()
+            except BaseException:
+                _stop(proc)
+                raise
+        return proc.returncode, watcher.divergence, start
+
+    def _fail(self, reason: str, log: Path, start: int, exit_status: int | None) -> None:
+        self.state.state = RunState.failed
+        self.state.failure = reason
+        self.state.exit_status = exit_status
+        self.state.log_tail = log_tail(log, LOG_TAIL_LINES, start)
+
+    def _prepare(self, env: Mapping[str, str]) -> bool:
+        for command in self.spec.commands.prepare:
+            log = self.run_dir / f"log.{Path(command[0]).name}"
+            rc, _, start = self._run_logged(command, log, env, append=False)
+            if rc != 0:
+                self._fail(f"prepare step {command[0]}: {_describe_exit(rc)}", log, start, rc)
+                return False
+        self.state.prepared = True
+        self.state.prepared_at = now_iso()
+        save_run_state(self.run_dir, self.state)
+        return True
+
+    def _solve(self, env: Mapping[str, str]) -> bool:
+        restart = latest_written_time(self.run_dir)
+        truncate_monitors(self.run_dir, self.spec, restart)
+        log = solver_log_path(self.run_dir, self.spec)
+        for command in self.spec.commands.solve:
+            rc, divergence, start = self._run_logged(command, log, env, append=True)
+            if divergence is not None:
+                self._fail(f"diverged: {divergence}", log, start, rc)
+                return False
+            if rc != 0:
+                self._fail(f"solver {_describe_exit(rc)}", log, start, rc)
+                return False
+        missing = [p for p in self.spec.expected_outputs if not (self.run_dir / p).exists()]
+        if missing:
+            self._fail(f"solver exited 0 but wrote no {', '.join(missing)}", log, 0, 0)
+            return False
+        self.state.exit_status = 0
+        return True
+
+    def execute(self) -> RunStateFile:
+        if self.state.state == RunState.finished:
+            return self.state
+        self.state.attempts += 1
+        self.state.state = RunState.running
+        self.state.started = now_iso()
+        self.state.ended = None
+        self.state.failure = None
+        self.state.log_tail = None
+        self.state.exit_status = None
+        self._record(host=socket.gethostname(), job_id=_job_id())
+        t0 = time.monotonic()
+        previous = {s: signal.signal(s, _raise_interrupted) for s in (signal.SIGTERM,)}
+        try:
+            env = self._environment()
+            ok = (self.state.prepared or self._prepare(env)) and self._solve(env)
+            if ok:
+                self.state.state = RunState.finished
+        except Interrupted as err:
+            self.state.state = RunState.failed
+            self.state.failure = f"interrupted by {err}"
+            self.state.log_tail = log_tail(solver_log_path(self.run_dir, self.spec), LOG_TAIL_LINES)
+        except Exception as err:  # noqa: BLE001 - any error is this run's failure
+            self.state.state = RunState.failed
+            self.state.failure = f"{type(err).__name__}: {err}"
+        finally:
+            for s, handler in previous.items():
+                signal.signal(s, handler)
+            self.state.wall_time_s += time.monotonic() - t0
+            self.state.ended = now_iso()
+            self._record()
+        return self.state
+
+
+def main(argv: list[str] | None = None) -> int:
+    parser = argparse.ArgumentParser(
+        prog="python -m harness.execution.task", description="execute one run folder"
+    )
+    parser.add_argument("run_dir", type=Path)
+    parser.add_argument("--campaign", type=Path, help="campaign folder whose manifest to update")
+    args = parser.parse_args(argv)
+    try:
+        executor = RunExecutor(args.run_dir, args.campaign)
+    except RunFolderError as err:
+        print(f"harness task: {err}", file=sys.stderr)
+        return 2
+    state = executor.execute()
+    name = f"{executor.spec.case}/{executor.spec.run_id}"
+    if state.state == RunState.finished:
+        print(f"{name}: finished ({state.wall_time_s:.1f} s wall in {state.attempts} attempt(s))")
+        return 0
+    print(f"{name}: FAILED: {state.failure}", file=sys.stderr)
+    if state.log_tail:
+        print(state.log_tail, file=sys.stderr)
+    return 1
+
+
+if __name__ == "__main__":
+    sys.exit(main())

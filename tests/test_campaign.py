@@ -1,0 +1,111 @@
+"""The campaign manifest: provenance it records, atomic writes, locked updates."""
+
+from __future__ import annotations
+
+import json
+import os
+import signal
+import socket
+import subprocess
+import sys
+import time
+from pathlib import Path
+
+from harness.campaign import (
+    RunState,
+    atomic_write_json,
+    load_manifest,
+    new_manifest,
+    update_manifest,
+    update_run,
+)
+
+REPO_ROOT = Path(__file__).resolve().parent.parent
+
+
+def test_manifest_records_provenance(tmp_path: Path) -> None:
+    manifest = new_manifest("nightly", REPO_ROOT)
+    head = subprocess.run(["git", "-C", str(REPO_ROOT), "rev-parse", "HEAD"],
+                          capture_output=True, text=True, check=True).stdout.strip()
+    assert manifest.git.commit == head and isinstance(manifest.git.dirty, bool)
+    for pkg in ("openfoam", "liggghts", "openmpi-bin"):
+        version = subprocess.run(["dpkg-query", "-W", "-f=${Version}", pkg],
+                                 capture_output=True, text=True).stdout.strip() or None
+        assert manifest.versions[pkg] == version
+    assert manifest.versions["openfoam"] is not None  # the toolchain is installed here
+    assert manifest.host == socket.gethostname() and manifest.cores == os.cpu_count()
+    update_manifest(tmp_path, lambda _: manifest)
+    assert load_manifest(tmp_path) == manifest
+    data = json.loads((tmp_path / "campaign.json").read_text())
+    assert data["tier"] == "nightly" and data["schema"] == 1 and data["runs"] == {}
+
+
+def test_git_info_outside_a_repository(tmp_path: Path) -> None:
+    manifest = new_manifest("smoke", tmp_path)
+    assert manifest.git.commit is None and manifest.git.dirty is None
+
+
+# A writer that rewrites a growing manifest as fast as it can, until killed.
+WRITER = """
+import sys
+from pathlib import Path
+from harness.campaign import atomic_write_json
+path = Path(sys.argv[1])
+i = 0
+while True:
+    i += 1
+    atomic_write_json(path, {"i": i, "runs": {f"case/run{k}": {"log_tail": "x" * 200}
+                                             for k in range(i % 300)}})
+    if i == 20:
+        Path(sys.argv[2]).touch()
+"""
+
+
+def test_atomic_write_survives_sigkill(tmp_path: Path) -> None:
+    path = tmp_path / "campaign.json"
+    counts = []
+    for attempt in range(6):
+        ready = tmp_path / f"ready{attempt}"
+        proc = subprocess.Popen([sys.executable, "-c", WRITER, str(path), str(ready)])
+        deadline = time.monotonic() + 20
+        while not ready.exists():
+            assert proc.poll() is None, "writer died on its own"
+            assert time.monotonic() < deadline
+            time.sleep(0.01)
+        time.sleep(0.05 + 0.07 * attempt)  # kill at different points of the write cycle
+        proc.send_signal(signal.SIGKILL)
+        proc.wait()
+        data = json.loads(path.read_text())  # never truncated: this must parse
+        assert len(data["runs"]) == data["i"] % 300
+        counts.append(data["i"])
+    assert counts == sorted(counts) and counts[-1] > 20
+
+
+UPDATER = """
+import sys
+from pathlib import Path
+from harness.campaign import update_run
+campaign, prefix = Path(sys.argv[1]), sys.argv[2]
+for k in range(40):
+    update_run(campaign, f"{prefix}/r{k}", case=prefix, run_id=f"r{k}", state="running")
+"""
+
+
+def test_concurrent_updates_lose_nothing(tmp_path: Path) -> None:
+    update_manifest(tmp_path, lambda _: new_manifest("smoke", REPO_ROOT))
+    procs = [subprocess.Popen([sys.executable, "-c", UPDATER, str(tmp_path), name])
+             for name in ("a", "b")]
+    assert [p.wait(timeout=120) for p in procs] == [0, 0]
+    manifest = load_manifest(tmp_path)
+    assert manifest is not None and len(manifest.runs) == 80
+    assert all(r.state == RunState.running for r in manifest.runs.values())
+    update_run(tmp_path, "a/r0", state="finished", wall_time_s=1.5, exit_status=0)
+    record = load_manifest(tmp_path).runs["a/r0"]  # type: ignore[union-attr]
+    assert (record.state, record.wall_time_s, record.run_id) == (RunState.finished, 1.5, "r0")
+
+
+def test_atomic_write_leaves_no_temp_files(tmp_path: Path) -> None:
+    atomic_write_json(tmp_path / "x.json", {"a": 1})
+    atomic_write_json(tmp_path / "x.json", {"a": 2})
+    assert [p.name for p in tmp_path.iterdir()] == ["x.json"]
+    assert json.loads((tmp_path / "x.json").read_text()) == {"a": 2}

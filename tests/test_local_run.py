@@ -1,0 +1,168 @@
+"""`harness run` on campaigns of stand-in runs: completion, failure isolation,
+scheduling within the cores, progress output, and no rerun of finished runs."""
+
+from __future__ import annotations
+
+import json
+import subprocess
+import sys
+from pathlib import Path
+
+import pytest
+from standin.runs import expected_sample_times, make_standin_run, monitor_times
+
+from harness.execution.logwatch import LogWatcher, divergence_in_line, time_in_line
+
+REPO_ROOT = Path(__file__).resolve().parent.parent
+
+
+def harness_run(campaign: Path, *extra: str, timeout: float = 90) -> subprocess.CompletedProcess[str]:
+    return subprocess.run(
+        [sys.executable, "-m", "harness", "run", "--tier", "smoke", "--campaign", str(campaign),
+         *extra],
+        capture_output=True, text=True, timeout=timeout, cwd=REPO_ROOT,
+    )
+
+
+def manifest(campaign: Path) -> dict:
+    return json.loads((campaign / "campaign.json").read_text())
+
+
+def test_campaign_runs_to_the_end(tmp_path: Path) -> None:
+    runs = [make_standin_run(tmp_path, "muller", "U0.6"),
+            make_standin_run(tmp_path, "muller", "U0.9", end_time=0.3),
+            make_standin_run(tmp_path, "link", "B1", monitor_intervals={"v": 0.03}, end_time=0.3)]
+    proc = harness_run(tmp_path, "--no-progress")
+    assert proc.returncode == 0, proc.stdout + proc.stderr
+
+    data = manifest(tmp_path)
+    assert data["tier"] == "smoke"
+    assert data["ended"] is not None and data["started"] <= data["ended"]
+    assert set(data["runs"]) == {"muller/U0.6", "muller/U0.9", "link/B1"}
+    for run_dir in runs:
+        spec = json.loads((run_dir / "run.json").read_text())
+        record = data["runs"][f"{spec['case']}/{spec['run_id']}"]
+        assert record["state"] == "finished" and record["exit_status"] == 0
+        assert record["wall_time_s"] > 0 and record["attempts"] == 1
+        for monitor in spec["monitors"]:
+            assert monitor_times(run_dir / monitor["file"]) == expected_sample_times(
+                spec["end_time"], monitor["interval"])
+        assert (run_dir / "timing.json").is_file()
+        assert (run_dir / "prepare-calls.txt").read_text().count("prepare") == 1
+        state = json.loads((run_dir / "harness-run.json").read_text())
+        assert state["prepared"] is True and state["state"] == "finished"
+
+
+def test_failed_runs_are_recorded_and_the_others_go_on(tmp_path: Path) -> None:
+    failing = {
+        "exit": (["--crash-at", "0.1"], "solver exit status 1"),
+        "segv": (["--crash-at", "0.1", "--crash-signal"], "killed by signal SIGSEGV"),
+        "nan": (["--nan-at", "0.1"], "NaN in solver output"),
+        "courant": (["--courant-at", "0.1"], "Courant number blow-up"),
+        "fatal": (["--fatal-at", "0.1"], "FOAM FATAL ERROR"),
+    }
+    for run_id, (args, _) in failing.items():
+        make_standin_run(tmp_path, "bad", run_id, solver_args=args, end_time=0.3)
+    good = make_standin_run(tmp_path, "good", "ok", end_time=0.3)
+
+    proc = harness_run(tmp_path, "--no-progress")
+    assert proc.returncode == 1, proc.stdout + proc.stderr
+    runs = manifest(tmp_path)["runs"]
+    assert runs["good/ok"]["state"] == "finished"
+    assert monitor_times(good / "monitors/probe.csv") == expected_sample_times(0.3, 0.02)
+    for run_id, (_, reason) in failing.items():
+        record = runs[f"bad/{run_id}"]
+        assert record["state"] == "failed", run_id
+        assert reason in record["failure"], (run_id, record["failure"])
+        # The stored tail is the end of that run's own log, and it is printed too.
+        assert "Time = 0.1" in record["log_tail"], (run_id, record["log_tail"])
+        assert f"bad/{run_id}: FAILED" in proc.stderr
+    # A diverging solver that keeps going is stopped, not left to run to the end.
+    nan_times = monitor_times(tmp_path / "bad/nan/monitors/probe.csv")
+    assert max(nan_times) < 0.3
+
+
+def test_finished_runs_are_not_redone(tmp_path: Path) -> None:
+    run_dir = make_standin_run(tmp_path, "muller", "U0.6", end_time=0.2)
+    assert harness_run(tmp_path, "--no-progress").returncode == 0
+    log_before = (run_dir / "log.standinFoam").read_text()
+    proc = harness_run(tmp_path, "--no-progress")
+    assert proc.returncode == 0, proc.stderr
+    assert (run_dir / "log.standinFoam").read_text() == log_before
+    assert (run_dir / "prepare-calls.txt").read_text().count("prepare") == 1
+    assert manifest(tmp_path)["runs"]["muller/U0.6"]["attempts"] == 1
+
+
+def _intervals(run_dirs: list[Path]) -> list[tuple[float, float]]:
+    timings = [json.loads((r / "timing.json").read_text()) for r in run_dirs]
+    return sorted((t["started_epoch"], t["ended_epoch"]) for t in timings)
+
+
+def test_runs_share_the_cores_by_their_ranks(tmp_path: Path) -> None:
+    serial = [make_standin_run(tmp_path / "serial", "c", f"r{i}", end_time=0.3, step_sleep=0.03)
+              for i in range(2)]
+    assert harness_run(tmp_path / "serial", "--cores", "2", "--no-progress").returncode == 0
+    (a0, a1), (b0, _) = _intervals(serial)
+    assert b0 < a1, "two 1-rank runs on 2 cores should run at the same time"
+
+    wide = [make_standin_run(tmp_path / "wide", "c", f"r{i}", end_time=0.3, step_sleep=0.03, np=2)
+            for i in range(2)]
+    assert harness_run(tmp_path / "wide", "--cores", "2", "--no-progress").returncode == 0
+    (_, a1), (b0, _) = _intervals(wide)
+    assert b0 >= a1, "two 2-rank runs on 2 cores must not overlap"
+
+
+def test_progress_bars_show_simulated_time(tmp_path: Path) -> None:
+    make_standin_run(tmp_path, "muller", "U0.6", end_time=0.6, step_sleep=0.05)
+    proc = harness_run(tmp_path)
+    assert proc.returncode == 0, proc.stderr
+    assert "muller/U0.6:" in proc.stderr and "/0.6 s" in proc.stderr
+    assert "campaign: 100%" in proc.stderr
+
+
+def test_missing_generator_or_runs_is_a_clear_error(tmp_path: Path) -> None:
+    import importlib.util
+
+    proc = harness_run(tmp_path / "empty", "--no-progress")
+    if importlib.util.find_spec("harness.generate") is None:
+        assert proc.returncode == 3
+        assert "harness.generate" in proc.stderr
+    else:
+        pytest.skip("the generator exists; its own tests cover generation")
+
+
+# --- log reading (pure functions) -------------------------------------------
+
+@pytest.mark.parametrize(
+    ("line", "reason"),
+    [
+        ("Courant Number mean: 0.2 max: 0.85", None),
+        ("Courant Number mean: 3e3 max: 1.2e5", "Courant number blow-up"),
+        ("Courant Number mean: nan max: nan", "Courant number blow-up"),
+        ("smoothSolver:  Solving for Ux, Initial residual = -nan, Final residual = -nan", "NaN"),
+        ("DILUPBiCG:  Solving for p, Initial residual = NaN", "NaN"),
+        ("--> FOAM FATAL IO ERROR:", "solver error"),
+        ("Create mesh for time = 0 (monitor 'nanoprobe' and the word Nancy are fine)", None),
+        ("ExecutionTime = 1.5 s  ClockTime = 2 s", None),
+    ],
+)
+def test_divergence_in_line(line: str, reason: str | None) -> None:
+    found = divergence_in_line(line)
+    if reason is None:
+        assert found is None
+    else:
+        assert found is not None and reason in found
+
+
+def test_time_lines_and_growing_log(tmp_path: Path) -> None:
+    assert time_in_line("Time = 0.0125") == 0.0125
+    assert time_in_line("ExecutionTime = 3.2 s  ClockTime = 4 s") is None
+    log = tmp_path / "log.solver"
+    log.write_text("Time = 0.01\n\nTime = 0.0")
+    watcher = LogWatcher(log)
+    watcher.poll()
+    assert watcher.sim_time == 0.01  # "Time = 0.0" is not a whole line yet
+    with open(log, "a") as f:
+        f.write("2\nExecutionTime = 1 s\n")
+    watcher.poll()
+    assert watcher.sim_time == 0.02 and watcher.divergence is None
