@@ -1,0 +1,75 @@
+"""Check 3: frozen random bed (no `fix integrate`), 3 superficial velocities.
+
+d = 1 mm glass-like spheres placed by random sequential addition (solid fraction
+0.30: eps = 0.70 < 0.8, the Ergun branch), cells 2.5 d_p. The inlet steps
+through three velocities; at the end of each plateau the pressure gradient
+between two probe planes inside the bed, less the gas hydrostatic rho_g g (p in
+the run folder includes it), is compared with Ergun at the voidage the solver
+measures between the planes (gasVolumeFraction monitor). Gas walls are slip so
+that only the drag law is tested, not wall shear.
+"""
+
+from __future__ import annotations
+
+from pathlib import Path
+
+import numpy as np
+
+from harness.verification import references as ref
+from harness.verification.liggghts import ContactSpec, ParticleType
+from harness.verification.result import CheckResult, compare, not_run
+from harness.verification.runfolder import Box, VerificationCase, random_packing, write_run_folder
+from harness.verification.solver import (
+    SolverMissing, probes_block, solver_path, read_function_object, read_monitor, run_case, time_window_mean,
+)
+
+TOL = 0.05
+DIAMETER = 1e-3
+DENSITY = 2500.0
+VELOCITIES = (0.1, 0.3, 0.6)
+PLATEAU = 0.04  # s per velocity
+Y_LOW, Y_HIGH = 0.00625, 0.01875  # probe planes (cell centres), bed top at 0.025
+
+
+def build_case() -> VerificationCase:
+    box = Box(0.01, 0.04, 0.01, 4, 16, 4)
+    p = ParticleType(DIAMETER, DENSITY)
+    pos = random_packing(box, DIAMETER, 0.025, 0.30, seed=3)
+    table: list[tuple[float, float]] = []
+    for i, u in enumerate(VELOCITIES):
+        table += [(i * PLATEAU + (0.005 if i else 0.0), u), ((i + 1) * PLATEAU, u)]
+    xz = [0.00375, 0.00625]
+    points = [(x, y, z) for y in (Y_LOW, Y_HIGH) for x in xz for z in xz]
+    return VerificationCase(
+        box=box, types=[p], contact=ContactSpec.from_collision_time(p, 1e-4, 0.97, 0.97),
+        particle_type=np.ones(len(pos), dtype=int), positions=pos, inlet_table=table,
+        end_time=len(VELOCITIES) * PLATEAU, frozen=True, gas_slip_walls=True, max_delta_t=2.5e-4,
+        monitors={"bed_voidage": {"type": "gasVolumeFraction", "interval": 0.005,
+                                  "boxes": [((0.0, Y_LOW, 0.0), (box.lx, Y_HIGH, box.lz))]}},
+        function_objects=probes_block("pressureProbes", "p", points),
+    )
+
+
+def check_packed_bed(workdir: Path) -> list[CheckResult]:
+    names = [f"packed_bed_ergun_U{u:g}" for u in VELOCITIES]
+    try:
+        solver_path()  # before the random packing, which takes a few seconds
+        case = build_case()
+        folder = write_run_folder(workdir / "packed_bed", case, "packed_bed")
+        run_case(folder, label="packed_bed")
+    except SolverMissing as err:
+        return [not_run(n, float("nan"), TOL, "Pa/m", str(err)) for n in names]
+    eps = float(read_monitor(folder, "bed_voidage")["eps_0"].mean())
+    probes = read_function_object(folder, "pressureProbes", "p")
+    results = []
+    for i, (u, name) in enumerate(zip(VELOCITIES, names)):
+        t1 = (i + 1) * PLATEAU
+        t0 = t1 - 0.3 * PLATEAU
+        low = np.mean([time_window_mean(probes, t0, t1, c) for c in range(1, 5)])
+        high = np.mean([time_window_mean(probes, t0, t1, c) for c in range(5, 9)])
+        gradient = (low - high) / (Y_HIGH - Y_LOW) - case.rho_gas * ref.GRAVITY
+        ergun = ref.ergun_pressure_gradient(u, eps, DIAMETER, case.rho_gas, case.mu_gas)
+        results.append(compare(name, gradient, ergun, TOL, "Pa/m",
+                               detail=f"U {u} m/s, measured eps {eps:.4f} (solver cells between probe planes), "
+                               f"mean over t in [{t0:.3g}, {t1:.3g}] s, hydrostatic rho_g g removed"))
+    return results

@@ -1,0 +1,53 @@
+"""The verification checks, in the order `harness verify` runs them.
+
+Each entry runs in its own scratch folder and returns one or more CheckResults;
+`--only NAME` selects entries by their name (or by a result name prefix).
+"""
+
+from __future__ import annotations
+
+from collections.abc import Callable
+from dataclasses import dataclass
+from pathlib import Path
+
+from harness.verification.collision import check_collisions
+from harness.verification.result import CheckResult
+
+
+@dataclass(frozen=True)
+class Check:
+    name: str
+    description: str
+    needs_solver: bool
+    run: Callable[[Path], list[CheckResult]]
+
+
+def _solver_checks() -> list[Check]:
+    # Imported lazily so that DEM-only checks work while the solver modules grow.
+    from harness.verification import conservation, decomposition, fluidized_bed, packed_bed, settling
+
+    return [
+        Check("settling", "single particle terminal velocity vs Gidaspow (Wen-Yu) balance", True, settling.check_settling),
+        Check("packed_bed", "frozen random bed: pressure gradient vs Ergun at 3 velocities", True, packed_bed.check_packed_bed),
+        Check("fluidized_bed", "fluidized bed: mean pressure drop vs (weight - buoyancy)/area", True, fluidized_bed.check_fluidized_bed),
+        Check("conservation", "volume deposition and momentum exchange from conservation.csv", True, conservation.check_conservation),
+        Check("decomposition", "1 vs 2 MPI ranks: count, mass, mean bed height", True, decomposition.check_decomposition),
+    ]
+
+
+def all_checks() -> list[Check]:
+    return [
+        Check("collision", "binary collisions (LIGGGHTS alone): restitution and contact duration", False, check_collisions),
+        *_solver_checks(),
+    ]
+
+
+def select(names: list[str] | None) -> list[Check]:
+    checks = all_checks()
+    if not names:
+        return checks
+    known = {c.name for c in checks}
+    unknown = [n for n in names if n not in known]
+    if unknown:
+        raise KeyError(f"unknown check(s) {unknown}; known: {sorted(known)}")
+    return [c for c in checks if c.name in names]

@@ -1,0 +1,138 @@
+"""Running cfdDemFoam on a verification run folder and reading what it writes
+(monitor CSVs, OpenFOAM function-object output)."""
+
+from __future__ import annotations
+
+import json
+import re
+import subprocess
+from pathlib import Path
+
+import numpy as np
+import pandas as pd
+from tqdm import tqdm
+
+from harness.foam import foam_environment, user_appbin
+
+SOLVER = "cfdDemFoam"
+TIME_LINE = re.compile(r"^Time = (\S+)")
+
+
+class SolverMissing(RuntimeError):
+    """cfdDemFoam is not built yet (coupling/platforms/*/bin/cfdDemFoam)."""
+
+
+class SolverFailed(RuntimeError):
+    """A command of a verification run failed; the message has the log tail."""
+
+
+def solver_path() -> Path:
+    path = user_appbin() / SOLVER
+    if not path.is_file():
+        raise SolverMissing(f"{path} not built (coupling/Allwmake)")
+    return path
+
+
+def _run_logged(cmd: list[str], cwd: Path, log: Path, end_time: float | None, timeout_s: float, label: str) -> None:
+    env = foam_environment()
+    with log.open("w") as out, subprocess.Popen(
+        cmd, cwd=cwd, env=env, stdout=subprocess.PIPE, stderr=subprocess.STDOUT, text=True
+    ) as proc:
+        bar = tqdm(total=end_time, desc=label, unit="s(sim)", leave=False, disable=end_time is None,
+                   bar_format="{desc}: {percentage:3.0f}%|{bar}| {n:.4g}/{total:.4g} s [{elapsed}<{remaining}]")
+        assert proc.stdout is not None
+        try:
+            for line in proc.stdout:
+                out.write(line)
+                m = TIME_LINE.match(line)
+                if m and end_time is not None:
+                    try:
+                        bar.n = min(float(m.group(1)), end_time)
+                        bar.refresh()
+                    except ValueError:
+                        pass
+            proc.wait(timeout=timeout_s)
+        except subprocess.TimeoutExpired:
+            proc.kill()
+            raise SolverFailed(f"{' '.join(cmd)} ran past {timeout_s} s in {cwd}")
+        finally:
+            bar.close()
+    if proc.returncode != 0:
+        tail = log.read_text(errors="replace")[-3000:]
+        raise SolverFailed(f"{' '.join(cmd)} failed (exit {proc.returncode}) in {cwd}:\n{tail}")
+
+
+def run_case(folder: Path, timeout_s: float = 170.0, label: str | None = None) -> None:
+    """Run the run.json prepare and solve commands in the folder."""
+    solver_path()
+    manifest = json.loads((folder / "run.json").read_text())
+    for cmd in manifest["commands"]["prepare"]:
+        _run_logged(cmd, folder, folder / f"log.{cmd[0]}", None, 120.0, cmd[0])
+    for cmd in manifest["commands"]["solve"]:
+        _run_logged(cmd, folder, folder / f"log.{SOLVER}", float(manifest["end_time"]), timeout_s,
+                    label or folder.name)
+
+
+def read_monitor(folder: Path, name: str) -> pd.DataFrame:
+    path = folder / "monitors" / f"{name}.csv"
+    if not path.is_file():
+        raise SolverFailed(f"solver wrote no monitor {path}")
+    return pd.read_csv(path, na_values=["nan"])
+
+
+def read_function_object(folder: Path, name: str, filename: str) -> np.ndarray:
+    """Rows (time, values...) of postProcessing/<name>/<t0>/<filename>, all start
+    times concatenated (a resumed run starts a new folder)."""
+    base = folder / "postProcessing" / name
+    files = sorted(base.glob(f"*/{filename}"), key=lambda p: float(p.parent.name))
+    if not files:
+        raise SolverFailed(f"no function-object output {base}/*/{filename}")
+    rows = []
+    for f in files:
+        for line in f.read_text().splitlines():
+            if not line.strip() or line.lstrip().startswith("#"):
+                continue
+            rows.append([float(v) for v in line.replace("(", " ").replace(")", " ").split()])
+    return np.array(rows)
+
+
+def probes_block(name: str, field: str, points: list[tuple[float, float, float]]) -> str:
+    pts = " ".join("(" + " ".join(f"{c:.10g}" for c in p) + ")" for p in points)
+    return f"""    {name}
+    {{
+        type            probes;
+        libs            ("libsampling.so");
+        writeControl    timeStep;
+        writeInterval   1;
+        fields          ({field});
+        probeLocations  ({pts});
+    }}
+"""
+
+
+def patch_average_block(name: str, field: str, patch: str) -> str:
+    return f"""    {name}
+    {{
+        type            surfaceFieldValue;
+        libs            ("libfieldFunctionObjects.so");
+        writeControl    timeStep;
+        writeInterval   1;
+        log             false;
+        writeFields     false;
+        regionType      patch;
+        name            {patch};
+        operation       areaAverage;
+        fields          ({field});
+    }}
+"""
+
+
+def time_window_mean(rows: np.ndarray, t0: float, t1: float, column: int = 1) -> float:
+    """Time-weighted mean of a step-wise sampled column over [t0, t1]."""
+    t = rows[:, 0]
+    sel = (t > t0) & (t <= t1)
+    if np.count_nonzero(sel) < 2:
+        raise SolverFailed(f"fewer than 2 samples in [{t0}, {t1}]")
+    ts, vs = t[sel], rows[sel, column]
+    w = np.diff(np.concatenate([[max(t0, ts[0] - (ts[1] - ts[0]))], ts]))
+    return float(np.sum(w * vs) / np.sum(w))
