@@ -116,7 +116,7 @@ newton          off
 communicate     single vel yes
 units           si
 processors      ${{px}} ${{py}} ${{pz}}
-if "${{restart}} == none" then "read_data particles.data" else "read_restart ${{restart}}"
+if "${{restarted}} == 1" then "read_restart ${{restart}}" else "read_data particles.data"
 neighbor        {skin:.10g} bin
 neigh_modify    delay 0
 {material_block(case.types, case.contact)}
