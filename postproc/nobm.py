@@ -40,6 +40,8 @@ CORRELATION_CRITERION = (
     "used for batch sizes by Fishman 1978, Manage. Sci. 24:510)"
 )
 
+CORRELATION_CRITERION_SHORT = "young_c > z(0.95) sqrt((B-2)/(B^2-1)) (Young 1941 test on the batch means)"
+
 
 @dataclass(frozen=True)
 class AveragingProtocol:
@@ -93,7 +95,7 @@ class NobmEstimate:
             "von_neumann_ratio": self.von_neumann_ratio,
             "young_c": self.young_c,
             "batches_correlated": self.batches_correlated,
-            "correlation_criterion": CORRELATION_CRITERION,
+            "correlation_criterion": CORRELATION_CRITERION_SHORT,
             "warnings": list(self.warnings),
         }
 

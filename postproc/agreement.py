@@ -1,0 +1,209 @@
+"""Agreement of simulated profiles and curves with the experimental data.
+
+DESIGN.md section 6: interpolate the simulated profile to the experimental abscissae,
+then report the RMS difference, the mean bias (simulation minus experiment) and the
+share of experimental points inside the simulated 95 % CI band.
+
+The data files live in the data directory ($HARNESS_DATA_DIR, default
+<repo>/../shared/validation-data) and are never copied into the repository. Which file
+belongs to which simulated quantity is the declarative table DATA_SOURCES below; a
+missing file is not an error, the quantity then has no "experiment" block.
+"""
+
+from __future__ import annotations
+
+import csv
+import glob
+import os
+import re
+from dataclasses import dataclass
+from pathlib import Path
+from typing import Any, Mapping, Sequence
+
+import numpy as np
+from numpy.typing import ArrayLike, NDArray
+
+FloatArray = NDArray[np.float64]
+
+REPO_ROOT = Path(__file__).resolve().parents[1]
+DATA_DIR_ENV = "HARNESS_DATA_DIR"
+
+# Unit suffixes of abscissa column names (x_m, x_mm, t_s, ...) -> factor to SI.
+_ABSCISSA_UNITS = {"m": 1.0, "mm": 1e-3, "cm": 1e-2, "s": 1.0, "ms": 1e-3}
+_ELEVATION_IN_NAME = re.compile(r"_y(\d+(?:\.\d+)?)mm")
+
+
+@dataclass(frozen=True)
+class DataSource:
+    """One row of the quantity -> data-file table.
+
+    ``pattern`` is a glob relative to the data directory with ``{tag}`` standing for the
+    run's condition tag: the run id, the replicate group, or a prefix from
+    ``tag_prefixes`` followed by a numeric condition value (U0.6, X1_0.25). Profiles carry
+    ``_y<elevation>mm`` in the file name and the file whose elevation is nearest to the
+    monitor's is chosen, if within ``max_elevation_gap`` (m).
+    """
+
+    case: str
+    quantity: str
+    pattern: str
+    tag_prefixes: tuple[str, ...] = ()
+    max_elevation_gap: float = 0.003
+
+
+# Muller: the files of /work/shared/validation-data/README.md. The other cases have no
+# data today; these rows say where a user drops a file (columns: abscissa first, e.g.
+# x_m or t_s, then the value) for the comparison to appear without code changes.
+DATA_SOURCES: tuple[DataSource, ...] = (
+    DataSource("muller", "void_fraction", "muller/{tag}_voidfraction_y*mm.csv", ("U",)),
+    DataSource("muller", "particle_vertical_velocity", "muller/{tag}_velocity_y*mm.csv", ("U",)),
+    DataSource("link", "particle_vertical_velocity", "link/{tag}_velocity_y*mm.csv"),
+    DataSource("link", "particle_vertical_velocity_std", "link/{tag}_velocity_std_y*mm.csv"),
+    DataSource("goldschmidt", "segregation_index", "goldschmidt/{tag}_segregation_index.csv", ("X1_",)),
+    DataSource("patil", "particle_temperature", "patil/{tag}_temperature.csv"),
+    DataSource("li_janssen", "particle_temperature", "li_janssen/{tag}_temperature.csv"),
+)
+
+
+@dataclass(frozen=True)
+class ExperimentData:
+    file: str  # relative to the data directory
+    x: FloatArray  # abscissa in SI (m for profiles, s for curves)
+    value: FloatArray
+    x_column: str
+    value_column: str
+
+
+def data_dir() -> Path | None:
+    """$HARNESS_DATA_DIR, else <repo>/../shared/validation-data when it exists, else None."""
+    env = os.environ.get(DATA_DIR_ENV)
+    if env:
+        return Path(env)
+    default = REPO_ROOT.parent / "shared" / "validation-data"
+    return default if default.is_dir() else None
+
+
+def read_experiment_csv(path: Path, root: Path | None = None) -> ExperimentData:
+    """Read a data CSV: header line, abscissa column (x_*/t_*, unit from its suffix), value column."""
+    with open(path, newline="") as fh:
+        rows = [r for r in csv.reader(fh) if r and not r[0].lstrip().startswith("#")]
+    if len(rows) < 2:
+        raise ValueError(f"{path}: needs a header line and at least one data row")
+    header = [h.strip() for h in rows[0]]
+    x_col = next((i for i, h in enumerate(header) if re.match(r"^[xt](_|$)", h)), None)
+    if x_col is None:
+        raise ValueError(f"{path}: no abscissa column (x_m, x_mm, t_s, ...) in header {header}")
+    v_col = next((i for i in range(len(header)) if i != x_col), None)
+    if v_col is None:
+        raise ValueError(f"{path}: no value column in header {header}")
+    unit = header[x_col].partition("_")[2] or ("m" if header[x_col].startswith("x") else "s")
+    if unit not in _ABSCISSA_UNITS:
+        raise ValueError(f"{path}: unknown unit {unit!r} of column {header[x_col]!r}")
+    data = np.array([[float(r[x_col]), float(r[v_col])] for r in rows[1:]], dtype=float)
+    order = np.argsort(data[:, 0], kind="stable")
+    name = str(path.relative_to(root)) if root is not None else str(path)
+    return ExperimentData(
+        file=name,
+        x=data[order, 0] * _ABSCISSA_UNITS[unit],
+        value=data[order, 1],
+        x_column=header[x_col],
+        value_column=header[v_col],
+    )
+
+
+def condition_tags(run_id: str, conditions: Mapping[str, Any], source: DataSource, extra: Sequence[str] = ()) -> list[str]:
+    """Candidate tags naming a run's condition in data-file names, most specific first."""
+    tags = [run_id, *extra]
+    for value in conditions.values():
+        if isinstance(value, (int, float)) and not isinstance(value, bool):
+            tags += [f"{prefix}{value:g}" for prefix in source.tag_prefixes]
+    return list(dict.fromkeys(tags))
+
+
+def find_experiment(
+    case: str,
+    quantity: str,
+    run_id: str,
+    conditions: Mapping[str, Any],
+    elevation: float | None = None,
+    extra_tags: Sequence[str] = (),
+    root: Path | None = None,
+) -> ExperimentData | None:
+    """The data file for a simulated quantity, or None when there is none."""
+    root = root if root is not None else data_dir()
+    if root is None or not root.is_dir():
+        return None
+    for source in DATA_SOURCES:
+        if source.case != case or source.quantity != quantity:
+            continue
+        for tag in condition_tags(run_id, conditions, source, extra_tags):
+            files = sorted(glob.glob(str(root / source.pattern.format(tag=glob.escape(tag)))))
+            if not files:
+                continue
+            if elevation is None:
+                return read_experiment_csv(Path(files[0]), root)
+            by_gap = []
+            for f in files:
+                m = _ELEVATION_IN_NAME.search(Path(f).name)
+                if m:
+                    by_gap.append((abs(float(m.group(1)) * 1e-3 - elevation), f))
+            if by_gap:
+                gap, best = min(by_gap)
+                if gap <= source.max_elevation_gap:
+                    return read_experiment_csv(Path(best), root)
+    return None
+
+
+def agreement_metrics(
+    sim_x: ArrayLike, sim_mean: ArrayLike, sim_ci95: ArrayLike | None, exp_x: ArrayLike, exp_value: ArrayLike
+) -> dict[str, Any]:
+    """RMS difference, mean bias (sim - exp) and share of experimental points inside the CI band.
+
+    The simulated mean and CI half-width are interpolated linearly to the experimental
+    abscissae; experimental points outside the simulated abscissa range are not
+    extrapolated to but counted in n_outside_range. Simulated points with nan mean are
+    left out of the interpolation.
+    """
+    sx = np.asarray(sim_x, dtype=float)
+    sm = np.asarray(sim_mean, dtype=float)
+    ok = ~np.isnan(sm)
+    sx, sm = sx[ok], sm[ok]
+    sc = None if sim_ci95 is None else np.asarray(sim_ci95, dtype=float)[ok]
+    order = np.argsort(sx)
+    sx, sm = sx[order], sm[order]
+    ex = np.asarray(exp_x, dtype=float)
+    ev = np.asarray(exp_value, dtype=float)
+    inside_range = (ex >= sx.min()) & (ex <= sx.max()) if sx.size else np.zeros(ex.shape, bool)
+    n = int(inside_range.sum())
+    result: dict[str, Any] = {
+        "n_points": n,
+        "n_outside_range": int(ex.size - n),
+        "rms_difference": None,
+        "mean_bias": None,
+        "fraction_inside_ci": None,
+        "simulated_at_x": [None] * ex.size,
+    }
+    if n == 0:
+        return result
+    sim_at = np.interp(ex, sx, sm)
+    diff = (sim_at - ev)[inside_range]
+    result["rms_difference"] = float(np.sqrt(np.mean(diff**2)))
+    result["mean_bias"] = float(np.mean(diff))
+    result["simulated_at_x"] = [float(v) if inside else None for v, inside in zip(sim_at, inside_range)]
+    if sc is not None and not np.isnan(sc[order]).all():
+        sc = sc[order]
+        valid_ci = ~np.isnan(sc)
+        ci_at = np.interp(ex, sx[valid_ci], sc[valid_ci])[inside_range]
+        result["fraction_inside_ci"] = float(np.mean(np.abs(diff) <= ci_at))
+    return result
+
+
+def experiment_block(exp: ExperimentData, sim_x: ArrayLike, sim_mean: ArrayLike, sim_ci95: ArrayLike | None) -> dict[str, Any]:
+    """The results.json "experiment" block of a quantity."""
+    return {
+        "file": exp.file,
+        "columns": [exp.x_column, exp.value_column],
+        "x": exp.x.tolist(),
+        "value": exp.value.tolist(),
+        **agreement_metrics(sim_x, sim_mean, sim_ci95, exp.x, exp.value),
+    }

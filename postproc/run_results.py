@@ -1,0 +1,333 @@
+"""results.json of one run folder (postproc/RESULTS.md) from run.json and the monitor CSVs."""
+
+from __future__ import annotations
+
+import json
+import math
+import os
+import tempfile
+from pathlib import Path
+from typing import Any, Callable
+
+import numpy as np
+import pandas as pd
+
+from postproc import agreement
+from postproc.monitors import (
+    Monitor,
+    RunManifest,
+    box_x_centres,
+    indexed_columns,
+    read_manifest,
+    read_monitor,
+    velocity_with_empty_as_nan,
+)
+from postproc.nobm import CORRELATION_CRITERION, MIN_BATCHES, AveragingProtocol, NobmEstimate, nobm
+from postproc.segregation import segregation_index, small_mass_fraction
+
+SCHEMA = 1
+
+METHODS = {
+    "nobm": "drop averaging.discard, split the next n_batches x batch_length seconds into equal batches by time, "
+            "mean of each batch over its valid samples; report the mean of batch means and the half-width "
+            "t(0.975, B-1) s_B/sqrt(B) over the B batches with data (DESIGN.md section 6)",
+    "fluctuation": "statistic 'std': per batch the sample standard deviation of the monitor-averaged value, "
+                   "then NOBM over the batch standard deviations",
+    "missing_samples": "nan samples (no particle in the region; n_k == 0) are excluded and counted in n_excluded_empty",
+    "warnings": f"fewer than {MIN_BATCHES} batches with data; batches without data; batches with under half the "
+                f"nominal samples; batch means that look correlated: {CORRELATION_CRITERION}",
+    "agreement": "simulated mean and CI linearly interpolated to the experimental abscissae inside the simulated range; "
+                 "rms_difference and mean_bias of (simulation - experiment); fraction_inside_ci = share of points "
+                 "with |simulation - experiment| <= ci95",
+    "segregation_index": "s = (S-1)/(S_max-1), S = ybar_small/ybar_large, S_max = (2-X_1)/(1-X_1) (report eqs. 3-4), "
+                         "X_1 from particle counts, diameters and densities in run.json",
+}
+
+UNITS = {
+    "void_fraction": "-",
+    "particle_vertical_velocity": "m/s",
+    "particle_vertical_velocity_std": "m/s",
+    "particle_mean_height": "m",
+    "segregation_index": "-",
+    "particle_temperature": "K",
+}
+
+
+def protocol_of(manifest: RunManifest, last_time: float | None) -> AveragingProtocol | None:
+    """The averaging protocol of run.json; n_batches from the run length when absent."""
+    avg = manifest.averaging
+    if avg is None:
+        return None
+    n = avg.n_batches
+    if n is None:
+        end = manifest.end_time if manifest.end_time is not None else last_time
+        if end is None:
+            return None
+        n = max(int(math.floor((end - avg.discard) / avg.batch_length + 1e-9)), 1)
+    return AveragingProtocol(discard=avg.discard, batch_length=avg.batch_length, n_batches=n)
+
+
+def _inputs(manifest: RunManifest, monitor: Monitor, columns: list[str], protocol: AveragingProtocol | None, **extra: Any) -> dict[str, Any]:
+    out: dict[str, Any] = {"monitor": monitor.file, "columns": columns, "interval": monitor.interval}
+    if protocol is not None:
+        out.update(discard=protocol.discard, batch_length=protocol.batch_length, n_batches=protocol.n_batches)
+    out.update(extra)
+    return out
+
+
+def _name(quantity: str, monitor: Monitor, taken: set[str]) -> str:
+    """Stable name: quantity plus elevation in mm (void_fraction_y16.5), else plus monitor name."""
+    name = f"{quantity}_y{monitor.elevation * 1e3:g}" if monitor.elevation is not None else f"{quantity}_{monitor.name}"
+    if name in taken:
+        name = f"{quantity}_{monitor.name}"
+    taken.add(name)
+    return name
+
+
+def _nobm_quantity(
+    name: str, quantity: str, monitor: Monitor, estimates: list[NobmEstimate], inputs: dict[str, Any], statistic: str
+) -> dict[str, Any]:
+    x = box_x_centres(monitor)
+    q: dict[str, Any] = {"name": name, "quantity": quantity, "unit": UNITS.get(quantity, "-"), "statistic": statistic}
+    if len(estimates) == 1 and (x is None or len(x) == 1) and monitor.x_centres is None:
+        q.update(kind="scalar", mean=estimates[0].mean, ci95=estimates[0].ci95)
+    else:
+        q.update(kind="profile", x=x, mean=[e.mean for e in estimates], ci95=[e.ci95 for e in estimates])
+    if monitor.elevation is not None:
+        q["elevation"] = monitor.elevation
+    q["diagnostics"] = [e.diagnostics() for e in estimates]
+    q["inputs"] = inputs
+    return q
+
+
+def _void_fraction(manifest, monitor, frame, protocol, taken):
+    cols = indexed_columns(frame, "eps")
+    if protocol is None:
+        return [], ["no averaging protocol in run.json: void fraction not averaged"]
+    est = nobm(frame["time"].to_numpy(), frame[cols].to_numpy(dtype=float), protocol, monitor.interval)
+    quantity = "void_fraction"  # canonical name whatever the spec calls it (kept in inputs)
+    name = _name(quantity, monitor, taken)
+    inputs = _inputs(manifest, monitor, cols, protocol, monitor_quantity=monitor.quantity)
+    return [_nobm_quantity(name, quantity, monitor, est, inputs, "mean")], []
+
+
+def _particle_velocity(manifest, monitor, frame, protocol, taken):
+    """Mean and fluctuating (standard deviation) vertical velocity per box, NOBM CIs on both.
+
+    The fluctuating part is the within-batch standard deviation of the monitor-averaged
+    velocity, averaged over batches (report chapter 4, Link: each sample is the mean over
+    the particles in the box at that time).
+    """
+    if protocol is None:
+        return [], ["no averaging protocol in run.json: particle velocity not averaged"]
+    cols, uy = velocity_with_empty_as_nan(frame, "uy")
+    t = frame["time"].to_numpy()
+    count_cols = [c.replace("uy_", "n_") for c in cols]
+    out = []
+    for quantity, statistic in (("particle_vertical_velocity", "mean"), ("particle_vertical_velocity_std", "std")):
+        est = nobm(t, uy, protocol, monitor.interval, statistic=statistic)
+        name = _name(quantity, monitor, taken)
+        inputs = _inputs(manifest, monitor, cols, protocol, count_columns=count_cols,
+                         empty_rule="n_k == 0 -> missing", monitor_quantity=monitor.quantity)
+        out.append(_nobm_quantity(name, quantity, monitor, est, inputs, statistic))
+    return out, []
+
+
+def _curve(name: str, quantity: str, t: np.ndarray, mean: np.ndarray, inputs: dict[str, Any], **extra: Any) -> dict[str, Any]:
+    return {
+        "name": name, "kind": "curve", "quantity": quantity, "unit": UNITS.get(quantity, "-"),
+        "t": t.tolist(), "mean": mean.tolist(), "ci95": None, **extra, "inputs": inputs,
+    }
+
+
+def _type_roles(manifest: RunManifest, monitor: Monitor) -> tuple[int, int]:
+    """(small, large) particle types: monitor keys, else particle_types roles, else 1 and 2."""
+    roles = {p.role: p.type for p in manifest.particle_types if p.role in ("small", "large")}
+    small = monitor.small_type or roles.get("small", 1)
+    large = monitor.large_type or roles.get("large", 2)
+    return small, large
+
+
+def _type_heights(manifest, monitor, frame, protocol, taken):
+    problems: list[str] = []
+    t = frame["time"].to_numpy()
+    types = [int(c.split("_")[1]) for c in indexed_columns(frame, "ymean")]
+    heights: dict[int, np.ndarray] = {}
+    out = []
+    for ty in types:
+        y = frame[f"ymean_{ty}"].to_numpy(dtype=float, copy=True)
+        if f"n_{ty}" in frame:
+            y[frame[f"n_{ty}"].to_numpy(dtype=float) <= 0] = np.nan
+        heights[ty] = y
+        out.append(_curve(f"mean_height_type{ty}", "particle_mean_height", t, y,
+                          _inputs(manifest, monitor, [f"n_{ty}", f"ymean_{ty}"], None), particle_type=ty))
+    small, large = _type_roles(manifest, monitor)
+    if small not in heights or large not in heights:
+        problems.append(f"{monitor.name}: types {small} (small) and {large} (large) not both in {monitor.file}")
+        return out, problems
+    by_type = {p.type: p for p in manifest.particle_types}
+    counts = {ty: float(by_type[ty].count) if ty in by_type and by_type[ty].count else float(np.nanmax(frame[f"n_{ty}"]))
+              for ty in (small, large)}
+    if not all(ty in by_type for ty in (small, large)):
+        problems.append(f"{monitor.name}: run.json particle_types lacks diameter/density of types {small}, {large}")
+        return out, problems
+    x1 = small_mass_fraction(counts, {ty: by_type[ty].diameter for ty in counts},
+                             {ty: by_type[ty].density for ty in counts}, small)
+    s = segregation_index(heights[small], heights[large], x1)
+    inputs = _inputs(manifest, monitor, [f"ymean_{small}", f"ymean_{large}"], None,
+                     formula="s = (S-1)/(S_max-1), S = ybar_small/ybar_large, S_max = (2-X_1)/(1-X_1) (report eqs. 3-4)")
+    out.append(_curve("segregation_index", "segregation_index", t, s, inputs,
+                      small_type=small, large_type=large, small_mass_fraction=x1))
+    if protocol is not None:
+        est = nobm(t, s, protocol, monitor.interval)
+        q = _nobm_quantity("segregation_index_time_mean", "segregation_index", monitor, est,
+                           _inputs(manifest, monitor, [f"ymean_{small}", f"ymean_{large}"], protocol), "mean")
+        q["kind"], q["mean"], q["ci95"] = "scalar", est[0].mean, est[0].ci95
+        q.pop("x", None)
+        out.append(q)
+    return out, problems
+
+
+def _scalar_mean(manifest, monitor, frame, protocol, taken):
+    field = monitor.field or next((c[5:] for c in frame.columns if c.startswith("mean_")), "value")
+    col = f"mean_{field}"
+    if col not in frame:
+        return [], [f"{monitor.name}: column {col} missing in {monitor.file}"]
+    t = frame["time"].to_numpy()
+    v = frame[col].to_numpy(dtype=float, copy=True)
+    if "n" in frame:
+        v[frame["n"].to_numpy(dtype=float) <= 0] = np.nan
+    origin = monitor.time_origin if monitor.time_origin is not None else manifest.time_origin
+    extra: dict[str, Any] = {"field": field}
+    if origin is not None:
+        keep = t >= origin - 1e-9
+        t, v = t[keep] - origin, v[keep]
+        extra["time_origin"] = origin
+    quantity = f"particle_{field}"
+    name = "mean_particle_" + field if monitor.elevation is None else _name(quantity, monitor, taken)
+    if name in taken:
+        name = f"{name}_{monitor.name}"
+    taken.add(name)
+    inputs = _inputs(manifest, monitor, ["n", col], None, monitor_quantity=monitor.quantity)
+    return [_curve(name, quantity, t, v, inputs, **extra)], []
+
+
+BUILDERS: dict[str, Callable[..., tuple[list[dict[str, Any]], list[str]]]] = {
+    "gasVolumeFraction": _void_fraction,
+    "particleVelocity": _particle_velocity,
+    "particleTypeHeight": _type_heights,
+    "particleScalarMean": _scalar_mean,
+}
+
+
+def attach_experiment(q: dict[str, Any], case: str, run_id: str, conditions: dict[str, Any],
+                      extra_tags: tuple[str, ...] = (), root: Path | None = None) -> None:
+    """Add the "experiment" block when a data file for this quantity exists."""
+    if q["kind"] == "scalar":
+        return
+    exp = agreement.find_experiment(case, q["quantity"], run_id, conditions, q.get("elevation"), extra_tags, root)
+    if exp is None:
+        return
+    abscissa = q["x"] if q["kind"] == "profile" else q["t"]
+    mean = [np.nan if v is None else v for v in q["mean"]]
+    ci = None if q.get("ci95") is None else [np.nan if v is None else v for v in q["ci95"]]
+    q["experiment"] = agreement.experiment_block(exp, abscissa, mean, ci)
+
+
+def wall_time(run_dir: Path) -> float | None:
+    """Total solver wall time from timing.json, when the solver wrote one."""
+    path = run_dir / "timing.json"
+    if not path.is_file():
+        return None
+    try:
+        timing = json.loads(path.read_text())
+    except json.JSONDecodeError:
+        return None
+    for key in ("wall_time_s", "total_s", "wall_s", "total"):
+        if isinstance(timing.get(key), (int, float)):
+            return float(timing[key])
+    return None
+
+
+def to_json_safe(obj: Any) -> Any:
+    """nan/inf -> null and numpy scalars -> Python, so that the file is strict JSON."""
+    if isinstance(obj, dict):
+        return {k: to_json_safe(v) for k, v in obj.items()}
+    if isinstance(obj, (list, tuple)):
+        return [to_json_safe(v) for v in obj]
+    if isinstance(obj, (np.floating, float)):
+        return float(obj) if math.isfinite(obj) else None
+    if isinstance(obj, np.integer):
+        return int(obj)
+    if isinstance(obj, np.bool_):
+        return bool(obj)
+    return obj
+
+
+def write_json_atomic(path: Path, data: Any) -> None:
+    """Write JSON through a temporary file in the same folder, so readers never see half a file."""
+    fd, tmp = tempfile.mkstemp(dir=path.parent, prefix=path.name, suffix=".tmp")
+    try:
+        with os.fdopen(fd, "w") as fh:
+            json.dump(data, fh, indent=1, allow_nan=False)
+            fh.write("\n")
+            fh.flush()
+            os.fsync(fh.fileno())
+        os.replace(tmp, path)
+    except BaseException:
+        Path(tmp).unlink(missing_ok=True)
+        raise
+
+
+def compute_run_results(run_dir: Path, data_root: Path | None = None) -> dict[str, Any]:
+    """results.json content of one run folder (nothing written)."""
+    run_dir = Path(run_dir)
+    manifest = read_manifest(run_dir)
+    quantities: list[dict[str, Any]] = []
+    problems: list[str] = []
+    taken: set[str] = set()
+    for monitor in manifest.monitors:
+        builder = BUILDERS.get(monitor.type)
+        if builder is None:
+            problems.append(f"{monitor.name}: unknown monitor type {monitor.type!r}, skipped")
+            continue
+        path = run_dir / monitor.file
+        if not path.is_file():
+            problems.append(f"{monitor.name}: monitor file {monitor.file} missing")
+            continue
+        frame: pd.DataFrame = read_monitor(path)
+        if frame.empty:
+            problems.append(f"{monitor.name}: {monitor.file} has no samples")
+            continue
+        protocol = protocol_of(manifest, float(frame["time"].iloc[-1]))
+        qs, probs = builder(manifest, monitor, frame, protocol, taken)
+        quantities += qs
+        problems += probs
+    for q in quantities:
+        attach_experiment(q, manifest.case, manifest.run_id, manifest.conditions, root=data_root)
+    root = data_root if data_root is not None else agreement.data_dir()
+    return to_json_safe({
+        "schema": SCHEMA,
+        "case": manifest.case,
+        "run_id": manifest.run_id,
+        "tier": manifest.tier,
+        "spec_file": manifest.spec_file,
+        "spec_hash": manifest.spec_hash,
+        "conditions": manifest.conditions,
+        "seed": manifest.seed,
+        "replicate_group": manifest.replicate_group,
+        "run_dir": str(run_dir),
+        "wall_time_s": wall_time(run_dir),
+        "averaging": None if manifest.averaging is None else manifest.averaging.model_dump(),
+        "data_dir": None if root is None else str(root),
+        "methods": METHODS,
+        "quantities": quantities,
+        "problems": problems,
+    })
+
+
+def run_results(run_dir: Path, data_root: Path | None = None) -> dict[str, Any]:
+    """Post-process one run folder and write <run_dir>/results.json; returns its content."""
+    results = compute_run_results(run_dir, data_root)
+    write_json_atomic(Path(run_dir) / "results.json", results)
+    return results
