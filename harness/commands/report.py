@@ -3,15 +3,28 @@
 from __future__ import annotations
 
 import argparse
-
-from harness.commands._notimpl import not_implemented
+import sys
+from pathlib import Path
 
 HELP = "post-process a campaign and write the HTML and PDF validation report"
 
 
 def add_arguments(parser: argparse.ArgumentParser) -> None:
     parser.add_argument("--campaign", required=True, help="campaign folder")
+    parser.add_argument("--out", help="output folder (default: report/out/<campaign name>)")
+    parser.add_argument("--no-pdf", action="store_true", help="write the HTML only")
 
 
 def run(args: argparse.Namespace) -> int:
-    return not_implemented("report", "statistics and report")
+    from report.build import build_report
+    from report.campaign import CampaignError
+
+    try:
+        result = build_report(Path(args.campaign), Path(args.out) if args.out else None, pdf=not args.no_pdf)
+    except CampaignError as err:
+        print(f"harness report: {err}", file=sys.stderr)
+        return 2
+    for message in result.messages:
+        print(f"harness report: {message}")
+    print(f"harness report: open {result.html}")
+    return 0

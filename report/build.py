@@ -1,0 +1,114 @@
+"""`harness report`: a campaign folder -> report/out/<campaign>/index.html and report.pdf."""
+
+from __future__ import annotations
+
+import datetime as _dt
+import shutil
+from dataclasses import dataclass
+from pathlib import Path
+from typing import Any
+
+from tqdm import tqdm
+
+from report import tables
+from report.campaign import Campaign, load_campaign
+from report.figures import Figure, case_figures
+from report.paths import data_dir, default_out_dir
+from report.render import compile_pdf, render_html, render_tex
+
+
+@dataclass(frozen=True)
+class ReportOutput:
+    html: Path
+    pdf: Path | None
+    messages: list[str]
+
+
+@dataclass(frozen=True)
+class Chapter:
+    number: int
+    case: str
+    anchor: str
+    title: str
+    conditions: tables.Table
+    parameters: tables.Table | None
+    spec_path: str
+    spec_problem: str
+    notes: list[str]
+    figures: list[Figure]
+    metrics: tables.Table
+    has_data: bool
+
+
+def _chapter(campaign: Campaign, case: str, number: int, out_dir: Path) -> Chapter:
+    runs = campaign.runs_of(case)
+    spec = campaign.specs.get(case)
+    groups = campaign.replicate_groups(case)
+    figures = case_figures(campaign, case, out_dir)
+    quantities = [q for r in runs for q in r.quantities] + [q for g in groups for q in g.get("quantities", [])]
+    has_data = any(q.get("experiment") for q in quantities)
+    title = spec.title if spec and spec.title else case
+    if spec is None:
+        problem = "The runs of this case name no spec file in run.json, so no parameter table can be shown."
+    else:
+        problem = f"Spec file not available: {spec.problem}." if spec.data is None else ""
+    return Chapter(
+        number=number, case=case, anchor=f"case-{case}", title=title,
+        conditions=tables.conditions_table(runs),
+        parameters=tables.parameter_table(spec) if spec and spec.data is not None else None,
+        spec_path=str(spec.path) if spec else "", spec_problem=problem,
+        notes=spec.notes if spec and spec.data is not None else [],
+        figures=figures, metrics=tables.metrics_table(runs, groups), has_data=has_data,
+    )
+
+
+def report_context(campaign: Campaign, out_dir: Path) -> dict[str, Any]:
+    chapters = []
+    cases = campaign.cases()
+    for i, case in enumerate(tqdm(cases, desc="report: figures", unit="case", leave=False), start=1):
+        chapters.append(_chapter(campaign, case, i, out_dir))
+    problems = [f"{name} not found in the campaign folder: the tables that need it say 'not recorded'."
+                for name in campaign.missing]
+    if campaign.comparison is None:
+        reason = "no comparison.json in the campaign folder (run `harness compare` against a baseline)"
+    else:
+        reason = ""
+    root = data_dir()
+    return {
+        "campaign": campaign,
+        "n_runs": len(campaign.runs),
+        "generated": _dt.datetime.now().astimezone().strftime("%Y-%m-%d %H:%M %Z"),
+        "chapters": chapters,
+        "problems": problems,
+        "summary": tables.summary_table(campaign),
+        "comparison": campaign.comparison,
+        "comparison_table": tables.comparison_table(campaign.comparison) if campaign.comparison else None,
+        "tolerance_table": tables.tolerance_table(campaign.comparison) if campaign.comparison else None,
+        "no_comparison_reason": reason,
+        "verification": tables.verification_table(campaign.verification) if campaign.verification else None,
+        "performance": tables.performance_table(campaign),
+        "provenance": tables.provenance_table(campaign),
+        "spec_hashes": tables.spec_hash_table(campaign),
+        "data_dir": str(root) if root else "no data directory found ($HARNESS_DATA_DIR unset and ../shared/validation-data absent)",
+    }
+
+
+def build_report(campaign_dir: Path, out_dir: Path | None = None, pdf: bool = True) -> ReportOutput:
+    campaign = load_campaign(campaign_dir)
+    out = (out_dir or default_out_dir(campaign.folder.name)).resolve()
+    # Start clean so no figure of an earlier run of the report survives.
+    if (out / "figures").is_dir():
+        shutil.rmtree(out / "figures")
+    out.mkdir(parents=True, exist_ok=True)
+    context = report_context(campaign, out)
+    html = render_html(context, out)
+    messages = [f"wrote {html}"]
+    pdf_path: Path | None = None
+    stale = out / "report.pdf"
+    if pdf:
+        tex = render_tex(context, out)
+        pdf_path, message = compile_pdf(tex)
+        messages.append(message)
+        if pdf_path is None and stale.is_file():
+            stale.unlink()  # never leave a PDF of an earlier campaign state beside the new HTML
+    return ReportOutput(html, pdf_path, messages)

@@ -1,0 +1,305 @@
+"""The report's tables as plain data (shared by the HTML and the LaTeX renderers).
+
+Every cell comes from a file of the campaign: results.json, campaign.json, run.json,
+timing.json, the spec YAML, verification.json, comparison.json.
+"""
+
+from __future__ import annotations
+
+import json
+import math
+from dataclasses import dataclass, field
+from typing import Any
+
+from report.campaign import Campaign, Run, Spec
+from report.regression import verdict_lookup
+
+DASH = "–"
+
+
+@dataclass
+class Table:
+    columns: list[str]
+    rows: list[list[str]] = field(default_factory=list)
+    # per row: "" or a status word the renderers colour ("pass", "fail", "warn")
+    status: list[str] = field(default_factory=list)
+    caption: str = ""
+
+    def add(self, cells: list[str], status: str = "") -> None:
+        self.rows.append(cells)
+        self.status.append(status)
+
+
+def fmt(value: Any, digits: int = 4) -> str:
+    if value is None:
+        return DASH
+    if isinstance(value, bool):
+        return "yes" if value else "no"
+    if isinstance(value, (int, float)):
+        if isinstance(value, float) and not math.isfinite(value):
+            return "n/a"
+        if isinstance(value, int):
+            return str(value)
+        return f"{value:.{digits}g}"
+    return str(value)
+
+
+def fmt_seconds(value: float | None) -> str:
+    if value is None:
+        return DASH
+    if value >= 3600:
+        return f"{value / 3600:.2f} h"
+    if value >= 120:
+        return f"{value / 60:.1f} min"
+    return f"{value:.1f} s"
+
+
+def _finite_list(values: Any) -> list[float]:
+    if values is None:
+        return []
+    if isinstance(values, (int, float)):
+        values = [values]
+    return [float(v) for v in values if v is not None and math.isfinite(float(v))]
+
+
+def agreement_text(q: dict[str, Any]) -> str:
+    exp = q.get("experiment")
+    if exp:
+        parts = [
+            f"RMS {fmt(exp.get('rms_difference'), 3)}",
+            f"bias {fmt(exp.get('mean_bias'), 3)}",
+        ]
+        inside = exp.get("fraction_inside_ci")
+        if isinstance(inside, (int, float)) and math.isfinite(inside):
+            parts.append(f"{100 * inside:.0f}% of points in CI")
+        return ", ".join(parts)
+    if q.get("kind") == "scalar":
+        mean, ci = _finite_list(q.get("mean")), _finite_list(q.get("ci95"))
+        value = f"{fmt(mean[0])} ± {fmt(ci[0], 2)}" if mean and ci else fmt(mean[0] if mean else None)
+        return f"{value} {q.get('unit') or ''} (no experimental data)".replace("  ", " ")
+    return "no experimental data"
+
+
+def summary_table(campaign: Campaign) -> Table:
+    verdicts = verdict_lookup(campaign.comparison)
+    table = Table(["case", "run", "quantity", "agreement with experiment", "regression", "wall time"])
+    for case in campaign.cases():
+        for run in campaign.runs_of(case):
+            if not run.quantities:
+                table.add([case, run.run_id, DASH, f"no results ({run_state(run)})", DASH, fmt_seconds(run.wall_time_s)], "fail")
+            for q in run.quantities:
+                verdict = verdicts.get((case, run.run_id, str(q.get("name"))), "not compared")
+                table.add(
+                    [case, run.run_id, str(q.get("name")), agreement_text(q), verdict, fmt_seconds(run.wall_time_s)],
+                    verdict if verdict in ("pass", "fail") else "",
+                )
+        for group in campaign.replicate_groups(case):
+            for q in group.get("quantities", []):
+                run_id = f"group {group.get('group')}"
+                verdict = verdicts.get((case, run_id, str(q.get("name"))), "not compared")
+                n = q.get("n_replicates") or len(group.get("runs") or [])
+                table.add([case, f"{group.get('group')} ({n} replicates)", str(q.get("name")), agreement_text(q), verdict, DASH],
+                          verdict if verdict in ("pass", "fail") else "")
+    return table
+
+
+def run_state(run: Run) -> str:
+    return str(run.state.get("state") or run.state.get("status") or "state not recorded")
+
+
+# ------------------------------------------------------------------ spec parameters
+
+SKIP_SPEC_KEYS = frozenset({"notes", "title", "name", "description", "experiment"})
+MAX_LIST = 8
+MAX_ROWS = 160
+
+
+def _short(value: Any) -> str:
+    text = json.dumps(value, ensure_ascii=False) if not isinstance(value, str) else value
+    return text if len(text) <= 90 else text[:87] + "…"
+
+
+def _flatten(prefix: str, value: Any, out: list[tuple[str, str]]) -> None:
+    if isinstance(value, dict):
+        if not value:
+            out.append((prefix, "{}"))
+        for key, sub in value.items():
+            _flatten(f"{prefix}.{key}" if prefix else str(key), sub, out)
+    elif isinstance(value, list):
+        if all(not isinstance(v, (dict, list)) for v in value):
+            if len(value) > MAX_LIST:
+                out.append((prefix, f"{len(value)} values: {fmt(value[0])} … {fmt(value[-1])}"))
+            else:
+                out.append((prefix, ", ".join(fmt(v) for v in value) if value else "[]"))
+        else:
+            for i, sub in enumerate(value):
+                label = sub.get("name") or sub.get("id") if isinstance(sub, dict) else None
+                _flatten(f"{prefix}[{label if isinstance(label, str) else i}]", sub, out)
+    else:
+        out.append((prefix, _short(value) if not isinstance(value, (int, float, bool)) else fmt(value, 6)))
+
+
+def parameter_table(spec: Spec) -> Table:
+    table = Table(["parameter", "value"], caption=f"Parameters as written in {spec.path.name}")
+    entries: list[tuple[str, str]] = []
+    for key, value in (spec.data or {}).items():
+        if key not in SKIP_SPEC_KEYS:
+            _flatten(str(key), value, entries)
+    for name, value in entries[:MAX_ROWS]:
+        table.add([name, value])
+    if len(entries) > MAX_ROWS:
+        table.add([f"… {len(entries) - MAX_ROWS} more entries", f"see {spec.path}"])
+    return table
+
+
+def conditions_table(runs: list[Run]) -> Table:
+    names: list[str] = []
+    for run in runs:
+        for key in (run.manifest.get("conditions") or {}):
+            if key not in names:
+                names.append(key)
+    table = Table(["run", *names, "end time (s)", "ranks", "state"])
+    for run in runs:
+        cond = run.manifest.get("conditions") or {}
+        table.add([run.run_id, *(fmt(cond.get(n)) for n in names), fmt(run.manifest.get("end_time")),
+                   fmt(run.manifest.get("np")), run_state(run)], "fail" if run_state(run) == "failed" else "")
+    return table
+
+
+def metrics_table(runs: list[Run], groups: list[dict[str, Any]]) -> Table:
+    table = Table(["run", "quantity", "mean ± 95% CI", "batches", "warnings", "agreement with experiment"])
+    for label, quantities in [(r.run_id, r.quantities) for r in runs] + [
+        (f"group {g.get('group')}", g.get("quantities", [])) for g in groups
+    ]:
+        for q in quantities:
+            mean, ci = _finite_list(q.get("mean")), _finite_list(q.get("ci95"))
+            if q.get("kind") == "scalar" and mean:
+                value = f"{fmt(mean[0])} ± {fmt(ci[0], 2)}" if ci else fmt(mean[0])
+            elif mean:
+                spread = f"{fmt(min(mean), 3)} … {fmt(max(mean), 3)}"
+                value = f"{spread}; CI ≤ {fmt(max(ci), 2)}" if ci else f"{spread}; no CI"
+            else:
+                value = "no finite value"
+            diags = q.get("diagnostics") or []
+            batches = sorted({d.get("n_batches") for d in diags if isinstance(d, dict) and d.get("n_batches") is not None})
+            warnings = sorted({w for d in diags if isinstance(d, dict) for w in (d.get("warnings") or [])})
+            excluded = sum(int(d.get("n_excluded_empty") or 0) for d in diags if isinstance(d, dict))
+            if excluded:
+                warnings.append(f"{excluded} empty-region samples excluded")
+            unit = q.get("unit")
+            table.add(
+                [label, f"{q.get('name')} [{unit}]" if unit else str(q.get("name")), value,
+                 ", ".join(str(b) for b in batches) or (f"{q.get('n_replicates')} replicates" if q.get("n_replicates") else DASH),
+                 "; ".join(warnings) or "none", agreement_text(q)],
+                "warn" if warnings else "",
+            )
+    return table
+
+
+def verification_table(checks: list[dict[str, Any]]) -> Table:
+    table = Table(["check", "value", "reference", "tolerance", "unit", "result"])
+    for c in checks:
+        passed = bool(c.get("passed"))
+        table.add([str(c.get("name")), fmt(c.get("value")), fmt(c.get("reference")), fmt(c.get("tolerance")),
+                   str(c.get("unit") or ""), "pass" if passed else "fail"], "pass" if passed else "fail")
+    return table
+
+
+def _timing_split(timing: dict[str, Any] | None) -> str:
+    if not timing:
+        return "no timing.json"
+    parts = []
+    for key, value in timing.items():
+        if isinstance(value, (int, float)) and not isinstance(value, bool):
+            parts.append(f"{key.removesuffix('_s')} {fmt_seconds(float(value)) if key.endswith('_s') or 'time' in key else fmt(value)}")
+        elif isinstance(value, list) and value and all(isinstance(v, (int, float)) for v in value):
+            parts.append(f"{key} {', '.join(fmt(v) for v in value)}")
+        elif isinstance(value, dict):
+            inner = [f"{k} {fmt(v)}" for k, v in value.items() if isinstance(v, (int, float))]
+            if inner:
+                parts.append(f"{key}: {', '.join(inner)}")
+    return "; ".join(parts) or "timing.json holds no numbers"
+
+
+def performance_table(campaign: Campaign) -> Table:
+    perf = {(p.get("case"), p.get("run_id")): p for p in (campaign.comparison or {}).get("performance", [])}
+    table = Table(["case", "run", "ranks", "wall time", "estimated", "baseline", "ratio", "timing split (timing.json)"])
+    for case in campaign.cases():
+        for run in campaign.runs_of(case):
+            p = perf.get((case, run.run_id), {})
+            ratio = p.get("ratio")
+            table.add(
+                [case, run.run_id, fmt(run.manifest.get("np")), fmt_seconds(run.wall_time_s),
+                 fmt_seconds(run.manifest.get("estimated_cost_s")), fmt_seconds(p.get("baseline_wall_time_s")),
+                 DASH if ratio is None else f"×{ratio:.2f}", _timing_split(run.timing)],
+                str(p.get("verdict")) if p.get("verdict") in ("pass", "fail") else "",
+            )
+    return table
+
+
+PROVENANCE_KEYS: tuple[tuple[str, tuple[str, ...]], ...] = (
+    ("tier", ("tier",)),
+    ("git commit", ("git_commit", "commit", "git.commit", "git.sha")),
+    ("git tree dirty", ("git_dirty", "dirty", "git.dirty")),
+    ("host", ("host", "hostname")),
+    ("cores", ("cores", "ncpus", "cpu_count")),
+    ("started", ("start_time", "started", "start", "started_at")),
+    ("finished", ("end_time", "finished", "end", "finished_at")),
+    ("scheduler", ("scheduler",)),
+)
+
+
+def _lookup(data: dict[str, Any], dotted: str) -> Any:
+    value: Any = data
+    for part in dotted.split("."):
+        if not isinstance(value, dict) or part not in value:
+            return None
+        value = value[part]
+    return value
+
+
+def provenance_table(campaign: Campaign) -> Table:
+    m = campaign.manifest
+    table = Table(["item", "value"])
+    used: set[str] = {"runs"}
+    for label, keys in PROVENANCE_KEYS:
+        value = next((v for k in keys if (v := _lookup(m, k)) is not None), None)
+        used.update(k.split(".")[0] for k in keys)
+        table.add([label, fmt(value) if value is not None else "not recorded in campaign.json"])
+    versions = m.get("versions")
+    used.add("versions")
+    if isinstance(versions, dict):
+        for name, version in versions.items():
+            table.add([f"version: {name}", fmt(version)])
+    else:
+        table.add(["versions (OpenFOAM, LIGGGHTS, MPI)", "not recorded in campaign.json"])
+    for key, value in m.items():  # anything else the manifest records, as it is
+        if key not in used and not isinstance(value, (list, dict)):
+            table.add([key, fmt(value)])
+    table.add(["campaign folder", str(campaign.folder)])
+    return table
+
+
+def spec_hash_table(campaign: Campaign) -> Table:
+    table = Table(["case", "run", "spec file", "spec hash", "solver"])
+    for case in campaign.cases():
+        for run in campaign.runs_of(case):
+            h = run.manifest.get("spec_hash") or (run.results or {}).get("spec_hash")
+            table.add([case, run.run_id, str(run.manifest.get("spec_file") or DASH), fmt(h), fmt(run.manifest.get("solver"))])
+    return table
+
+
+def comparison_table(comparison: dict[str, Any]) -> Table:
+    table = Table(["case", "run", "quantity", "points flagged", "max |difference|", "verdict", "reason"])
+    for q in comparison.get("quantities", []):
+        table.add([str(q.get("case")), str(q.get("run_id")), str(q.get("name")),
+                   f"{q.get('n_flagged')}/{q.get('n_points')}", fmt(q.get("max_abs_difference"), 3),
+                   str(q.get("verdict")), "; ".join(q.get("reasons") or []) or DASH], str(q.get("verdict")))
+    return table
+
+
+def tolerance_table(comparison: dict[str, Any]) -> Table:
+    table = Table(["quantity", "absolute", "relative", "meaning"])
+    for name, tol in (comparison.get("tolerances") or {}).items():
+        table.add([name, fmt(tol.get("absolute")), fmt(tol.get("relative")), str(tol.get("why") or "")])
+    return table
