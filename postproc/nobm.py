@@ -111,28 +111,39 @@ def batch_index(time: FloatArray, protocol: AveragingProtocol) -> NDArray[np.int
 
 
 def batch_statistic(
-    values: FloatArray, index: NDArray[np.int64], n_batches: int, statistic: str = "mean"
+    values: FloatArray,
+    index: NDArray[np.int64],
+    n_batches: int,
+    statistic: str = "mean",
+    weights: FloatArray | None = None,
 ) -> tuple[FloatArray, NDArray[np.int64]]:
     """Per-batch mean (or standard deviation) over the valid samples of each batch.
 
     Returns (stat, count): arrays of shape (n_batches, ...) with the statistic (nan where
     a batch has no valid sample; for "std", also where it has a single one) and the
-    number of valid samples per batch.
+    number of valid samples per batch. ``weights`` (same shape as values) turns "mean"
+    into sum(w v) / sum(w), e.g. weighting each sample by the particle count in the box.
     """
     values = np.asarray(values, dtype=float)
     if values.shape[0] != index.shape[0]:
         raise ValueError(f"{values.shape[0]} samples but {index.shape[0]} sample times")
+    if weights is not None and statistic != "mean":
+        raise ValueError("weights apply to the batch mean only")
+    w_all = None if weights is None else np.asarray(weights, dtype=float).reshape(values.shape)
     shape = (n_batches,) + values.shape[1:]
     stat = np.full(shape, np.nan)
     count = np.zeros(shape, dtype=np.int64)
     for k in range(n_batches):
         block = values[index == k]
         valid = ~np.isnan(block)
+        if w_all is not None:
+            valid &= w_all[index == k] > 0
         n = valid.sum(axis=0)
         count[k] = n
-        total = np.where(valid, block, 0.0).sum(axis=0)
+        w = np.ones_like(block) if w_all is None else np.where(valid, w_all[index == k], 0.0)
+        total = np.where(valid, w * block, 0.0).sum(axis=0)
         with np.errstate(invalid="ignore", divide="ignore"):
-            mean = total / n
+            mean = total / np.where(valid, w, 0.0).sum(axis=0)
             if statistic == "mean":
                 stat[k] = np.where(n > 0, mean, np.nan)
             elif statistic == "std":
@@ -230,12 +241,15 @@ def nobm(
     protocol: AveragingProtocol,
     sample_interval: float | None = None,
     statistic: str = "mean",
+    weights: FloatArray | None = None,
 ) -> list[NobmEstimate]:
     """NOBM estimate with diagnostics for every column of ``values`` (n_samples, n_series).
 
     ``statistic`` "mean" gives the time mean; "std" the mean of the within-batch standard
     deviations (the fluctuating part of the signal), with its own batch-to-batch CI.
     ``sample_interval`` (the monitor's interval, s) gives the nominal samples per batch.
+    ``weights`` (n_samples, n_series) weight each sample in its batch mean; a sample with
+    zero weight counts as missing.
     """
     time = np.asarray(time, dtype=float)
     values = np.asarray(values, dtype=float)
@@ -243,7 +257,10 @@ def nobm(
         values = values[:, None]
     idx = batch_index(time, protocol)
     in_window = idx >= 0
-    batch_vals, count = batch_statistic(values, idx, protocol.n_batches, statistic)
+    if weights is not None:
+        weights = np.asarray(weights, dtype=float).reshape(values.shape)
+        values = np.where(weights > 0, values, np.nan)
+    batch_vals, count = batch_statistic(values, idx, protocol.n_batches, statistic, weights)
     mean, half, b_valid = mean_and_half_width(batch_vals)
     r1 = lag1_autocorrelation(batch_vals)
     vn = von_neumann_ratio(batch_vals)

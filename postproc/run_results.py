@@ -47,6 +47,7 @@ UNITS = {
     "void_fraction": "-",
     "particle_vertical_velocity": "m/s",
     "particle_vertical_velocity_std": "m/s",
+    "particle_vertical_velocity_visit_weighted": "m/s",
     "particle_mean_height": "m",
     "segregation_index": "-",
     "particle_temperature": "K",
@@ -123,13 +124,22 @@ def _particle_velocity(manifest, monitor, frame, protocol, taken):
     cols, uy = velocity_with_empty_as_nan(frame, "uy")
     t = frame["time"].to_numpy()
     count_cols = [c.replace("uy_", "n_") for c in cols]
+    counts = frame[count_cols].to_numpy(dtype=float) if all(c in frame for c in count_cols) else None
+    variants = [("particle_vertical_velocity", "mean", None), ("particle_vertical_velocity_std", "std", None)]
+    if counts is not None:
+        # Closer to PEPT (one tracer averaged over its visits, report chapter 4 and
+        # DESIGN.md section 6): every particle present counts once, so a sample weighs
+        # as many particles as were in the box.
+        variants.append(("particle_vertical_velocity_visit_weighted", "mean", counts))
     out = []
-    for quantity, statistic in (("particle_vertical_velocity", "mean"), ("particle_vertical_velocity_std", "std")):
-        est = nobm(t, uy, protocol, monitor.interval, statistic=statistic)
+    for quantity, statistic, weights in variants:
+        est = nobm(t, uy, protocol, monitor.interval, statistic=statistic, weights=weights)
         name = _name(quantity, monitor, taken)
         inputs = _inputs(manifest, monitor, cols, protocol, count_columns=count_cols,
                          empty_rule="n_k == 0 -> missing", monitor_quantity=monitor.quantity)
-        out.append(_nobm_quantity(name, quantity, monitor, est, inputs, statistic))
+        if weights is not None:
+            inputs["weights"] = "particle count n_k per sample"
+        out.append(_nobm_quantity(name, quantity, monitor, est, inputs, "visit_weighted_mean" if weights is not None else statistic))
     return out, []
 
 

@@ -171,7 +171,8 @@ def test_run_results_structure_and_values(campaign: Path) -> None:
     assert (result["schema"], result["case"], result["run_id"], result["tier"]) == (1, "muller", "U0.9", "smoke")
     assert result["spec_hash"] == "sha256:abc" and result["wall_time_s"] == 12.5 and result["problems"] == []
     names = {q["name"] for q in result["quantities"]}
-    assert names == {"void_fraction_y16.5", "particle_vertical_velocity_y15.125", "particle_vertical_velocity_std_y15.125"}
+    assert names == {"void_fraction_y16.5", "particle_vertical_velocity_y15.125", "particle_vertical_velocity_std_y15.125",
+                     "particle_vertical_velocity_visit_weighted_y15.125"}
 
     vf = quantity(result, "void_fraction_y16.5")
     assert vf["kind"] == "profile" and vf["unit"] == "-" and len(vf["x"]) == len(vf["mean"]) == len(vf["ci95"]) == 16
@@ -204,6 +205,8 @@ def test_run_results_structure_and_values(campaign: Path) -> None:
     velocity_csv = np.genfromtxt(run_dir / "monitors/velocity_y15.125.csv", delimiter=",", names=True)
     in_window = (velocity_csv["time"] >= 0.2 - 1e-9) & (velocity_csv["time"] < 2.2 - 1e-9)
     assert vel["diagnostics"][0]["n_excluded_empty"] == int(np.sum(velocity_csv["n_0"][in_window] == 0)) > 0
+    visits = quantity(result, "particle_vertical_velocity_visit_weighted_y15.125")
+    assert visits["statistic"] == "visit_weighted_mean" and np.all(np.abs(np.array(visits["mean"]) + 0.1) < 0.02)
     std = quantity(result, "particle_vertical_velocity_std_y15.125")
     assert std["statistic"] == "std" and np.all(np.abs(np.array(std["mean"]) - 0.05) < 0.01)
     assert all(c > 0 for c in std["ci95"])

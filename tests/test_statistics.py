@@ -171,3 +171,14 @@ def test_max_segregation_ratio_eq4() -> None:
     assert max_segregation_ratio(0.75) == pytest.approx(5.0)
     with pytest.raises(ValueError):
         max_segregation_ratio(1.0)
+
+
+def test_visit_weighted_batch_mean() -> None:
+    # two samples per batch: 1 particle at 1 m/s and 3 particles at 2 m/s -> (1 + 6)/4; an empty box sample is missing
+    protocol = AveragingProtocol(discard=0.0, batch_length=2 * DT, n_batches=2)
+    t = np.arange(4) * DT
+    v = np.array([1.0, 2.0, 1.0, 5.0])
+    n = np.array([1.0, 3.0, 2.0, 0.0])
+    (est,) = nobm(t, v, protocol, DT, weights=n)
+    assert est.batch_means == pytest.approx([1.75, 1.0])
+    assert est.n_excluded_empty == 1 and est.samples_per_batch == [2, 1]
