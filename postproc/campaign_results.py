@@ -16,6 +16,8 @@ from postproc.run_results import SCHEMA, attach_experiment, run_results, to_json
 # Condition keys that name a replicate (Goldschmidt seeds), not a condition.
 SEED_KEYS = ("seed", "replicate", "replicate_seed", "rng_seed")
 _SEED_SUFFIX = re.compile(r"[_-]?(seed|rep|replicate|s)\d+$")
+# A run id ending in _seed<N> marks a replicate even when run.json carries no seed key.
+_SEED_IN_ID = re.compile(r"[_-]seed\d+$")
 
 
 def find_run_dirs(campaign_dir: Path) -> list[Path]:
@@ -48,12 +50,13 @@ def replicate_key(result: dict[str, Any]) -> tuple[str, str] | None:
     """(case, group label) of a replicate run, or None when the run is not a replicate.
 
     A run is a replicate when run.json names its replicate_group, or has a seed (top
-    level or in its conditions); then the group is the same case with the same other conditions.
+    level or in its conditions), or a run id ending in _seed<N>; then the group is the same case with the same other conditions.
     """
     if result.get("replicate_group"):
         return result["case"], str(result["replicate_group"])
     conditions = result.get("conditions") or {}
-    if result.get("seed") is None and not any(k in conditions for k in SEED_KEYS):
+    seed_in_id = _SEED_IN_ID.search(result["run_id"]) is not None
+    if result.get("seed") is None and not seed_in_id and not any(k in conditions for k in SEED_KEYS):
         return None
     rest = {k: v for k, v in sorted(conditions.items()) if k not in SEED_KEYS}
     label = _SEED_SUFFIX.sub("", result["run_id"]) or json.dumps(rest, sort_keys=True)

@@ -305,7 +305,11 @@ def compute_run_results(run_dir: Path, data_root: Path | None = None) -> dict[st
         if not path.is_file():
             problems.append(f"{monitor.name}: monitor file {monitor.file} missing")
             continue
-        frame: pd.DataFrame = read_monitor(path)
+        try:
+            frame: pd.DataFrame = read_monitor(path)
+        except (ValueError, pd.errors.ParserError, pd.errors.EmptyDataError) as err:
+            problems.append(f"{monitor.name}: cannot read {monitor.file}: {err}")
+            continue
         if frame.empty:
             problems.append(f"{monitor.name}: {monitor.file} has no samples")
             continue

@@ -283,3 +283,15 @@ def test_replicate_key_from_seed_anywhere() -> None:
     other = replicate_key({**base, "run_id": "X1_0.75_s2", "conditions": {"X_small": 0.75}, "seed": 2})
     assert other != top
     assert replicate_key({**base, "replicate_group": "mix"}) == ("goldschmidt", "mix")
+    by_id = replicate_key({**base, "run_id": "X1_0.25_seed4"})
+    assert by_id == top
+
+
+def test_missing_or_broken_monitor_is_a_problem_not_a_crash(campaign: Path) -> None:
+    run_dir = campaign / "muller" / "U0.6"
+    (run_dir / "monitors/velocity_y15.125.csv").unlink()
+    (run_dir / "monitors/voidfraction_y16.5.csv").write_text("t,eps_0\n0,0.5\n")
+    result = postproc.run_results(run_dir)
+    assert result["quantities"] == []
+    assert len(result["problems"]) == 2
+    assert any("missing" in p for p in result["problems"]) and any("'time'" in p for p in result["problems"])
