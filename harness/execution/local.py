@@ -58,9 +58,12 @@ class _Active:
     started: float = field(default_factory=time.monotonic)
 
 
-def prepare_manifest(campaign: Path, tier: str, run_dirs: list[Path]) -> Manifest:
+def prepare_manifest(
+    campaign: Path, tier: str, run_dirs: list[Path], keep: frozenset[str] = frozenset()
+) -> Manifest:
     """Create or refresh campaign.json: one record per run, its state taken from the
-    run folder (a run left 'running' by a killed harness becomes 'pending')."""
+    run folder (a run left 'running' by a killed harness becomes 'pending'); the
+    records of the runs in ``keep`` (queued in a scheduler) are left as they are."""
 
     def change(manifest: Manifest | None) -> Manifest:
         if manifest is None:
@@ -74,6 +77,8 @@ def prepare_manifest(campaign: Path, tier: str, run_dirs: list[Path]) -> Manifes
             spec = load_run_spec(run_dir)
             state = load_run_state(run_dir)
             key = run_key(campaign, run_dir)
+            if key in keep and key in manifest.runs:
+                continue
             record = manifest.runs.get(key) or RunRecord(case=spec.case, run_id=spec.run_id)
             record.np = spec.np
             record.state = RunState.pending if state.state == RunState.running else state.state

@@ -22,7 +22,7 @@ import time
 from collections.abc import Mapping
 from pathlib import Path
 
-from harness.campaign import RunState, now_iso, update_run
+from harness.campaign import Manifest, RunState, now_iso, update_manifest, update_run
 from harness.execution.logwatch import LogWatcher, log_tail
 from harness.execution.resume import truncate_monitors
 from harness.execution.runfolder import (
@@ -222,7 +222,18 @@ class RunExecutor:
             self.state.wall_time_s += time.monotonic() - t0
             self.state.ended = now_iso()
             self._record()
+            if self.campaign is not None:
+                update_manifest(self.campaign, _close_if_done)
         return self.state
+
+
+def _close_if_done(manifest: Manifest | None) -> Manifest:
+    """The campaign's end time is when its last run stops (as seen by the task that
+    stopped last; with Slurm no other process is there to say it)."""
+    assert manifest is not None
+    if all(r.state in (RunState.finished, RunState.failed) for r in manifest.runs.values()):
+        manifest.ended = now_iso()
+    return manifest
 
 
 def main(argv: list[str] | None = None) -> int:
