@@ -1,0 +1,98 @@
+# Li et al. (2015) / Janssen (2016) CO2 adsorption on zeolite 13X. Report chapter 7, Tables 5-6.
+case: li_janssen
+title: Li-Janssen adsorbing fluidized bed
+report_chapter: 7
+solver: cfdDemRhoFoam
+
+geometry: {Lx: 80 mm, Ly: 250 mm, Lz: 15 mm}
+mesh:
+  cells: [20, 63, 4]           # 4 x 3.97 x 3.75 mm cells on the exact bed
+  report_cell_size: 4 mm       # report: 24 x 64 x 4 cubic 4 mm cells, dx* = 2.1
+
+gas:
+  model: idealGas
+  drag_model: Gidaspow
+  viscosity: 1.782e-5 Pa s
+  thermal:
+    gas_molar_mass: 0.028013 kg/mol   # N2 before the CO2 feed
+    gas_heat_capacity: mixture
+    gas_conductivity: 0.0259 W/m/K
+    outlet_pressure: 98320 Pa
+    inlet_temperature: 289.15 K
+    gas_initial_temperature: 289.15 K
+    wall_temperature: 302.5 K          # Janssen; Li et al. used 300 K
+    particle_initial_temperature: 297 K
+    particle_heat_capacity: 760 J/kg/K
+    heat_transfer_model: Gunn
+  species:
+    molar_masses: {N2: 0.028013 kg/mol, CO2: 0.04401 kg/mol}
+    diffusivity: 16e-6 m2/s
+    carrier: N2
+    feed: CO2
+    feed_ramp_start: 3.75 s     # CO2 up / N2 down linearly over 0.5 s
+    feed_ramp_duration: 0.5 s
+    initial_state_time: 4 s     # t = 4 s is the experiment's time zero
+    adsorption:                 # eqs. 7-9
+      pre_exponential: 1.5e-5 1/s
+      activation_energy: -29.38 kJ/mol
+      order: 2.47
+      equilibrium_coefficient: 0.17
+      equilibrium_exponent: 0.3
+      heat_of_adsorption: -30 kJ/mol
+      heat_of_adsorption_per_mass: -6.82e5 J/kg
+      equilibrium_table: [[0.2, 0.10], [0.4, 0.13], [0.6, 0.15], [0.8, 0.16], [1.0, 0.17]]
+
+particles:
+  - {name: zeolite_13X, diameter: 1.9 mm, density: 1100 kg/m3}
+
+contact:
+  collision_time: 1.0e-4 s
+  reference_pair: [1, 1]
+  tangential_stiffness_ratio: 0.9
+  tangential_damping_ratio: 0.9
+  dem_substeps: 32
+  pairs:
+    - {types: [1, 1], restitution: 0.95, friction: 0.4}
+    - {types: [1, wall], restitution: 0.95, friction: 0.2}
+
+inlet:
+  velocity: U_in               # uniform, constant in time (no jet in this case)
+
+initial_bed:
+  kind: lattice
+  per_cell: 8
+  height: 92 mm                   # 23 dx
+  origin: [-8 mm, 0 mm, -0.5 mm]  # the report's 96 x 16 mm mesh centred on the bed
+
+monitors:
+  - {name: meanTemperature, type: particleScalarMean, quantity: particle_temperature,
+     field: temperature, interval: 0.05 s}
+
+runs:
+  - {id: Y0.2, conditions: {U_in: 1.2 m/s, Y_CO2: 0.2}}
+  - {id: Y0.4, conditions: {U_in: 1.2 m/s, Y_CO2: 0.4}}
+  - {id: Y0.6, conditions: {U_in: 1.2 m/s, Y_CO2: 0.6}}
+
+tiers:
+  release:
+    end_time: 34 s
+    averaging: {method: curve, discard: 4 s, batch_length: 3 s, n_batches: 10}
+    write_interval: 0.5 s
+  nightly:   # must pass the CO2 feed (3.75-4.25 s), so longer than a twentieth
+    end_time: 5 s
+    averaging: {method: curve, discard: 0 s, batch_length: 1 s, n_batches: 5}
+    write_interval: 0.5 s
+  smoke:     # three lattice layers (6 mm bed), 50 ms, before the CO2 feed
+    end_time: 0.05 s
+    averaging: {method: curve, discard: 0.02 s, batch_length: 0.01 s, n_batches: 3}
+    sample_interval: 0.002 s
+    write_interval: 0.025 s
+    reduce: {bed_height: 6 mm}
+
+notes:
+  - "Exact bed 80 x 250 x 15 mm; cells 4 x 3.97 x 3.75 mm (the report: 4 mm cubes, two full and two cut cells in depth)."
+  - "Initial bed: eight per 4 mm report cell (2 mm lattice, the report's x and z offsets), spheres inside the bed, up to 92 mm: 40 x 46 x 6 = 11040 particles (about 43.6 g; report 10508, 41.5 g; experiment 40 g)."
+  - "Inlet CO2 mass fractions are computed from the mole fractions with W_N2 = 0.028013 and W_CO2 = 0.04401 kg/mol (0.282, 0.5116, 0.7021)."
+  - "Gas initial temperature is not stated; the inlet temperature 289.15 K is assumed. The end time is not stated; 30 s after the 4 s initial state is assumed for release."
+  - "Nightly runs 5 s so that the CO2 feed (3.75-4.25 s) is inside it; smoke (50 ms) ends before the feed and checks the thermal pipeline only."
+  - "Smoke tier: a 6 mm bed (3 lattice layers, 720 particles), 50 ms, 500 Hz sampling."

@@ -1,0 +1,85 @@
+# Müller et al. (2008, 2009) pseudo-2-D bubbling bed of poppy seeds.
+# Report chapter 3, Table 1. Units are explicit; derived values (k_n, damping,
+# DEM step, particle count, monitor boxes) are computed by harness/derived.py.
+case: muller
+title: Müller cold-flow fluidized bed
+report_chapter: 3
+solver: cfdDemFoam
+
+geometry: {Lx: 44 mm, Ly: 176 mm, Lz: 10 mm}
+mesh:
+  cells: [32, 128, 8]          # 1.375 x 1.375 x 1.25 mm cells on the exact bed
+  report_cell_size: 1.375 mm   # report: 32 x 128 x 8 cubic cells, dx* = 1.15
+
+gas:
+  model: incompressible
+  drag_model: Gidaspow
+  density: 1.2 kg/m3
+  viscosity: 1.8e-5 Pa s
+
+particles:
+  - {name: poppy_seed, diameter: 1.2 mm, density: 1000 kg/m3}
+
+contact:
+  collision_time: 1.0e-4 s
+  reference_pair: [1, 1]
+  tangential_stiffness_ratio: 0.9
+  tangential_damping_ratio: 0.9
+  dem_substeps: 32
+  pairs:
+    - {types: [1, 1], restitution: 0.95, friction: 0.1}
+    - {types: [1, wall], restitution: 0.95, friction: 0.1}
+
+inlet:
+  velocity: U_in
+  # uniform distributor, ramped 0.4 -> 0.6 m/s at 1 s -> 0.9 m/s at 2 s; a run stops
+  # ramping at its own U_in
+  ramp: [[0 s, 0.4 m/s], [1 s, 0.6 m/s], [2 s, 0.9 m/s]]
+
+initial_bed:
+  kind: lattice
+  per_cell: 1
+  height: 67.375 mm             # 49 dx
+  origin: [0 mm, 0 mm, -0.5 mm] # the report's 11 mm deep mesh centred on the 10 mm bed
+
+monitors:
+  # 2dx x 2dx boxes spanning the depth, tiling the width, centred on the mesh edge
+  # nearest the experiment's elevation (report ch. 3)
+  - {name: voidfraction_y16.5, type: gasVolumeFraction, quantity: void_fraction,
+     elevation: 16.5 mm, box_width: 2.75 mm, box_height: 2.75 mm, interval: 0.01 s}
+  - {name: voidfraction_y31.625, type: gasVolumeFraction, quantity: void_fraction,
+     elevation: 31.625 mm, box_width: 2.75 mm, box_height: 2.75 mm, interval: 0.01 s}
+  - {name: velocity_y15.125, type: particleVelocity, quantity: particle_velocity,
+     elevation: 15.125 mm, box_width: 2.75 mm, box_height: 2.75 mm, interval: 0.01 s}
+  - {name: velocity_y24.75, type: particleVelocity, quantity: particle_velocity,
+     elevation: 24.75 mm, box_width: 2.75 mm, box_height: 2.75 mm, interval: 0.01 s}
+  - {name: velocity_y34.375, type: particleVelocity, quantity: particle_velocity,
+     elevation: 34.375 mm, box_width: 2.75 mm, box_height: 2.75 mm, interval: 0.01 s}
+
+runs:
+  - {id: U0.6, conditions: {U_in: 0.6 m/s}}
+  - {id: U0.9, conditions: {U_in: 0.9 m/s}}
+
+tiers:
+  release:   # the report's protocol: 55 s, 5 s discarded, ten 5 s batches, 100 Hz
+    end_time: 55 s
+    averaging: {discard: 5 s, batch_length: 5 s, n_batches: 10}
+    write_interval: 0.5 s
+  nightly:   # a twentieth of release
+    end_time: 2.75 s
+    averaging: {discard: 0.25 s, batch_length: 0.5 s, n_batches: 5}
+    write_interval: 0.25 s
+  smoke:     # pipeline check only: a 2.75 mm thin slice, 50 ms
+    end_time: 0.05 s
+    averaging: {discard: 0.02 s, batch_length: 0.01 s, n_batches: 3}
+    sample_interval: 0.002 s
+    write_interval: 0.025 s
+    reduce: {Lz: 2.75 mm}
+
+notes:
+  - "Exact bed geometry 44 x 176 x 10 mm: the OpenFOAM mesh is 32 x 128 x 8 cells of 1.375 x 1.375 x 1.25 mm (not cubic), so the bed is not an EB box in a larger cubic mesh as in the report; there are no cut cells."
+  - "Initial bed: one particle per cell of the report's cubic 1.375 mm mesh (with its 0.5 mm offset in z), kept where the sphere lies inside the bed, up to 49 dx = 67.375 mm: 32 x 6 x 49 = 9408 particles (report: 9144; experiment: 9240)."
+  - "Monitor boxes follow the report's rule (2dx x 2dx, full depth, mesh-edge elevations), not the experiment's MRI voxels."
+  - "k_n is computed from tau_coll = 1e-4 s and e = 0.95 with the reduced mass m/2 of a particle pair (report eq. 2): about 447 N/m against the printed 440 N/m."
+  - "Nightly and smoke tiers do not reach the U = 0.9 m/s plateau of the ramp (it starts at 2 s): they check the pipeline and regressions, not the physics."
+  - "Smoke tier: the bed is a 2.75 mm thin slice (Lz 10 -> 2.75 mm, one lattice layer in depth, 1568 particles), 50 ms long, monitors sampled at 500 Hz so that each of the 3 batches holds samples."

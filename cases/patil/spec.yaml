@@ -1,0 +1,92 @@
+# Patil et al. (2015) hot bed of glass beads cooled by nitrogen. Report chapter 6, Table 4.
+case: patil
+title: Patil thermal fluidized bed
+report_chapter: 6
+solver: cfdDemRhoFoam
+
+geometry: {Lx: 80 mm, Ly: 250 mm, Lz: 15 mm}
+mesh:
+  # 40 x 125 x 8 cells on the exact bed: 2 mm in x and y; z split 2 + 4 + 2
+  # (1.75 / 2.0 / 1.75 mm) around the inactive jet patch
+  cells: [40, 125, 8]
+  report_cell_size: 2 mm       # report: 40 x 128 x 8 cubic 2 mm cells, dx* = 2
+
+gas:
+  model: idealGas
+  drag_model: Gidaspow
+  viscosity: 1.75e-5 Pa s
+  thermal:
+    gas_molar_mass: 0.028013 kg/mol
+    gas_heat_capacity: 1041 J/kg/K   # Patil et al. gave 1010 J/kg/K
+    gas_conductivity: 0.0254 W/m/K
+    outlet_pressure: 101325 Pa
+    inlet_temperature: 293.15 K
+    gas_initial_temperature: 293.15 K
+    wall_temperature: 293.15 K
+    particle_initial_temperature: 363.15 K
+    particle_heat_capacity: 840 J/kg/K
+    heat_transfer_model: Gunn
+
+particles:
+  - {name: glass, diameter: 1.0 mm, density: 2500 kg/m3}
+
+contact:
+  collision_time: 1.0e-4 s
+  reference_pair: [1, 1]
+  tangential_stiffness_ratio: 0.9
+  tangential_damping_ratio: 0.9
+  dem_substeps: 32
+  pairs:
+    - {types: [1, 1], restitution: 0.97, friction: 0.33}
+    - {types: [1, wall], restitution: 0.97, friction: 0.33}
+
+inlet:
+  # U_in = U_bg Lx Lz / A_in, A_in = Lx Lz - 32 dx^2 (the jet patch); constant in time
+  velocity: U_bg_over_active_area
+  jet:   # the inactive jet: a zero-inflow patch of 8 dx x 4 dx, centred
+    width: 16 mm
+    depth: 8 mm
+    x_centre: 40 mm
+    z_centre: 7.5 mm
+    velocity: zero
+
+initial_bed:
+  kind: lattice
+  per_cell: 8
+  height: 54 mm                  # 27 dx (75 g); the 125 g runs set 88 mm
+  origin: [0 mm, 0 mm, -0.5 mm]  # the report's 16 mm deep mesh centred on the bed
+
+monitors:
+  - {name: meanTemperature, type: particleScalarMean, quantity: particle_temperature,
+     field: temperature, interval: 0.05 s}
+
+runs:
+  - {id: M75_U1.20, conditions: {bed_mass: 75 g, bed_height: 54 mm, U_bg: 1.20 m/s}}
+  - {id: M75_U1.54, conditions: {bed_mass: 75 g, bed_height: 54 mm, U_bg: 1.54 m/s}}
+  - {id: M75_U1.71, conditions: {bed_mass: 75 g, bed_height: 54 mm, U_bg: 1.71 m/s}}
+  - {id: M125_U1.20, conditions: {bed_mass: 125 g, bed_height: 88 mm, U_bg: 1.20 m/s}}
+  - {id: M125_U1.54, conditions: {bed_mass: 125 g, bed_height: 88 mm, U_bg: 1.54 m/s}}
+
+tiers:
+  release:
+    end_time: 30 s
+    averaging: {method: curve, discard: 0 s, batch_length: 3 s, n_batches: 10}
+    write_interval: 0.5 s
+  nightly:
+    end_time: 1.5 s
+    averaging: {method: curve, discard: 0 s, batch_length: 0.3 s, n_batches: 5}
+    write_interval: 0.25 s
+  smoke:     # two lattice layers (3 mm bed), 50 ms
+    end_time: 0.05 s
+    averaging: {method: curve, discard: 0.02 s, batch_length: 0.01 s, n_batches: 3}
+    sample_interval: 0.002 s
+    write_interval: 0.025 s
+    reduce: {bed_height: 3 mm}
+
+notes:
+  - "Exact bed 80 x 250 x 15 mm (the report's mesh was 256 mm tall and 16 mm deep with 25 % cut edge cells); the z cells are 1.75/2.0/1.75 mm so that the jet patch has mesh edges."
+  - "Inactive jet: a zero-velocity inlet patch of 8 dx x 4 dx = 16 x 8 mm (the real jet was a 13 mm circle), as in the report; inlet velocities 1.343, 1.724 and 1.914 m/s from U_bg Lx Lz / A_in."
+  - "Initial bed: eight per 2 mm report cell (1 mm lattice, the report's z offset), spheres strictly inside the bed: 78 x 14 x 53 = 57876 particles (75.76 g) for 54 mm and 78 x 14 x 87 = 95004 (124.36 g) for 88 mm, the report's counts."
+  - "The end time of the cooling curves is not given in the report; 30 s is assumed for release."
+  - "Gas density is not an input: the ideal-gas density at the outlet pressure and inlet temperature is written to transportProperties as rhoGas for the reference."
+  - "Smoke tier: a 3 mm bed (2 lattice layers, 2184 particles), 50 ms, 500 Hz sampling."

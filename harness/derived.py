@@ -1,0 +1,436 @@
+"""Values derived from a spec's primary ones, and the resolution of one run of a tier.
+
+Pure functions: each formula cites the report (small-scale-validation-report.txt)
+equation or section it comes from. Nothing here is typed from the report's printed
+results; tests compare these functions with them.
+"""
+
+from __future__ import annotations
+
+import math
+from dataclasses import dataclass, field
+from typing import Any
+
+import numpy as np
+
+from harness.specs import CaseSpec, LatticeBed, RandomBed, SpecError, Tier, is_close
+
+# DEM cost model: seconds per particle per DEM step on one core (LIGGGHTS, linear
+# spring-dashpot, no history). A documented, adjustable constant: measured order of
+# magnitude on this machine's class of CPU; refine with `harness bench`.
+C_DEM_S_PER_PARTICLE_STEP = 1.5e-6
+# Gas cost: seconds per cell per PIMPLE step on one core (small term).
+C_GAS_S_PER_CELL_STEP = 2.0e-6
+MAX_COURANT = 0.9  # report ch. 2
+MIN_CFD_STEPS = 60  # maxDeltaT <= end_time / this, so every run has >= 50 CFD steps
+DEFAULT_MAX_DELTA_T = 1e-3
+
+
+# --- contact (report eq. 2) -----------------------------------------------------------
+
+
+def particle_mass(diameter: float, density: float) -> float:
+    return density * math.pi / 6.0 * diameter**3
+
+
+def reduced_mass(m_i: float, m_j: float | None) -> float:
+    """m_i m_j / (m_i + m_j); a wall (m_j None) has infinite mass, so m_i."""
+    return m_i if m_j is None else m_i * m_j / (m_i + m_j)
+
+
+def normal_stiffness(m_eff: float, restitution: float, collision_time: float) -> float:
+    """k_n giving contact duration tau for the linear spring-dashpot: from eq. 2 with
+    eta_n = 2 sqrt(m k) (-ln e) / sqrt(pi^2 + ln^2 e):  k_n = m (pi^2 + ln^2 e) / tau^2."""
+    ln_e = math.log(restitution)
+    return m_eff * (math.pi**2 + ln_e**2) / collision_time**2
+
+
+def normal_damping(m_eff: float, k_n: float, restitution: float) -> float:
+    """eta_n for restitution e of a pair with effective mass m_eff (eq. 2 inverted)."""
+    ln_e = math.log(restitution)
+    return 2.0 * math.sqrt(m_eff * k_n) * (-ln_e) / math.sqrt(math.pi**2 + ln_e**2)
+
+
+def collision_time(m_eff: float, k_n: float, eta_n: float) -> float:
+    """Report eq. 2."""
+    return math.pi / math.sqrt(k_n / m_eff - (eta_n / (2.0 * m_eff)) ** 2)
+
+
+@dataclass(frozen=True)
+class ContactTable:
+    """Per type pair (types 1..T, wall = T+1) matrices, LIGGGHTS peratomtypepair order."""
+
+    k_n: np.ndarray
+    k_t: np.ndarray
+    eta_n: np.ndarray
+    eta_t: np.ndarray
+    friction: np.ndarray
+    restitution: np.ndarray
+    dem_timestep: float
+
+
+def contact_table(spec: CaseSpec) -> ContactTable:
+    c = spec.contact
+    masses = [particle_mass(p.diameter, p.density) for p in spec.particles]
+    n = len(masses) + 1  # + wall
+    wall = n - 1
+    e = np.zeros((n, n))
+    mu = np.zeros((n, n))
+    for pair in c.pairs:
+        i, j = (wall if t == "wall" else int(t) - 1 for t in pair.types)
+        e[i, j] = e[j, i] = pair.restitution
+        mu[i, j] = mu[j, i] = pair.friction
+    a, b = (t - 1 for t in c.reference_pair)
+    k_n = normal_stiffness(reduced_mass(masses[a], masses[b]), e[a, b], c.collision_time)
+    eta = np.zeros((n, n))
+    for i in range(n):
+        for j in range(n):
+            if i == wall and j == wall:
+                eta[i, j] = 0.0  # wall-wall never meets; LIGGGHTS still wants a value
+                e[i, j] = 1.0
+                continue
+            mi = masses[i] if i != wall else None
+            mj = masses[j] if j != wall else None
+            m_eff = reduced_mass(mi, mj) if mi is not None else reduced_mass(mj, None)  # type: ignore[arg-type]
+            eta[i, j] = normal_damping(m_eff, k_n, e[i, j])
+    kn = np.full((n, n), k_n)
+    return ContactTable(
+        k_n=kn,
+        k_t=c.tangential_stiffness_ratio * kn,
+        eta_n=eta,
+        eta_t=c.tangential_damping_ratio * eta,
+        friction=mu,
+        restitution=e,
+        dem_timestep=c.collision_time / c.dem_substeps,
+    )
+
+
+# --- case-specific derived values -------------------------------------------------------
+
+
+def goldschmidt_counts(
+    x_small: float, packing_fraction: float, Lx: float, h: float, Lz: float, d_small: float, d_large: float
+) -> tuple[int, int]:
+    """N_1 from report eq. 5, N_2 from eq. 6 (rounded to whole particles)."""
+    n1 = 6.0 * x_small * packing_fraction * Lx * h * Lz / (math.pi * d_small**3)
+    n2 = n1 * (1.0 - x_small) / x_small * (d_small / d_large) ** 3
+    return round(n1), round(n2)
+
+
+def flux_preserving_velocity(u_reported: float, reported_width: float, model_width: float) -> float:
+    """Link ch. 4: same depth, wider model jet, same volumetric flux."""
+    return u_reported * reported_width / model_width
+
+
+def active_area_velocity(u_bg: float, Lx: float, Lz: float, blocked_area: float) -> float:
+    """Patil ch. 6: U_in = U_bg Lx Lz / A_in, A_in = Lx Lz - (jet area)."""
+    return u_bg * Lx * Lz / (Lx * Lz - blocked_area)
+
+
+def mass_fraction(mole_fraction: float, molar_mass: float, other_molar_mass: float) -> float:
+    """Binary mixture: X = Y W / (Y W + (1 - Y) W_other) (Li-Janssen ch. 7)."""
+    y = mole_fraction
+    return y * molar_mass / (y * molar_mass + (1.0 - y) * other_molar_mass)
+
+
+def ideal_gas_density(pressure: float, molar_mass: float, temperature: float) -> float:
+    return pressure * molar_mass / (8.314462618 * temperature)
+
+
+# --- geometry helpers ---------------------------------------------------------------------
+
+
+def lattice_axis(origin: float, spacing: float, length: float, radius: float, top: float | None = None) -> np.ndarray:
+    """Sub-cell centres origin + (i + 1/2) spacing whose sphere lies strictly inside
+    (0, length); with `top`, also centre + radius <= top (the bed surface)."""
+    tol = 1e-9 * length
+    i_max = int(math.ceil((length - origin) / spacing)) + 1
+    c = origin + (np.arange(i_max) + 0.5) * spacing
+    keep = (c - radius > tol) & (c + radius < length - tol)
+    if top is not None:
+        keep &= c + radius <= top + tol
+    return c[keep]
+
+
+def split_axis(length: float, n_cells: int, cuts: list[float]) -> list[tuple[float, float, int]]:
+    """Segments [a, b] with cell counts near the uniform spacing length / n_cells."""
+    edges = [0.0, *sorted(cuts), length]
+    spacing = length / n_cells
+    segs = []
+    for a, b in zip(edges[:-1], edges[1:]):
+        if b - a <= 1e-12:
+            continue
+        segs.append((a, b, max(1, round((b - a) / spacing))))
+    return segs
+
+
+# --- one run of a tier -------------------------------------------------------------------
+
+
+@dataclass(frozen=True)
+class BoxMonitor:
+    name: str
+    type: str
+    quantity: str
+    interval: float
+    elevation: float | None = None
+    boxes: list[tuple[tuple[float, float, float], tuple[float, float, float]]] = field(default_factory=list)
+    x_centres: list[float] = field(default_factory=list)
+    field: str | None = None
+
+
+@dataclass(frozen=True)
+class ResolvedRun:
+    case: str
+    run_id: str
+    tier: str
+    spec: CaseSpec
+    conditions: dict[str, float]
+    Lx: float
+    Ly: float
+    Lz: float
+    x_segments: list[tuple[float, float, int]]
+    y_cells: int
+    z_segments: list[tuple[float, float, int]]
+    jet_box: tuple[float, float, float, float] | None  # x0, x1, z0, z1
+    inlet_schedule: list[tuple[float, float]]
+    jet_schedule: list[tuple[float, float]] | None
+    type_counts: list[int]
+    bed: LatticeBed | RandomBed
+    bed_height: float | None
+    seed: int | None
+    monitors: list[BoxMonitor]
+    tier_spec: Tier
+    end_time: float
+    max_delta_t: float
+    contact: ContactTable
+    inlet_co2_mass_fraction: float | None
+    estimated_cost_s: float
+    reductions: list[str]
+
+    @property
+    def n_particles(self) -> int:
+        return sum(self.type_counts)
+
+    @property
+    def n_cells(self) -> int:
+        return sum(s[2] for s in self.x_segments) * self.y_cells * sum(s[2] for s in self.z_segments)
+
+    @property
+    def min_cell_size(self) -> float:
+        sizes = [(b - a) / n for a, b, n in self.x_segments + self.z_segments]
+        return min(min(sizes), self.Ly / self.y_cells)
+
+
+def _schedule(ramp: list[tuple[float, float]], target: float, where: str) -> list[tuple[float, float]]:
+    """The ramp up to its first point at the run's velocity (Muller, Goldschmidt ch. 3, 5)."""
+    if not ramp:
+        return [(0.0, target)]
+    for k, (_, u) in enumerate(ramp):
+        if is_close(u, target, 1e-6):
+            return [tuple(p) for p in ramp[: k + 1]]  # type: ignore[misc]
+    raise SpecError("", where, f"the run's inlet velocity {target:g} m/s is not a point of inlet.ramp")
+
+
+def lattice_counts(bed: LatticeBed, spec: CaseSpec, Lx: float, Ly: float, Lz: float, height: float) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
+    spacing = spec.mesh.report_cell_size / (1 if bed.per_cell == 1 else 2)
+    d = spec.particles[bed.type - 1].diameter
+    if spacing < d * (1 - 1e-9):
+        raise SpecError("", "initial_bed.per_cell", f"lattice spacing {spacing:g} m is below the diameter {d:g} m (overlap)")
+    r = d / 2
+    ox, _, oz = bed.origin
+    return (
+        lattice_axis(ox, spacing, Lx, r),
+        lattice_axis(0.0, spacing, Ly, r, top=height),
+        lattice_axis(oz, spacing, Lz, r),
+    )
+
+
+def resolve_run(spec: CaseSpec, tier_name: str, run_index: int, seed_index: int = 0) -> ResolvedRun:
+    """Everything the writers need for one run of one tier. Raises SpecError (key only)."""
+    tier: Tier = getattr(spec.tiers, tier_name)
+    run = spec.runs[run_index]
+    red = tier.reduce
+    notes: list[str] = []
+    g = spec.geometry
+    Lx, Ly, Lz = g.Lx, g.Ly, g.Lz
+    cells = list(spec.mesh.cells)
+    if red is not None:
+        for axis, k in (("Lx", 0), ("Ly", 1), ("Lz", 2)):
+            v = getattr(red, axis)
+            if v is not None:
+                old = getattr(g, axis)
+                cells[k] = max(1, round(cells[k] * v / old))
+                notes.append(f"{axis} {old * 1e3:g} -> {v * 1e3:g} mm")
+        Lx, Ly, Lz = red.Lx or Lx, red.Ly or Ly, red.Lz or Lz
+        if red.cells is not None:
+            cells = list(red.cells)
+    cond = run.conditions
+    where = f"runs[{run_index}].conditions"
+
+    # jet and the mesh blocks around it
+    inlet = spec.inlet
+    jet_box = None
+    x_cuts: list[float] = []
+    z_cuts: list[float] = []
+    if inlet.jet is not None:
+        j = inlet.jet
+        jet_box = (j.x_centre - j.width / 2, j.x_centre + j.width / 2, j.z_centre - j.depth / 2, j.z_centre + j.depth / 2)
+        x0, x1, z0, z1 = jet_box
+        if x0 <= 0 or x1 >= Lx or z0 <= 0 or z1 >= Lz:
+            raise SpecError("", "inlet.jet", f"the jet [{x0:g}, {x1:g}] x [{z0:g}, {z1:g}] m is not inside the inlet plane")
+        x_cuts, z_cuts = [x0, x1], [z0, z1]
+    x_segments = split_axis(Lx, cells[0], x_cuts)
+    z_segments = split_axis(Lz, cells[2], z_cuts)
+
+    # inlet velocities
+    if inlet.velocity == "U_in":
+        if cond.U_in is None:
+            raise SpecError("", f"{where}.U_in", "required value missing")
+        u_in = cond.U_in
+    else:
+        if cond.U_bg is None:
+            raise SpecError("", f"{where}.U_bg", "required value missing")
+        blocked = (jet_box[1] - jet_box[0]) * (jet_box[3] - jet_box[2]) if jet_box else 0.0
+        u_in = active_area_velocity(cond.U_bg, g.Lx, g.Lz, blocked)
+    inlet_schedule = _schedule(list(inlet.ramp), u_in, "inlet.ramp")
+    jet_schedule = None
+    conditions: dict[str, float] = {k: v for k, v in cond.model_dump().items() if v is not None}
+    if inlet.jet is not None:
+        if inlet.jet.velocity == "zero":
+            jet_schedule = [(0.0, 0.0)]
+        else:
+            if cond.U_jet is None:
+                raise SpecError("", f"{where}.U_jet", "required value missing")
+            u_jet = cond.U_jet
+            if inlet.jet.reported_width is not None:
+                u_jet = flux_preserving_velocity(cond.U_jet, inlet.jet.reported_width, inlet.jet.width)
+            jet_schedule = [(0.0, u_jet)]
+            conditions["U_jet_model"] = u_jet
+    conditions["U_inlet_model"] = u_in
+
+    # initial bed and particle counts
+    bed = spec.initial_bed
+    seed = None
+    bed_height = None
+    if isinstance(bed, LatticeBed):
+        bed_height = cond.bed_height or bed.height
+        if red is not None and red.bed_height is not None:
+            notes.append(f"bed height {bed_height * 1e3:g} -> {red.bed_height * 1e3:g} mm")
+            bed_height = red.bed_height
+        if bed_height > Ly:
+            raise SpecError("", "initial_bed.height", f"bed height {bed_height:g} m does not fit the domain height {Ly:g} m")
+        xs, ys, zs = lattice_counts(bed, spec, Lx, Ly, Lz, bed_height)
+        n = len(xs) * len(ys) * len(zs)
+        if n == 0:
+            raise SpecError("", "initial_bed", "the lattice bed holds no particle inside the domain")
+        type_counts = [0] * len(spec.particles)
+        type_counts[bed.type - 1] = n
+    else:
+        if cond.X_small is None:
+            raise SpecError("", f"{where}.X_small", "required value missing")
+        if len(spec.particles) != 2:
+            raise SpecError("", "particles", "a random bi-disperse bed needs exactly two types (small, large)")
+        h = bed.static_height
+        if red is not None and red.static_height is not None:
+            notes.append(f"static bed height {h * 1e3:g} -> {red.static_height * 1e3:g} mm")
+            h = red.static_height
+        small, large = spec.particles
+        n1, n2 = goldschmidt_counts(cond.X_small, bed.packing_fraction, Lx, h, Lz, small.diameter, large.diameter)
+        type_counts = [n1, n2]
+        solid = sum(n * math.pi / 6 * p.diameter**3 for n, p in zip(type_counts, spec.particles))
+        if solid / (Lx * Ly * Lz) > 0.3:
+            raise SpecError("", "initial_bed", f"random bed fills {solid / (Lx * Ly * Lz):.2f} of the domain; random placement needs < 0.3")
+        seed = spec.seeds[seed_index]
+
+    # monitors, clipped to nothing: a monitor outside the domain is an error
+    monitors: list[BoxMonitor] = []
+    for k, m in enumerate(spec.monitors):
+        interval = tier.sample_interval or m.interval
+        if m.type in ("gasVolumeFraction", "particleVelocity"):
+            assert m.elevation is not None and m.box_width is not None and m.box_height is not None
+            nbox = round(Lx / m.box_width)
+            if nbox < 1 or not is_close(nbox * m.box_width, Lx, 1e-6):
+                raise SpecError("", f"monitors[{k}].box_width", f"{m.box_width:g} m does not tile the width {Lx:g} m")
+            y0, y1 = m.elevation - m.box_height / 2, m.elevation + m.box_height / 2
+            z0, z1 = m.z_range if m.z_range else (0.0, Lz)
+            if y0 < -1e-12 or y1 > Ly + 1e-12 or z0 < -1e-12 or z1 > Lz + 1e-12 or z1 <= z0:
+                raise SpecError("", f"monitors[{k}]", f"monitor {m.name} ({y0:g}..{y1:g} m high, z {z0:g}..{z1:g} m) is outside the domain")
+            boxes = [((i * m.box_width, y0, z0), ((i + 1) * m.box_width, y1, z1)) for i in range(nbox)]
+            monitors.append(BoxMonitor(m.name, m.type, m.quantity, interval, m.elevation, boxes,
+                                       [(i + 0.5) * m.box_width for i in range(nbox)]))
+        else:
+            monitors.append(BoxMonitor(m.name, m.type, m.quantity, interval, field=m.field))
+
+    contact = contact_table(spec)
+    max_dt = min(tier.max_delta_t or DEFAULT_MAX_DELTA_T, tier.end_time / MIN_CFD_STEPS)
+    co2 = None
+    sp = spec.gas.species
+    if sp is not None:
+        if cond.Y_CO2 is None:
+            raise SpecError("", f"{where}.Y_CO2", "required value missing")
+        co2 = mass_fraction(cond.Y_CO2, sp.molar_masses[sp.feed], sp.molar_masses[sp.carrier])
+        conditions["X_CO2_inlet"] = co2
+
+    run_id = run.id if seed is None else f"{run.id}_seed{seed}"
+    resolved = ResolvedRun(
+        case=spec.case, run_id=run_id, tier=tier_name, spec=spec, conditions=conditions,
+        Lx=Lx, Ly=Ly, Lz=Lz, x_segments=x_segments, y_cells=cells[1], z_segments=z_segments,
+        jet_box=jet_box, inlet_schedule=inlet_schedule, jet_schedule=jet_schedule,
+        type_counts=type_counts, bed=bed, bed_height=bed_height, seed=seed, monitors=monitors,
+        tier_spec=tier, end_time=tier.end_time, max_delta_t=max_dt, contact=contact,
+        inlet_co2_mass_fraction=co2, estimated_cost_s=0.0, reductions=notes,
+    )
+    return _with_cost(resolved)
+
+
+def estimated_cfd_steps(r: ResolvedRun) -> int:
+    """Courant-limited step with the interstitial velocity at packing (eps ~ 0.4) or the jet."""
+    u = max(u for _, u in r.inlet_schedule) / 0.4
+    if r.jet_schedule:
+        u = max(u, max(v for _, v in r.jet_schedule))
+    dt = min(r.max_delta_t, MAX_COURANT * r.min_cell_size / max(u, 1e-6))
+    return math.ceil(r.end_time / dt)
+
+
+def estimated_cost_s(r: ResolvedRun) -> float:
+    """cost = c_dem N_particles n_DEM_steps + c_gas N_cells n_CFD_steps (core-seconds)."""
+    n_dem = r.end_time / r.contact.dem_timestep
+    return C_DEM_S_PER_PARTICLE_STEP * r.n_particles * n_dem + C_GAS_S_PER_CELL_STEP * r.n_cells * estimated_cfd_steps(r)
+
+
+def _with_cost(r: ResolvedRun) -> ResolvedRun:
+    from dataclasses import replace
+
+    return replace(r, estimated_cost_s=estimated_cost_s(r))
+
+
+def runs_of_tier(spec: CaseSpec, tier_name: str) -> list[ResolvedRun]:
+    """Every run of a tier: release replicates each condition over the first n seeds."""
+    tier: Tier = getattr(spec.tiers, tier_name)
+    n_seeds = tier.replicates if isinstance(spec.initial_bed, RandomBed) else 1
+    if n_seeds > len(spec.seeds):
+        raise SpecError("", f"tiers.{tier_name}.replicates", f"{n_seeds} replicates but only {len(spec.seeds)} seeds")
+    out = []
+    for i in range(len(spec.runs)):
+        for s in range(n_seeds):
+            try:
+                out.append(resolve_run(spec, tier_name, i, s))
+            except SpecError as exc:
+                raise SpecError(exc.file, exc.key, f"{exc.reason} (tier {tier_name})") from None
+    return out
+
+
+def check_case(spec: CaseSpec) -> None:
+    """Resolve every run of every tier: raises SpecError on a bed or monitor that does not fit."""
+    for tier_name in ("smoke", "nightly", "release"):
+        runs_of_tier(spec, tier_name)
+
+
+def run_summary(r: ResolvedRun) -> dict[str, Any]:
+    return {
+        "case": r.case, "run_id": r.run_id, "tier": r.tier,
+        "conditions": {k: round(v, 6) for k, v in r.conditions.items()},
+        "particles": r.n_particles, "end_time": r.end_time,
+        "estimated_cost_s": round(r.estimated_cost_s, 1),
+    }
