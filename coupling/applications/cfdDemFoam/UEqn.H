@@ -1,0 +1,42 @@
+// Gas momentum, model A, divided by the constant gas density (p in Pa):
+//   d(eps u)/dt + div(eps phi u) - div(eps nu_eff grad u)
+//     = -eps grad(p)/rho + eps g - (Ksl/rho)(u - KslUp/Ksl)
+// The drag is semi-implicit (Sp on u); pressure and gravity enter through
+// face fluxes (phiForces, Dp) as in the pressure equation.
+surfaceScalarField epsPhi("epsPhi", epsf*phi);
+
+fvVectorMatrix UEqn
+(
+    fvm::ddt(eps, U) + fvm::div(epsPhi, U)
+  - fvm::Sp(fvc::ddt(eps) + fvc::div(epsPhi), U)
+  - fvm::laplacian(epsf*nuGas, U)
+  - fvc::div((eps*nuGas)*dev2(T(fvc::grad(U))))
+  + fvm::Sp(Ksl/rhoGas, U)
+ ==
+    KslUp/rhoGas
+);
+
+UEqn.relax();
+
+volScalarField rAU(1.0/UEqn.A());
+surfaceScalarField rAUf("rAUf", fvc::interpolate(rAU));
+
+// Flux coefficient of snGrad(p): the face velocity sees -eps grad(p)/rho
+surfaceScalarField Dp("Dp", epsf*rAUf/rhoGas);
+
+// Gravity as a face flux (balances hydrostatic p exactly)
+surfaceScalarField phiForces("phiForces", epsf*rAUf*(g & mesh.Sf()));
+
+if (pimple.momentumPredictor())
+{
+    solve
+    (
+        UEqn
+     ==
+        fvc::reconstruct
+        (
+            (phiForces - Dp*fvc::snGrad(p)*mesh.magSf())/rAUf
+        )
+    );
+    inletVelocity.correct(U, eps);
+}

@@ -1,0 +1,267 @@
+/*---------------------------------------------------------------------------*\
+Application
+    cfdDemFoam
+
+Description
+    Unresolved CFD-DEM: incompressible gas (constant density, model A) on an
+    OpenFOAM box mesh coupled to LIGGGHTS particles on the same MPI ranks.
+
+    One gas step (dt = a whole number N of DEM steps, floating with maxCo,
+    capped by maxDeltaT):
+      1. LIGGGHTS runs N DEM steps with the fluid force of the last coupling
+         (drag implicit in the particle velocity inside the substeps)
+      2. read particle state -> deposit eps, drag coefficients Ksl, KslUp
+      3. solve the gas (PIMPLE/PISO) with the semi-implicit drag
+      4. per-particle drag + pressure-gradient force -> LIGGGHTS
+      5. monitors, conservation log, output, restart files
+    See coupling/README.md for the equations and harness/RUN_FOLDER.md for
+    the files.
+
+Usage
+    cfdDemFoam                                  (serial)
+    mpirun -np N cfdDemFoam -parallel           (decomposePar, simple n)
+
+\*---------------------------------------------------------------------------*/
+
+#include "fvCFD.H"
+#include "pimpleControl.H"
+#include "uniformDimensionedFields.H"
+
+#include "dictionaryKeys.H"
+#include "liggghtsBridge.H"
+#include "boxCellLocator.H"
+#include "parallelSetup.H"
+#include "voidFractionModel.H"
+#include "dragModel.H"
+#include "momentumExchange.H"
+#include "couplingMonitor.H"
+#include "couplingTimer.H"
+#include "particleVtkWriter.H"
+#include "superficialInletVelocity.H"
+
+// * * * * * * * * * * * * * * * * * * * * * * * * * * * * * * * * * * * * * //
+
+namespace
+{
+
+//- Gas step in DEM steps: the largest whole number not above dtWanted,
+//  shortened to land on the next target time (write, end) and split in two
+//  rather than leave a sliver before it
+Foam::label demStepsPerGasStep
+(
+    Foam::scalar dtWanted,
+    Foam::scalar dtDem,
+    Foam::scalar t,
+    std::initializer_list<Foam::scalar> targets
+)
+{
+    using namespace Foam;
+    label n = max(label(1), label(std::floor(dtWanted/dtDem*(1 + 1e-9))));
+    for (const scalar target : targets)
+    {
+        const label toTarget = label(std::round((target - t)/dtDem));
+        if (toTarget < 1) continue;
+        if (toTarget <= n)
+        {
+            n = toTarget;
+        }
+        else if (toTarget < 2*n)
+        {
+            n = (toTarget + 1)/2;
+        }
+    }
+    return n;
+}
+
+} // End anonymous namespace
+
+
+int main(int argc, char *argv[])
+{
+    argList::addNote
+    (
+        "Incompressible CFD-DEM: OpenFOAM gas (model A) coupled to LIGGGHTS"
+    );
+
+    #include "setRootCase.H"
+    #include "createTime.H"
+    #include "createMesh.H"
+    #include "createControl.H"
+    #include "createTimeControls.H"
+
+    cfdDem::couplingTimer timer;
+    const scalar startTime = runTime.value();
+
+    #include "createFields.H"
+
+    const scalar writeInterval = runTime.controlDict().get<scalar>("writeInterval");
+    const word writeControl = runTime.controlDict().get<word>("writeControl");
+    const bool writeOnTime =
+        (writeControl == "adjustableRunTime" || writeControl == "runTime");
+
+    // Initial coupling: volume fraction and forces for the first DEM steps
+    {
+        auto s = timer.scope(cfdDem::couplingTimer::coupling);
+        exchange.depositVolume(eps);
+        eps.oldTime();
+        epsf = fvc::interpolate(eps);
+        inletVelocity.update();
+        inletVelocity.correct(U, eps);
+        if (!phiWasRead)
+        {
+            phi = fvc::flux(U);
+        }
+        exchange.updateDrag(U, eps, Ksl, KslUp);
+        gradp = fvc::reconstruct(fvc::snGrad(p)*mesh.magSf());
+        exchange.updateForces(U, eps, gradp, Ksl, KslUp);
+    }
+    Info<< "Particle volume " << exchange.particleVolume()
+        << ", solid volume in cells " << exchange.solidVolumeInCells()
+        << ", min voidfraction " << gMin(eps.primitiveField()) << nl << endl;
+
+    monitors.start(startTime);
+    label dumpIndex = dumpInterval > 0
+        ? label(std::floor(startTime/dumpInterval + 1e-6)) : -1;
+    if (dumpInterval > 0 && startTime == 0)
+    {
+        auto s = timer.scope(cfdDem::couplingTimer::io);
+        particleWriter.write(dem, 0, 0);
+    }
+
+    label nGasSteps = 0;
+
+    Info<< "\nStarting time loop\n" << endl;
+
+    while (runTime.run())
+    {
+        #include "readTimeControls.H"
+
+        // Courant number of the interstitial gas velocity
+        const scalar CoNum = 0.5*gMax
+        (
+            fvc::surfaceSum(mag(phi))().primitiveField()/mesh.V().field()
+        )*runTime.deltaTValue();
+
+        scalar dtWanted = runTime.deltaTValue();
+        if (adjustTimeStep)
+        {
+            const scalar maxDeltaFact = maxCo/(CoNum + SMALL);
+            const scalar deltaTFact = min(min(maxDeltaFact, 1.0 + 0.1*maxDeltaFact), 1.2);
+            dtWanted = min(deltaTFact*runTime.deltaTValue(), maxDeltaT);
+        }
+        else
+        {
+            dtWanted = min(runTime.controlDict().get<scalar>("deltaT"), maxDeltaT);
+        }
+        const scalar t0 = runTime.value();
+        const scalar nextWrite = writeOnTime
+            ? (std::floor((t0 - startTime)/writeInterval + 1e-6) + 1)*writeInterval + startTime
+            : GREAT;
+        const label nDem = demStepsPerGasStep
+        (
+            dtWanted, demTimeStep, t0, {runTime.endTime().value(), nextWrite}
+        );
+        runTime.setDeltaT(nDem*demTimeStep, false);
+
+        ++runTime;
+        ++nGasSteps;
+
+        Info<< "Courant Number max: " << CoNum << "  deltaT = "
+            << runTime.deltaTValue() << " (" << nDem << " DEM steps)" << nl;
+        Info<< "Time = " << runTime.timeName() << nl << endl;
+
+        // 1. DEM substeps with the last fluid forces
+        {
+            auto s = timer.scope(cfdDem::couplingTimer::dem);
+            dem.run(nDem);
+        }
+
+        // 2. Particle state -> volume fraction and drag coefficients
+        {
+            auto s = timer.scope(cfdDem::couplingTimer::coupling);
+            exchange.depositVolume(eps);
+            epsf = fvc::interpolate(eps);
+            inletVelocity.update();
+            inletVelocity.correct(U, eps);
+            exchange.updateDrag(U, eps, Ksl, KslUp);
+        }
+
+        // 3. Gas
+        {
+            auto s = timer.scope(cfdDem::couplingTimer::gas);
+            while (pimple.loop())
+            {
+                #include "UEqn.H"
+
+                while (pimple.correct())
+                {
+                    #include "pEqn.H"
+                }
+            }
+        }
+
+        // 4. Fluid forces on the particles for the next DEM steps
+        {
+            auto s = timer.scope(cfdDem::couplingTimer::coupling);
+            gradp = fvc::reconstruct(fvc::snGrad(p)*mesh.magSf());
+            exchange.updateForces(U, eps, gradp, Ksl, KslUp);
+        }
+
+        // 5. Monitors and output
+        {
+            auto s = timer.scope(cfdDem::couplingTimer::io);
+            if (conservationLog.valid())
+            {
+                const vector& F = exchange.fluidForce();
+                const vector& S = exchange.gasSource();
+                conservationLog->row
+                (
+                    runTime.value(),
+                    scalarList
+                    {
+                        exchange.particleVolume(), exchange.solidVolumeInCells(),
+                        F.x(), F.y(), F.z(), S.x(), S.y(), S.z()
+                    }
+                );
+            }
+            monitors.sample(runTime.value());
+
+            if (dumpInterval > 0)
+            {
+                const label index =
+                    label(std::floor(runTime.value()/dumpInterval + 1e-6));
+                if (index > dumpIndex)
+                {
+                    dumpIndex = index;
+                    particleWriter.write(dem, index, runTime.value());
+                }
+            }
+
+            if (runTime.writeTime())
+            {
+                runTime.write();
+                dem.writeRestart("dem/restart/" + runTime.timeName() + ".restart");
+                Info<< "Wrote gas fields and LIGGGHTS restart at "
+                    << runTime.timeName() << endl;
+            }
+        }
+
+        runTime.printExecutionTime(Info);
+    }
+
+    timer.write
+    (
+        caseDir/"timing.json", nGasSteps, dem.nStepsRun(), startTime,
+        runTime.value()
+    );
+    Info<< "Timing: dem " << timer.seconds(cfdDem::couplingTimer::dem)
+        << " s, gas " << timer.seconds(cfdDem::couplingTimer::gas)
+        << " s, coupling " << timer.seconds(cfdDem::couplingTimer::coupling)
+        << " s, io " << timer.seconds(cfdDem::couplingTimer::io) << " s" << nl;
+
+    Info<< "End\n" << endl;
+    return 0;
+}
+
+
+// ************************************************************************* //

@@ -1,0 +1,92 @@
+/*---------------------------------------------------------------------------*\
+Class
+    Foam::cfdDem::dragModel
+
+Description
+    Run-time selectable gas-particle drag law. A model returns the
+    per-particle drag coefficient
+        K_p = beta V_p / (1 - eps)          [kg/s]
+    so that the drag on particle p is F_p = K_p (u_g - v_p) (DESIGN.md
+    section 4), where beta is the interphase momentum exchange coefficient
+    per unit mixture volume. Returning K_p rather than beta lets a model
+    cancel the (1 - eps) factor analytically (no 0/0 for a lone particle).
+
+    Selected by `dragModel <name>;` in couplingProperties; a model with
+    parameters reads them from `<name>Coeffs`. To add a law: derive from
+    this class, implement K(), and register it with
+    addToRunTimeSelectionTable(dragModel, <class>, dictionary).
+
+\*---------------------------------------------------------------------------*/
+
+#ifndef cfdDem_dragModel_H
+#define cfdDem_dragModel_H
+
+#include "dictionary.H"
+#include "runTimeSelectionTables.H"
+#include "autoPtr.H"
+
+namespace Foam
+{
+namespace cfdDem
+{
+
+class dragModel
+{
+protected:
+
+        //- Gas density (kg/m^3) and dynamic viscosity (Pa s)
+        const scalar rhoGas_;
+        const scalar muGas_;
+
+
+public:
+
+    TypeName("dragModel");
+
+    declareRunTimeSelectionTable
+    (
+        autoPtr,
+        dragModel,
+        dictionary,
+        (const dictionary& couplingDict, scalar rhoGas, scalar muGas),
+        (couplingDict, rhoGas, muGas)
+    );
+
+
+    // Constructors
+
+        dragModel(scalar rhoGas, scalar muGas)
+        :
+            rhoGas_(rhoGas),
+            muGas_(muGas)
+        {}
+
+        static autoPtr<dragModel> New
+        (
+            const dictionary& couplingDict,
+            scalar rhoGas,
+            scalar muGas
+        );
+
+
+    virtual ~dragModel() = default;
+
+
+    // Member functions
+
+        //- K_p (kg/s) for gas volume fraction eps at the particle, slip
+        //  speed |u_g - v| (m/s), diameter d (m), particle type (from 1)
+        virtual scalar K
+        (
+            scalar eps,
+            scalar slip,
+            scalar d,
+            label type
+        ) const = 0;
+};
+
+
+} // End namespace cfdDem
+} // End namespace Foam
+
+#endif

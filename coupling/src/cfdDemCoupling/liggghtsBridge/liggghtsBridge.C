@@ -1,0 +1,272 @@
+#include "liggghtsBridge.H"
+#include "error.H"
+#include "Pstream.H"
+#include "OSspecific.H"
+
+#include <mpi.h>
+#include <unistd.h>
+#include <string>
+#include <vector>
+#include <sstream>
+#include <iomanip>
+
+#include "lammps.h"
+#include "input.h"
+#include "atom.h"
+#include "comm.h"
+#include "domain.h"
+#include "modify.h"
+#include "fix.h"
+#include "update.h"
+#include "library.h"
+
+// * * * * * * * * * * * * * * * * Constructors  * * * * * * * * * * * * * * //
+
+Foam::cfdDem::liggghtsBridge::liggghtsBridge
+(
+    const fileName& caseDir,
+    const fileName& script,
+    const labelVector& procGrid,
+    const fileName& restartFile
+)
+:
+    lmp_(nullptr),
+    ownsMpi_(false),
+    forceFix_(nullptr),
+    kFix_(nullptr),
+    accumFix_(nullptr),
+    needSetup_(true),
+    nStepsRun_(0),
+    timeStep_(0)
+{
+    // Without -parallel OpenFOAM leaves MPI alone, but LIGGGHTS needs it.
+    int mpiInitialised = 0;
+    MPI_Initialized(&mpiInitialised);
+    if (!mpiInitialised)
+    {
+        MPI_Init(nullptr, nullptr);
+        ownsMpi_ = true;
+    }
+
+    // LIGGGHTS opens the script's files (read_data, restart) relative to the
+    // working directory: work in the case folder.
+    if (::chdir(caseDir.c_str()) != 0)
+    {
+        FatalErrorInFunction
+            << "cannot change to case folder " << caseDir << exit(FatalError);
+    }
+    if (!isFile(script))
+    {
+        FatalErrorInFunction
+            << "LIGGGHTS script not found: " << caseDir/script
+            << exit(FatalError);
+    }
+
+    std::vector<std::string> args
+    {
+        "liggghts", "-log", "log.liggghts", "-screen", "none",
+        "-var", "px", std::to_string(procGrid.x()),
+        "-var", "py", std::to_string(procGrid.y()),
+        "-var", "pz", std::to_string(procGrid.z()),
+        "-var", "restart", restartFile
+    };
+    std::vector<char*> argv;
+    for (std::string& s : args)
+    {
+        argv.push_back(&s[0]);
+    }
+    lmp_ = new LAMMPS_NS::LAMMPS(int(argv.size()), argv.data(), MPI_COMM_WORLD);
+    lmp_->input->file(script.c_str());
+
+    if (lmp_->atom->radius == nullptr || lmp_->atom->rmass == nullptr)
+    {
+        FatalErrorInFunction
+            << "the LIGGGHTS script must use atom_style granular"
+            << exit(FatalError);
+    }
+    timeStep_ = lmp_->update->dt;
+
+    // Coupling fixes (see class description). The force is evaluated every
+    // DEM substep from the current particle velocity.
+    command("fix cfdForce all property/atom cfdForce vector no no no 0 0 0 0 0 0 0");
+    command("fix cfdK all property/atom cfdK scalar no yes no 0");
+    command("fix cfdAccum all property/atom cfdAccum vector no no yes 0 0 0 0 0 0 0");
+    const char* comp[3] = {"x", "y", "z"};
+    for (int d = 0; d < 3; ++d)
+    {
+        std::ostringstream os;
+        os  << "variable cfdF" << comp[d] << " atom "
+            << "f_cfdForce[1]*(f_cfdForce[" << 2 + d << "]-v" << comp[d]
+            << ")+f_cfdForce[" << 5 + d << "]";
+        command(os.str());
+    }
+    command("fix cfdDrag all addforce v_cfdFx v_cfdFy v_cfdFz");
+
+    auto findFix = [this](const char* id)
+    {
+        const int i = lmp_->modify->find_fix(id);
+        if (i < 0)
+        {
+            FatalErrorInFunction << "LIGGGHTS fix " << id << " missing"
+                << exit(FatalError);
+        }
+        return lmp_->modify->fix[i];
+    };
+    forceFix_ = findFix("cfdForce");
+    kFix_ = findFix("cfdK");
+    accumFix_ = findFix("cfdAccum");
+
+    // Set up neighbour lists and ghosts without moving anything.
+    command("run 0 post no");
+    needSetup_ = false;
+}
+
+
+// * * * * * * * * * * * * * * * * Destructor  * * * * * * * * * * * * * * * //
+
+Foam::cfdDem::liggghtsBridge::~liggghtsBridge()
+{
+    delete lmp_;
+    if (ownsMpi_ && !Pstream::parRun())
+    {
+        MPI_Finalize();
+    }
+}
+
+
+// * * * * * * * * * * * * * * * Member Functions  * * * * * * * * * * * * * //
+
+Foam::label Foam::cfdDem::liggghtsBridge::nLocal() const
+{
+    return lmp_->atom->nlocal;
+}
+
+Foam::label Foam::cfdDem::liggghtsBridge::nGhost() const
+{
+    return lmp_->atom->nghost;
+}
+
+Foam::label Foam::cfdDem::liggghtsBridge::nTypes() const
+{
+    return lmp_->atom->ntypes;
+}
+
+const double* const* Foam::cfdDem::liggghtsBridge::x() const
+{
+    return lmp_->atom->x;
+}
+
+const double* const* Foam::cfdDem::liggghtsBridge::v() const
+{
+    return lmp_->atom->v;
+}
+
+const double* Foam::cfdDem::liggghtsBridge::radius() const
+{
+    return lmp_->atom->radius;
+}
+
+const int* Foam::cfdDem::liggghtsBridge::type() const
+{
+    return lmp_->atom->type;
+}
+
+const int* Foam::cfdDem::liggghtsBridge::id() const
+{
+    return lmp_->atom->tag;
+}
+
+double Foam::cfdDem::liggghtsBridge::nGlobal() const
+{
+    return lammps_get_natoms(lmp_);
+}
+
+Foam::boundBox Foam::cfdDem::liggghtsBridge::subBox() const
+{
+    const double* lo = lmp_->domain->sublo;
+    const double* hi = lmp_->domain->subhi;
+    return boundBox(point(lo[0], lo[1], lo[2]), point(hi[0], hi[1], hi[2]));
+}
+
+const double* Foam::cfdDem::liggghtsBridge::scalarProperty
+(
+    const word& name
+) const
+{
+    LAMMPS_NS::Fix* fix = lmp_->modify->find_fix_property
+    (
+        name.c_str(), "property/atom", "scalar", 0, 0, "cfdDemFoam", false
+    );
+    return fix ? fix->vector_atom : nullptr;
+}
+
+void Foam::cfdDem::liggghtsBridge::updateGhosts()
+{
+    // Ghost velocities are half a step old after `run` (they travel with the
+    // positions before the final integration): resend x and v.
+    lmp_->comm->forward_comm();
+}
+
+double* Foam::cfdDem::liggghtsBridge::K()
+{
+    return kFix_->vector_atom;
+}
+
+void Foam::cfdDem::liggghtsBridge::sendKToGhosts()
+{
+    lmp_->comm->forward_comm_fix(kFix_);
+}
+
+double** Foam::cfdDem::liggghtsBridge::accum()
+{
+    return accumFix_->array_atom;
+}
+
+void Foam::cfdDem::liggghtsBridge::sumAccumToOwners()
+{
+    lmp_->comm->reverse_comm_fix(accumFix_);
+}
+
+void Foam::cfdDem::liggghtsBridge::setForce
+(
+    label i,
+    scalar K,
+    const vector& ug,
+    const vector& fo
+)
+{
+    double* row = forceFix_->array_atom[i];
+    row[0] = K;
+    row[1] = ug.x(); row[2] = ug.y(); row[3] = ug.z();
+    row[4] = fo.x(); row[5] = fo.y(); row[6] = fo.z();
+}
+
+void Foam::cfdDem::liggghtsBridge::run(label n)
+{
+    if (n <= 0) return;
+    std::ostringstream os;
+    os  << "run " << n << (needSetup_ ? " pre yes" : " pre no") << " post no";
+    command(os.str());
+    needSetup_ = false;
+    nStepsRun_ += n;
+}
+
+void Foam::cfdDem::liggghtsBridge::writeRestart(const fileName& file)
+{
+    if (Pstream::master())
+    {
+        mkDir(file.path());
+    }
+    command("write_restart " + file);
+    // write_restart re-runs the border exchange: set up again before stepping
+    needSetup_ = true;
+    command("run 0 post no");
+    needSetup_ = false;
+}
+
+void Foam::cfdDem::liggghtsBridge::command(const std::string& cmd)
+{
+    lmp_->input->one(cmd.c_str());
+}
+
+// ************************************************************************* //
