@@ -22,6 +22,7 @@ class ReportOutput:
     html: Path
     pdf: Path | None
     messages: list[str]
+    chapters: list["Chapter"]
 
 
 @dataclass(frozen=True)
@@ -111,4 +112,4 @@ def build_report(campaign_dir: Path, out_dir: Path | None = None, pdf: bool = Tr
         messages.append(message)
         if pdf_path is None and stale.is_file():
             stale.unlink()  # never leave a PDF of an earlier campaign state beside the new HTML
-    return ReportOutput(html, pdf_path, messages)
+    return ReportOutput(html, pdf_path, messages, context["chapters"])

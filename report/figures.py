@@ -32,7 +32,12 @@ DPI = 110
 class Figure:
     file: str  # relative to the report folder
     caption: str
-    has_experiment: bool
+    experiment_files: tuple[str, ...] = ()  # data files whose points are drawn
+    n_experiment_points: int = 0
+
+    @property
+    def has_experiment(self) -> bool:
+        return self.n_experiment_points > 0
 
 
 def _slug(text: str) -> str:
@@ -94,14 +99,16 @@ def _grid(n: int) -> tuple[plt.Figure, list[plt.Axes]]:
 
 def profile_figure(run: Run, quantity: str, profiles: list[dict[str, Any]], out_dir: Path) -> Figure:
     fig, axes = _grid(len(profiles))
-    any_exp = False
+    files: list[str] = []
+    n_points = 0
     for ax, q in zip(axes, profiles):
         x, mean, ci = _array(q.get("x")) * 1e3, _array(q.get("mean")), _array(q.get("ci95"))
         ax.errorbar(x, mean, yerr=ci if ci.size == mean.size else None, color=SIM_COLOUR, marker="s", ms=3.5,
                     lw=1.2, capsize=2.5, label="simulation, 95% CI")
         exp = experiment_points(q)
         if exp:
-            any_exp = True
+            files.append(exp[2])
+            n_points += exp[0].size
             ax.plot(exp[0] * 1e3, exp[1], label="experiment", **EXP_STYLE)
         ax.set_title(str(q.get("name")), fontsize=10)
         ax.set_xlabel("x [mm]")
@@ -111,14 +118,17 @@ def profile_figure(run: Run, quantity: str, profiles: list[dict[str, Any]], out_
     fig.suptitle(f"{run.case} {run.run_id}: {_words(quantity)}", fontsize=11)
     fig.tight_layout()
     rel = _save(fig, out_dir, f"{run.case}_{run.run_id}_{quantity}")
-    note = "against the experimental points" if any_exp else "simulation alone (no experimental data for these profiles)"
-    return Figure(rel, f"{run.case} {run.run_id}: {_words(quantity)} profiles, mean with 95% CI error bars, {note}.", any_exp)
+    note = (f"against the experimental points ({', '.join(files)})" if files
+            else "simulation alone (no experimental data for these profiles)")
+    return Figure(rel, f"{run.case} {run.run_id}: {_words(quantity)} profiles, mean with 95% CI error bars, {note}.",
+                  tuple(files), n_points)
 
 
 def curve_figure(case: str, name: str, curves: list[tuple[str, dict[str, Any]]], out_dir: Path, what: str) -> Figure:
     fig, ax = plt.subplots(figsize=(7.5, 4.2))
     colours = plt.get_cmap("tab10")
-    any_exp = False
+    files: list[str] = []
+    n_points = 0
     any_ci = False
     for i, (label, q) in enumerate(curves):
         t, mean, ci = _array(q.get("t")), _array(q.get("mean")), _array(q.get("ci95"))
@@ -129,7 +139,8 @@ def curve_figure(case: str, name: str, curves: list[tuple[str, dict[str, Any]]],
             ax.fill_between(t, mean - ci, mean + ci, color=colour, alpha=0.2, lw=0)
         exp = experiment_points(q)
         if exp:
-            any_exp = True
+            files.append(exp[2])
+            n_points += exp[0].size
             ax.plot(exp[0], exp[1], color=colour, label=f"{label} experiment", **{**EXP_STYLE, "mec": colour})
     ax.set_xlabel("time [s]")
     ax.set_ylabel(_axis_label(curves[0][1]))
@@ -139,8 +150,8 @@ def curve_figure(case: str, name: str, curves: list[tuple[str, dict[str, Any]]],
     fig.tight_layout()
     rel = _save(fig, out_dir, f"{case}_{what}_{name}")
     band = "shaded: 95% CI over replicates" if any_ci else "one replicate, no CI band"
-    note = "against the experimental points" if any_exp else "simulation alone (no experimental data)"
-    return Figure(rel, f"{case}: {_words(name)} over time per {what} ({band}), {note}.", any_exp)
+    note = f"against the experimental points ({', '.join(files)})" if files else "simulation alone (no experimental data)"
+    return Figure(rel, f"{case}: {_words(name)} over time per {what} ({band}), {note}.", tuple(files), n_points)
 
 
 def scalar_figure(case: str, name: str, points: list[tuple[str, dict[str, Any]]], out_dir: Path) -> Figure:
@@ -158,7 +169,7 @@ def scalar_figure(case: str, name: str, points: list[tuple[str, dict[str, Any]]]
     ax.legend(fontsize=8)
     fig.tight_layout()
     rel = _save(fig, out_dir, f"{case}_scalar_{name}")
-    return Figure(rel, f"{case}: {_words(name)} per run, mean with 95% CI error bars (simulation alone).", False)
+    return Figure(rel, f"{case}: {_words(name)} per run, mean with 95% CI error bars (simulation alone).")
 
 
 def case_figures(campaign: Campaign, case: str, out_dir: Path) -> list[Figure]:

@@ -47,20 +47,17 @@ class Tolerance:
 # these by several times the tolerance).
 TOLERANCES: dict[str, Tolerance] = {
     "void_fraction": Tolerance(0.01, 0.0, "gas volume fraction, absolute 0.01"),
-    "particle_velocity": Tolerance(0.02, 0.05, "m/s: 0.02 absolute or 5 %"),
-    "particle_velocity_fluctuation": Tolerance(0.02, 0.05, "m/s: 0.02 absolute or 5 %"),
+    "particle_vertical_velocity_std": Tolerance(0.02, 0.05, "m/s: 0.02 absolute or 5 %"),
+    "particle_vertical_velocity": Tolerance(0.02, 0.05, "m/s: 0.02 absolute or 5 %"),
     "particle_temperature": Tolerance(0.2, 0.0, "K: 0.2 absolute"),
     "segregation_index": Tolerance(0.03, 0.0, "dimensionless: 0.03 absolute"),
-    "mean_height": Tolerance(0.5e-3, 0.01, "m: 0.5 mm or 1 %"),
+    "particle_mean_height": Tolerance(0.5e-3, 0.01, "m: 0.5 mm or 1 %"),
 }
 DEFAULT_TOLERANCE = Tolerance(0.0, 0.02, "any other quantity: 2 % of the baseline value")
 
 
 def tolerance_for(quantity: str) -> Tolerance:
-    for key, tol in TOLERANCES.items():
-        if quantity == key or quantity.startswith(key):
-            return tol
-    return DEFAULT_TOLERANCE
+    return TOLERANCES.get(quantity, DEFAULT_TOLERANCE)
 
 
 def _as_list(value: Any) -> list[float | None]:

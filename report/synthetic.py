@@ -5,10 +5,6 @@ describe (run.json, monitor CSVs, timing.json, campaign.json, a minimal spec YAM
 case), with monitor series drawn from AR(1) noise around smooth profiles, so the
 statistics stage has something realistic to chew on. Not physics: test support only.
 
-``write_contract_results`` writes a campaign results.json following
-postproc/RESULTS.md with plain NOBM, for tests that exercise only the report /
-compare stage (which reads results files only).
-
     python -m report.synthetic OUT_DIR    # write a synthetic smoke campaign
 """
 
@@ -23,9 +19,7 @@ from pathlib import Path
 from typing import Any
 
 import numpy as np
-from scipy import stats
 
-from report.paths import data_dir
 
 
 @dataclass(frozen=True)
@@ -36,6 +30,7 @@ class SyntheticRun:
 
 
 MULLER_WIDTH = 0.044
+GOLDSCHMIDT_COUNTS = {0.25: (29400, 20000), 0.75: (88200, 6700)}  # report eqs. 5-6, small then large
 LINK_WIDTH = 0.154
 AVERAGING = {"discard": 0.2, "batch_length": 0.2, "n_batches": 4}
 END_TIME = AVERAGING["discard"] + AVERAGING["batch_length"] * AVERAGING["n_batches"]
@@ -138,7 +133,8 @@ def _monitors_for(run: SyntheticRun, rng: np.random.Generator, folder: Path) -> 
         separation = 0.5 if x1 < 0.5 else 0.05  # the X_1 = 0.25 mixture segregates
         y_large = 0.08 - 0.01 * separation * (1 - np.exp(-t)) + ar1(rng, len(t), 0.5, 0.001)
         y_small = 0.08 + 0.04 * separation * (1 - np.exp(-t)) + ar1(rng, len(t), 0.5, 0.001)
-        rows = np.column_stack([t, np.full_like(t, 29400.0), y_small, np.full_like(t, 20000.0), y_large])
+        n_small, n_large = GOLDSCHMIDT_COUNTS[x1]
+        rows = np.column_stack([t, np.full_like(t, n_small), y_small, np.full_like(t, n_large), y_large])
         _write_csv(folder / "monitors" / "typeHeights.csv", ["time", "n_1", "ymean_1", "n_2", "ymean_2"], rows)
         monitors.append({"name": "typeHeights", "type": "particleTypeHeight", "file": "monitors/typeHeights.csv",
                          "interval": 0.05, "quantity": "mean_height"})
@@ -155,6 +151,14 @@ def _monitors_for(run: SyntheticRun, rng: np.random.Generator, folder: Path) -> 
         monitors.append({"name": "meanTemperature", "type": "particleScalarMean", "file": "monitors/meanTemperature.csv",
                          "interval": 0.01, "quantity": "particle_temperature", "field": "temperature"})
     return monitors
+
+
+def _particle_types(run: SyntheticRun) -> list[dict[str, Any]]:
+    if run.case == "goldschmidt":
+        n_small, n_large = GOLDSCHMIDT_COUNTS[run.conditions["X_1"]]
+        return [{"type": 1, "diameter": 0.00151, "density": 2525.0, "count": n_small},
+                {"type": 2, "diameter": 0.00249, "density": 2525.0, "count": n_large}]
+    return [{"type": 1, "diameter": 0.0012, "density": 1000.0, "count": 9144}]
 
 
 SPEC_TEMPLATE: dict[str, dict[str, Any]] = {
@@ -196,7 +200,7 @@ def write_campaign(root: Path, seeds: int = 1, with_specs: bool = True, tier: st
             "spec_file": str(spec_file), "spec_hash": f"sha256:{hash((run.case, 'spec')) & 0xFFFFFFFF:08x}",
             "conditions": run.conditions, "np": 1, "solver": "standin", "end_time": END_TIME,
             "averaging": AVERAGING, "monitors": monitors,
-            "particle_types": [{"type": 1, "diameter": 0.0012, "density": 1000.0, "count": 9144}],
+            "particle_types": _particle_types(run),
             "estimated_cost_s": 10.0 + i,
         }
         (folder / "run.json").write_text(json.dumps(manifest, indent=1))
@@ -213,121 +217,6 @@ def write_campaign(root: Path, seeds: int = 1, with_specs: bool = True, tier: st
     }
     (root / "campaign.json").write_text(json.dumps(manifest, indent=1))
     return root
-
-
-# ---------------------------------------------------------------- contract results
-
-
-def _nobm(samples: np.ndarray, t: np.ndarray, averaging: dict[str, float]) -> tuple[float, float, int]:
-    """Mean of batch means and Student-t 95 % half-width (DESIGN.md section 6)."""
-    b = int(averaging["n_batches"])
-    start, length = averaging["discard"], averaging["batch_length"]
-    means = []
-    for k in range(b):
-        sel = (t > start + k * length - 1e-12) & (t <= start + (k + 1) * length + 1e-12) & np.isfinite(samples)
-        if sel.any():
-            means.append(float(np.mean(samples[sel])))
-    if len(means) < 2:
-        return float("nan"), float("nan"), len(means)
-    arr = np.asarray(means)
-    half = float(stats.t.ppf(0.975, len(arr) - 1) * arr.std(ddof=1) / math.sqrt(len(arr)))
-    return float(arr.mean()), half, len(arr)
-
-
-MULLER_FILES = {  # (run_id, quantity) -> [(elevation m, file)] in the data directory
-    ("U0.6", "void_fraction"): [(0.0164, "muller/U0.6_voidfraction_y16.4mm.csv"), (0.0312, "muller/U0.6_voidfraction_y31.2mm.csv")],
-    ("U0.9", "void_fraction"): [(0.0164, "muller/U0.9_voidfraction_y16.4mm.csv"), (0.0312, "muller/U0.9_voidfraction_y31.2mm.csv")],
-    ("U0.9", "particle_velocity"): [(0.015, "muller/U0.9_velocity_y15mm.csv"), (0.025, "muller/U0.9_velocity_y25mm.csv"),
-                                    (0.035, "muller/U0.9_velocity_y35mm.csv")],
-}
-
-
-def _experiment(case: str, run_id: str, quantity: str, elevation: float, x: list[float], mean: list[float],
-                ci: list[float]) -> dict[str, Any] | None:
-    root = data_dir()
-    choices = MULLER_FILES.get((run_id, quantity)) if case == "muller" else None
-    if root is None or not choices:
-        return None
-    rel = min(choices, key=lambda c: abs(c[0] - elevation))[1]
-    if not (root / rel).is_file():
-        return None
-    data = np.genfromtxt(root / rel, delimiter=",", names=True)
-    xe, ve = data[data.dtype.names[0]], data[data.dtype.names[1]]
-    sim = np.interp(xe, x, mean)
-    band = np.interp(xe, x, ci)
-    return {"file": rel, "x": xe.tolist(), "value": ve.tolist(),
-            "rms_difference": float(np.sqrt(np.mean((sim - ve) ** 2))), "mean_bias": float(np.mean(sim - ve)),
-            "fraction_inside_ci": float(np.mean(np.abs(sim - ve) <= band))}
-
-
-def run_contract_results(folder: Path, wall_time_s: float | None) -> dict[str, Any]:
-    manifest = json.loads((folder / "run.json").read_text())
-    averaging = manifest["averaging"]
-    quantities: list[dict[str, Any]] = []
-    for mon in manifest["monitors"]:
-        data = np.genfromtxt(folder / mon["file"], delimiter=",", names=True)
-        t = data["time"]
-        if mon["type"] in ("gasVolumeFraction", "particleVelocity"):
-            col = "eps_{k}" if mon["type"] == "gasVolumeFraction" else "uy_{k}"
-            stats_k = [_nobm(data[col.format(k=k)], t, averaging) for k in range(len(mon["x_centres"]))]
-            mean = [s[0] for s in stats_k]
-            ci = [s[1] for s in stats_k]
-            name = mon["name"].replace("voidfraction", "void_fraction")
-            q: dict[str, Any] = {
-                "name": name, "kind": "profile", "quantity": mon["quantity"],
-                "unit": "-" if mon["quantity"] == "void_fraction" else "m/s",
-                "x": mon["x_centres"], "mean": mean, "ci95": ci,
-                "diagnostics": [{"n_batches": s[2], "batch_length": averaging["batch_length"], "warnings":
-                                 ["fewer than 10 batches"]} for s in stats_k],
-                "inputs": {"monitor": mon["file"], **averaging},
-            }
-            exp = _experiment(manifest["case"], manifest["run_id"], mon["quantity"], mon["elevation"],
-                              mon["x_centres"], mean, ci)
-            if exp:
-                q["experiment"] = exp
-            quantities.append(q)
-        elif mon["type"] == "particleTypeHeight":
-            x1 = manifest["conditions"]["X_1"]
-            s_ratio = data["ymean_1"] / data["ymean_2"]
-            s_max = (2 - x1) / (1 - x1)  # report eq. 4
-            quantities.append({"name": "segregation_index", "kind": "curve", "quantity": "segregation_index",
-                               "unit": "-", "t": t.tolist(), "mean": ((s_ratio - 1) / (s_max - 1)).tolist(),
-                               "ci95": None, "inputs": {"monitor": mon["file"]}})
-        else:
-            quantities.append({"name": "mean_particle_temperature", "kind": "curve",
-                               "quantity": "particle_temperature", "unit": "K", "t": t.tolist(),
-                               "mean": data["mean_temperature"].tolist(), "ci95": None,
-                               "inputs": {"monitor": mon["file"]}})
-            m, c, b = _nobm(data["mean_temperature"], t, averaging)
-            quantities.append({"name": "time_averaged_particle_temperature", "kind": "scalar",
-                               "quantity": "particle_temperature", "unit": "K", "mean": m, "ci95": c,
-                               "diagnostics": [{"n_batches": b, "warnings": []}], "inputs": {"monitor": mon["file"]}})
-    return {"schema": 1, "case": manifest["case"], "run_id": manifest["run_id"], "tier": manifest["tier"],
-            "spec_hash": manifest["spec_hash"], "wall_time_s": wall_time_s, "quantities": quantities}
-
-
-def write_contract_results(campaign: Path) -> Path:
-    """campaign results.json per postproc/RESULTS.md, for report/compare-only tests."""
-    manifest = json.loads((campaign / "campaign.json").read_text())
-    walls = {f"{r['case']}/{r['run_id']}": r.get("wall_time_s") for r in manifest["runs"]}
-    runs = [run_contract_results(f.parent, walls.get(f"{f.parent.parent.name}/{f.parent.name}"))
-            for f in sorted(campaign.glob("*/*/run.json"))]
-    groups = []
-    for x1 in (0.25, 0.75):
-        members = [r for r in runs if r["case"] == "goldschmidt" and r["run_id"].startswith(f"X1_{x1}_")]
-        if not members:
-            continue
-        curves = np.asarray([next(q for q in r["quantities"] if q["name"] == "segregation_index")["mean"] for r in members])
-        n = len(members)
-        ci = (stats.t.ppf(0.975, n - 1) * curves.std(axis=0, ddof=1) / math.sqrt(n)).tolist() if n > 1 else None
-        groups.append({"case": "goldschmidt", "group": f"X1_{x1}", "runs": [r["run_id"] for r in members],
-                       "quantities": [{"name": "segregation_index", "kind": "curve", "quantity": "segregation_index",
-                                       "unit": "-", "t": members[0]["quantities"][0]["t"],
-                                       "mean": curves.mean(axis=0).tolist(), "ci95": ci, "n_replicates": n}]})
-    out = {"schema": 1, "campaign": campaign.name, "tier": manifest["tier"], "runs": runs, "replicate_groups": groups}
-    path = campaign / "results.json"
-    path.write_text(json.dumps(out, indent=1))
-    return path
 
 
 if __name__ == "__main__":

@@ -1,8 +1,8 @@
 """`harness compare`: regression of a campaign against a baseline (DESIGN.md section 8).
 
 The campaigns are synthetic (report.synthetic writes run folders per
-harness/RUN_FOLDER.md and a results.json per postproc/RESULTS.md); the command is
-run for real as a subprocess.
+harness/RUN_FOLDER.md), post-processed by the real postproc into results.json; the
+command is run for real as a subprocess.
 """
 
 from __future__ import annotations
@@ -17,13 +17,14 @@ from typing import Any
 import pytest
 
 from report.regression import compare_quantity, compare_results, tolerance_for
-from report.synthetic import write_campaign, write_contract_results
+import postproc
+from report.synthetic import write_campaign
 
 
 @pytest.fixture(scope="module")
 def campaign(tmp_path_factory: pytest.TempPathFactory) -> Path:
     root = write_campaign(tmp_path_factory.mktemp("cmp") / "smoke")
-    write_contract_results(root)
+    postproc.campaign_results(root)
     return root
 
 

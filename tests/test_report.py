@@ -1,0 +1,139 @@
+"""`harness report` on synthetic campaigns (run folders per harness/RUN_FOLDER.md,
+post-processed by the real postproc): HTML and PDF, chapters, figures, experiment."""
+
+from __future__ import annotations
+
+import csv
+import json
+import re
+import shutil
+import subprocess
+import sys
+from pathlib import Path
+
+import pytest
+
+from report.build import build_report
+from report.paths import data_dir
+from report.synthetic import write_campaign
+
+CASES = ("muller", "link", "goldschmidt", "patil", "li_janssen")
+
+
+def _harness(*args: str) -> subprocess.CompletedProcess[str]:
+    return subprocess.run([sys.executable, "-m", "harness", *args], capture_output=True, text=True, timeout=600)
+
+
+@pytest.fixture(scope="module")
+def built(tmp_path_factory: pytest.TempPathFactory) -> tuple[Path, Path, subprocess.CompletedProcess[str]]:
+    root = tmp_path_factory.mktemp("rep")
+    campaign = write_campaign(root / "smoke")
+    assert not (campaign / "results.json").exists()  # the report must run the post-processing
+    proc = _harness("report", "--campaign", str(campaign), "--out", str(root / "out"))
+    return campaign, root / "out", proc
+
+
+def _chapters(html: str) -> dict[str, str]:
+    parts = re.split(r'<section id="(case-[a-z_]+)" class="chapter">', html)
+    return {parts[i].removeprefix("case-"): parts[i + 1].split("</section>")[0] for i in range(1, len(parts), 2)}
+
+
+def test_report_writes_html_and_pdf(built: tuple[Path, Path, subprocess.CompletedProcess[str]]) -> None:
+    campaign, out, proc = built
+    assert proc.returncode == 0, proc.stderr
+    assert (campaign / "results.json").is_file(), "postproc was not run"
+    assert (out / "index.html").is_file()
+    assert shutil.which("pdflatex"), "pdflatex missing: make setup installs texlive-latex-recommended"
+    pdf = out / "report.pdf"
+    assert pdf.is_file() and pdf.read_bytes()[:5] == b"%PDF-"
+    assert str(out / "index.html") in proc.stdout
+
+
+def test_five_chapters_each_with_a_figure_that_exists(built: tuple[Path, Path, subprocess.CompletedProcess[str]]) -> None:
+    _, out, _ = built
+    chapters = _chapters((out / "index.html").read_text())
+    assert list(chapters) == list(CASES)
+    for case, body in chapters.items():
+        sources = re.findall(r'<img src="([^"]+)"', body)
+        assert sources, f"chapter {case} has no figure"
+        for src in sources:
+            assert not src.startswith(("http:", "https:", "/")), src  # relative, no external resources
+            assert (out / src).is_file() and (out / src).stat().st_size > 5000, src
+    assert "<link" not in (out / "index.html").read_text()  # CSS inline, nothing fetched
+
+
+def test_chapters_carry_spec_parameters_notes_and_metrics(built: tuple[Path, Path, subprocess.CompletedProcess[str]]) -> None:
+    _, out, _ = built
+    chapters = _chapters((out / "index.html").read_text())
+    muller = chapters["muller"]
+    assert "particles.diameter" in muller and "1.2 mm" in muller  # from the spec YAML
+    assert "synthetic muller spec for tests" in muller  # the spec's notes
+    assert "RMS" in muller and "% of points in CI" in muller  # agreement metrics
+    for case in ("link", "goldschmidt", "patil", "li_janssen"):
+        assert "No experimental data for this case" in chapters[case], case
+
+
+def test_muller_figures_show_the_experimental_points(tmp_path: Path) -> None:
+    root = data_dir()
+    if root is None or not (root / "muller").is_dir():
+        pytest.skip("no Muller data in the data directory ($HARNESS_DATA_DIR or ../shared/validation-data)")
+    campaign = write_campaign(tmp_path / "smoke")
+    result = build_report(campaign, tmp_path / "out", pdf=False)
+    muller = next(ch for ch in result.chapters if ch.case == "muller")
+    by_file = {Path(f.file).stem: f for f in muller.figures}
+    void_u09 = by_file["muller_U0.9_void_fraction"]
+    expected = [f"muller/U0.9_voidfraction_y{e}mm.csv" for e in ("16.4", "31.2")]
+    assert sorted(Path(p).name for p in void_u09.experiment_files) == sorted(Path(p).name for p in expected)
+    n_rows = sum(sum(1 for _ in csv.reader((root / f).open())) - 1 for f in expected)
+    assert void_u09.n_experiment_points == n_rows
+    assert by_file["muller_U0.9_particle_vertical_velocity"].n_experiment_points > 0
+    assert by_file["muller_U0.6_void_fraction"].n_experiment_points > 0
+    # no velocity data at U = 0.6 m/s: that figure is the simulation alone and says so
+    alone = by_file["muller_U0.6_particle_vertical_velocity"]
+    assert alone.n_experiment_points == 0 and "simulation alone" in alone.caption
+
+
+def test_missing_spec_verification_and_comparison_are_stated(tmp_path: Path) -> None:
+    campaign = write_campaign(tmp_path / "smoke")
+    shutil.rmtree(campaign / "_specs" / "patil")
+    result = build_report(campaign, tmp_path / "out", pdf=False)
+    html = result.html.read_text()
+    patil = _chapters(html)["patil"]
+    assert "Spec file not available" in patil and "is absent" in patil
+    assert "Verification was not run" in html
+    assert "No regression comparison" in html
+
+
+def test_verification_and_comparison_appear(tmp_path: Path) -> None:
+    campaign = write_campaign(tmp_path / "smoke")
+    checks = [
+        {"name": "binary_collision_restitution", "value": 0.951, "reference": 0.95, "tolerance": 0.0095, "unit": "-", "passed": True},
+        {"name": "ergun_pressure_drop", "value": 1210.0, "reference": 1100.0, "tolerance": 55.0, "unit": "Pa/m", "passed": False},
+    ]
+    (campaign / "verification.json").write_text(json.dumps(checks))
+    import postproc
+
+    postproc.campaign_results(campaign)
+    baseline = tmp_path / "baseline"
+    baseline.mkdir()
+    shutil.copy(campaign / "results.json", baseline / "results.json")
+    assert _harness("compare", "--campaign", str(campaign), "--baseline", str(baseline)).returncode == 0
+    html = build_report(campaign, tmp_path / "out", pdf=False).html.read_text()
+    section = html.split('<section id="verification">')[1].split("</section>")[0]
+    assert "binary_collision_restitution" in section and "ergun_pressure_drop" in section
+    assert '<tr class="fail">' in section and '<tr class="pass">' in section
+    assert "Regression verdict: PASS" in html
+
+
+def test_pdf_pages_render(built: tuple[Path, Path, subprocess.CompletedProcess[str]], artifacts_dir: Path) -> None:
+    _, out, _ = built
+    if not shutil.which("pdftoppm"):
+        pytest.skip("pdftoppm (poppler-utils) not installed")
+    prefix = artifacts_dir / "report_pdf_page"
+    subprocess.run(["pdftoppm", "-png", "-r", "60", "-f", "1", "-l", "4", str(out / "report.pdf"), str(prefix)],
+                   check=True, timeout=120)
+    pages = sorted(artifacts_dir.glob("report_pdf_page-*.png"))
+    assert len(pages) >= 4
+    text = subprocess.run(["pdftotext", str(out / "report.pdf"), "-"], capture_output=True, text=True, check=True).stdout
+    for title in ("Müller", "Link", "Goldschmidt", "Patil", "Li-Janssen", "Verification", "Performance", "Provenance"):
+        assert title in text, title
