@@ -62,7 +62,8 @@ def test_failed_runs_are_recorded_and_the_others_go_on(tmp_path: Path) -> None:
         "fatal": (["--fatal-at", "0.1"], "FOAM FATAL ERROR"),
     }
     for run_id, (args, _) in failing.items():
-        make_standin_run(tmp_path, "bad", run_id, solver_args=args, end_time=0.3)
+        # Long enough that a diverging run which keeps going is visibly cut short.
+        make_standin_run(tmp_path, "bad", run_id, solver_args=args, end_time=1.0)
     good = make_standin_run(tmp_path, "good", "ok", end_time=0.3)
 
     proc = harness_run(tmp_path, "--no-progress")
@@ -75,11 +76,16 @@ def test_failed_runs_are_recorded_and_the_others_go_on(tmp_path: Path) -> None:
         assert record["state"] == "failed", run_id
         assert reason in record["failure"], (run_id, record["failure"])
         # The stored tail is the end of that run's own log, and it is printed too.
-        assert "Time = 0.1" in record["log_tail"], (run_id, record["log_tail"])
+        log_lines = [ln for ln in (tmp_path / "bad" / run_id / "log.standinFoam").read_text()
+                     .splitlines() if ln.strip()]
+        assert record["log_tail"].splitlines() == log_lines[-30:], run_id
+        assert "Time = " in record["log_tail"]
         assert f"bad/{run_id}: FAILED" in proc.stderr
+        assert record["log_tail"].splitlines()[-1] in proc.stderr
     # A diverging solver that keeps going is stopped, not left to run to the end.
-    nan_times = monitor_times(tmp_path / "bad/nan/monitors/probe.csv")
-    assert max(nan_times) < 0.3
+    for run_id in ("nan", "courant"):
+        times = monitor_times(tmp_path / "bad" / run_id / "monitors/probe.csv")
+        assert max(times) < 1.0, run_id
 
 
 def test_finished_runs_are_not_redone(tmp_path: Path) -> None:
@@ -120,15 +126,42 @@ def test_progress_bars_show_simulated_time(tmp_path: Path) -> None:
     assert "campaign: 100%" in proc.stderr
 
 
-def test_missing_generator_or_runs_is_a_clear_error(tmp_path: Path) -> None:
+def test_commands_that_cannot_start_or_prepare_that_fails(tmp_path: Path) -> None:
+    missing = make_standin_run(tmp_path, "x", "missing")
+    spec = json.loads((missing / "run.json").read_text())
+    spec["commands"]["solve"] = [["cfdDemFoamThatIsNotBuilt", "-parallel"]]
+    (missing / "run.json").write_text(json.dumps(spec))
+    bad_prepare = make_standin_run(tmp_path, "x", "prepare")
+    spec = json.loads((bad_prepare / "run.json").read_text())
+    spec["commands"]["prepare"] = [[sys.executable, "-c", "print('no mesh'); raise SystemExit(4)"]]
+    (bad_prepare / "run.json").write_text(json.dumps(spec))
+
+    proc = harness_run(tmp_path, "--no-progress")
+    assert proc.returncode == 1
+    runs = manifest(tmp_path)["runs"]
+    assert runs["x/missing"]["failure"].startswith("cannot start cfdDemFoamThatIsNotBuilt")
+    assert runs["x/prepare"]["failure"].startswith("prepare step ")
+    assert runs["x/prepare"]["exit_status"] == 4 and "no mesh" in runs["x/prepare"]["log_tail"]
+    # The solve step did not run after a failed prepare, and prepare is not marked done.
+    assert not (bad_prepare / "log.standinFoam").exists()
+    assert json.loads((bad_prepare / "harness-run.json").read_text())["prepared"] is False
+
+
+def test_an_empty_campaign_is_generated_first(tmp_path: Path) -> None:
     import importlib.util
 
-    proc = harness_run(tmp_path / "empty", "--no-progress")
     if importlib.util.find_spec("harness.generate") is None:
-        assert proc.returncode == 3
-        assert "harness.generate" in proc.stderr
-    else:
-        pytest.skip("the generator exists; its own tests cover generation")
+        from harness.execution.discover import GenerateUnavailable, campaign_runs
+
+        with pytest.raises(GenerateUnavailable, match="generate_campaign"):
+            campaign_runs(tmp_path, "smoke", case="muller")
+        return
+    from harness.execution.discover import campaign_runs
+
+    runs = campaign_runs(tmp_path, "smoke", case="muller")
+    assert runs and all((r / "run.json").is_file() for r in runs)
+    assert {json.loads((r / "run.json").read_text())["case"] for r in runs} == {"muller"}
+    assert campaign_runs(tmp_path, "smoke", case="muller") == runs  # not generated twice
 
 
 # --- log reading (pure functions) -------------------------------------------

@@ -7,7 +7,12 @@ import sys
 from pathlib import Path
 
 from harness.campaign import load_manifest
-from harness.execution.discover import GenerateUnavailable, campaign_runs, default_campaign
+from harness.execution.discover import (
+    CampaignSpecError,
+    GenerateUnavailable,
+    campaign_runs,
+    default_campaign,
+)
 from harness.execution.local import LocalRunner, TierMismatch, prepare_manifest
 from harness.execution.runfolder import RunFolderError
 
@@ -37,7 +42,7 @@ def run(args: argparse.Namespace) -> int:
     except GenerateUnavailable as err:
         print(f"harness run: {err}", file=sys.stderr)
         return 3
-    except (RunFolderError, TierMismatch) as err:
+    except (RunFolderError, TierMismatch, CampaignSpecError) as err:
         print(f"harness run: {err}", file=sys.stderr)
         return 2
 

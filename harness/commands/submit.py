@@ -7,7 +7,12 @@ import sys
 from pathlib import Path
 
 from harness.campaign import RunState, load_manifest
-from harness.execution.discover import GenerateUnavailable, campaign_runs, default_campaign
+from harness.execution.discover import (
+    CampaignSpecError,
+    GenerateUnavailable,
+    campaign_runs,
+    default_campaign,
+)
 from harness.execution.local import TierMismatch, prepare_manifest
 from harness.execution.runfolder import RunFolderError, load_run_spec, load_run_state, run_key
 from harness.execution.slurm import (
@@ -68,7 +73,7 @@ def run(args: argparse.Namespace) -> int:
     except GenerateUnavailable as err:
         print(f"harness submit: {err}", file=sys.stderr)
         return 3
-    except (RunFolderError, TierMismatch, ValueError) as err:
+    except (RunFolderError, TierMismatch, CampaignSpecError, ValueError) as err:
         print(f"harness submit: {err}", file=sys.stderr)
         return 2
     except SlurmError as err:

@@ -12,6 +12,10 @@ class GenerateUnavailable(RuntimeError):
     """`harness.generate.generate_campaign` (the case-spec issue) is not there yet."""
 
 
+class CampaignSpecError(ValueError):
+    """A case spec is invalid, so the campaign could not be generated."""
+
+
 def default_campaign(tier: str) -> Path:
     return Path("campaigns") / tier
 
@@ -28,7 +32,15 @@ def generate_runs(tier: str, out: Path, case: str | None, np: int) -> list[Path]
             f"available ({err}); generate the campaign first (harness generate --tier "
             f"{tier} --out {out}) once the case specs have landed"
         ) from None
-    return [Path(p) for p in generate_campaign(tier, out, case=case, np=np)]
+    try:
+        from harness.specs import SpecError  # with the generator; absent without it
+    except ImportError:
+        SpecError = ()  # type: ignore[assignment,misc]
+    try:
+        written = generate_campaign(tier, out, case=case, np=np, progress=True)
+    except SpecError as err:  # type: ignore[misc]
+        raise CampaignSpecError(str(err)) from None
+    return [Path(p) for p in written]
 
 
 def campaign_runs(

@@ -41,6 +41,8 @@ LOG_TAIL_LINES = 30
 POLL_S = 0.25
 # After asking a diverged solver to stop, wait this long before killing it.
 TERMINATE_GRACE_S = 10.0
+# The shell's status for "command not found", for a command that could not start.
+COMMAND_NOT_STARTED = 127
 
 
 class Interrupted(Exception):
@@ -127,8 +129,9 @@ class RunExecutor:
     def _run_logged(
         self, command: list[str], log: Path, env: Mapping[str, str], append: bool
     ) -> tuple[int, str | None, int]:
-        """Run a command with its output in ``log``; returns (returncode,
-        divergence reason or None, byte offset where this command's output starts)."""
+        """Run a command with its output in ``log``; returns (returncode, what went
+        wrong besides the exit status (divergence, could not start) or None, byte
+        offset where this command's output starts)."""
         mode = "ab" if append else "wb"
         with open(log, mode) as out:
             start = out.tell()
@@ -138,9 +141,15 @@ class RunExecutor:
             )
             out.flush()
             watcher = LogWatcher(log, offset=out.tell())
-            proc = subprocess.Popen(
-                command, cwd=self.run_dir, env=dict(env), stdout=out, stderr=subprocess.STDOUT
-            )
+            try:
+                proc = subprocess.Popen(
+                    command, cwd=self.run_dir, env=dict(env), stdout=out,
+                    stderr=subprocess.STDOUT,
+                )
+            except OSError as err:  # not found / not executable: say so in the log
+                out.write(f"harness: cannot start {command[0]}: {err.strerror} "
+                          "(not built or not on PATH? see coupling/Allwmake)\n".encode())
+                return COMMAND_NOT_STARTED, f"cannot start {command[0]}: {err.strerror}", start
             try:
                 while proc.poll() is None:
                     time.sleep(POLL_S)
@@ -152,7 +161,8 @@ class RunExecutor:
             except BaseException:
                 _stop(proc)
                 raise
-        return proc.returncode, watcher.divergence, start
+        problem = f"diverged: {watcher.divergence}" if watcher.divergence is not None else None
+        return proc.returncode, problem, start
 
     def _fail(self, reason: str, log: Path, start: int, exit_status: int | None) -> None:
         self.state.state = RunState.failed
@@ -163,9 +173,10 @@ class RunExecutor:
     def _prepare(self, env: Mapping[str, str]) -> bool:
         for command in self.spec.commands.prepare:
             log = self.run_dir / f"log.{Path(command[0]).name}"
-            rc, _, start = self._run_logged(command, log, env, append=False)
+            rc, problem, start = self._run_logged(command, log, env, append=False)
             if rc != 0:
-                self._fail(f"prepare step {command[0]}: {_describe_exit(rc)}", log, start, rc)
+                reason = problem or _describe_exit(rc)
+                self._fail(f"prepare step {command[0]}: {reason}", log, start, rc)
                 return False
         self.state.prepared = True
         self.state.prepared_at = now_iso()
@@ -177,9 +188,9 @@ class RunExecutor:
         truncate_monitors(self.run_dir, self.spec, restart)
         log = solver_log_path(self.run_dir, self.spec)
         for command in self.spec.commands.solve:
-            rc, divergence, start = self._run_logged(command, log, env, append=True)
-            if divergence is not None:
-                self._fail(f"diverged: {divergence}", log, start, rc)
+            rc, problem, start = self._run_logged(command, log, env, append=True)
+            if problem is not None:
+                self._fail(problem, log, start, rc)
                 return False
             if rc != 0:
                 self._fail(f"solver {_describe_exit(rc)}", log, start, rc)
