@@ -16,6 +16,7 @@ import pytest
 from slurm_cluster import SlurmCluster, slurm_cluster  # noqa: F401  (fixture)
 from standin.runs import expected_sample_times, make_standin_run, monitor_times
 
+from harness.execution.runfolder import latest_written_time
 from harness.execution.slurm import batch_script, check_time_limit
 
 REPO_ROOT = Path(__file__).resolve().parent.parent
@@ -120,3 +121,36 @@ def test_time_limit_is_checked() -> None:
     assert check_time_limit("2-00:00:00") == "2-00:00:00"
     with pytest.raises(ValueError, match="HH:MM:SS"):
         check_time_limit("90 minutes")
+
+
+@pytest.mark.slurm
+def test_cancelled_job_resumes_on_resubmit(
+    slurm_cluster: SlurmCluster, tmp_path: Path  # noqa: F811
+) -> None:
+    campaign = tmp_path / "campaign"
+    run_dir = make_standin_run(campaign, "muller", "U0.9", end_time=2.0, write_interval=0.1,
+                               step_sleep=0.02)
+    proc = harness(slurm_cluster, "submit", "--tier", "smoke", "--campaign", str(campaign))
+    assert proc.returncode == 0, proc.stdout + proc.stderr
+    job_id = json.loads((campaign / "campaign.json").read_text())["submissions"][0]["job_id"]
+
+    deadline = time.monotonic() + WAIT_S
+    while latest_written_time(run_dir) < 0.3:
+        assert time.monotonic() < deadline, "the job never got going\n" + slurm_cluster.log_tails()
+        time.sleep(0.2)
+    subprocess.run(["scancel", job_id], check=True, env=slurm_cluster.env)
+    rows = wait_until_done(slurm_cluster, campaign, 1)
+    assert rows[0]["state"] == "failed" and "interrupted" in rows[0]["failure"], rows
+    restart = latest_written_time(run_dir)
+    assert 0.3 <= restart < 2.0
+
+    again = harness(slurm_cluster, "submit", "--tier", "smoke", "--campaign", str(campaign))
+    assert again.returncode == 0 and "1 run(s)" in again.stdout, again.stdout + again.stderr
+    rows = wait_until_done(slurm_cluster, campaign, 1)
+    assert rows[0]["state"] == "finished", rows
+    assert rows[0]["attempts"] == 2
+    assert f"startTime {restart:.6g}," in (run_dir / "log.standinFoam").read_text()
+    for name, interval in (("probe", 0.02), ("bed", 0.05)):
+        assert monitor_times(run_dir / "monitors" / f"{name}.csv") == expected_sample_times(
+            2.0, interval)
+    assert (run_dir / "prepare-calls.txt").read_text().count("prepare") == 1
