@@ -80,12 +80,12 @@ void Foam::cfdDem::couplingTimer::write
         << "  \"end_time\": " << endTime << ",\n"
         << "  \"n_gas_steps\": " << nGasSteps << ",\n"
         << "  \"n_dem_steps\": " << nDemSteps << ",\n"
-        << "  \"wall_s\": " << maxCol(0) << ",\n"
+        << "  \"wall_time_s\": " << maxCol(0) << ",\n"
         << "  \"dem_s\": " << maxCol(1) << ",\n"
         << "  \"gas_s\": " << maxCol(2) << ",\n"
         << "  \"coupling_s\": " << maxCol(3) << ",\n"
         << "  \"io_s\": " << maxCol(4) << ",\n"
-        << "  \"per_rank\": {\"wall_s\": " << col(0) << ", \"dem_s\": " << col(1)
+        << "  \"per_rank\": {\"wall_time_s\": " << col(0) << ", \"dem_s\": " << col(1)
         << ", \"gas_s\": " << col(2) << ", \"coupling_s\": " << col(3)
         << ", \"io_s\": " << col(4) << "},\n"
         << "  \"peak_rss_mb\": " << col(5) << "\n"

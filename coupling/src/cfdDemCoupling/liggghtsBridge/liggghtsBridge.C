@@ -4,6 +4,7 @@
 #include "OSspecific.H"
 
 #include <mpi.h>
+#include <fenv.h>
 #include <unistd.h>
 #include <string>
 #include <vector>
@@ -19,6 +20,25 @@
 #include "fix.h"
 #include "update.h"
 #include "library.h"
+
+namespace
+{
+    //- OpenFOAM traps floating-point exceptions (FOAM_SIGFPE); LIGGGHTS'
+    //  contact code relies on IEEE semantics (e.g. 0/0 masked later), so the
+    //  traps are off while LIGGGHTS runs and restored afterwards.
+    class fpeTrapsOff
+    {
+        int saved_;
+    public:
+        fpeTrapsOff() : saved_(fegetexcept()) { fedisableexcept(FE_ALL_EXCEPT); }
+        ~fpeTrapsOff()
+        {
+            feclearexcept(FE_ALL_EXCEPT);
+            feenableexcept(saved_);
+        }
+    };
+}
+
 
 // * * * * * * * * * * * * * * * * Constructors  * * * * * * * * * * * * * * //
 
@@ -68,15 +88,20 @@ Foam::cfdDem::liggghtsBridge::liggghtsBridge
         "-var", "px", std::to_string(procGrid.x()),
         "-var", "py", std::to_string(procGrid.y()),
         "-var", "pz", std::to_string(procGrid.z()),
-        "-var", "restart", restartFile
+        "-var", "restart", restartFile,
+        // LIGGGHTS 3.8's `if` cannot compare strings: a numeric flag too
+        "-var", "restarted", (restartFile == "none" ? "0" : "1")
     };
     std::vector<char*> argv;
     for (std::string& s : args)
     {
         argv.push_back(&s[0]);
     }
-    lmp_ = new LAMMPS_NS::LAMMPS(int(argv.size()), argv.data(), MPI_COMM_WORLD);
-    lmp_->input->file(script.c_str());
+    {
+        fpeTrapsOff guard;
+        lmp_ = new LAMMPS_NS::LAMMPS(int(argv.size()), argv.data(), MPI_COMM_WORLD);
+        lmp_->input->file(script.c_str());
+    }
 
     if (lmp_->atom->radius == nullptr || lmp_->atom->rmass == nullptr)
     {
@@ -204,6 +229,7 @@ void Foam::cfdDem::liggghtsBridge::updateGhosts()
 {
     // Ghost velocities are half a step old after `run` (they travel with the
     // positions before the final integration): resend x and v.
+    fpeTrapsOff guard;
     lmp_->comm->forward_comm();
 }
 
@@ -266,6 +292,7 @@ void Foam::cfdDem::liggghtsBridge::writeRestart(const fileName& file)
 
 void Foam::cfdDem::liggghtsBridge::command(const std::string& cmd)
 {
+    fpeTrapsOff guard;
     lmp_->input->one(cmd.c_str());
 }
 
