@@ -314,12 +314,16 @@ def resolve_run(spec: CaseSpec, tier_name: str, run_index: int, seed_index: int 
     seed = None
     bed_height = None
     if isinstance(bed, LatticeBed):
-        bed_height = cond.bed_height or bed.height
+        if bed.height > g.Ly:
+            raise SpecError("", "initial_bed.height", f"bed height {bed.height:g} m does not fit the domain height {g.Ly:g} m")
+        bed_height, height_key = bed.height, "initial_bed.height"
+        if cond.bed_height is not None:
+            bed_height, height_key = cond.bed_height, f"{where}.bed_height"
         if red is not None and red.bed_height is not None:
             notes.append(f"bed height {bed_height * 1e3:g} -> {red.bed_height * 1e3:g} mm")
-            bed_height = red.bed_height
+            bed_height, height_key = red.bed_height, f"tiers.{tier_name}.reduce.bed_height"
         if bed_height > Ly:
-            raise SpecError("", "initial_bed.height", f"bed height {bed_height:g} m does not fit the domain height {Ly:g} m")
+            raise SpecError("", height_key, f"bed height {bed_height:g} m does not fit the domain height {Ly:g} m")
         xs, ys, zs = lattice_counts(bed, spec, Lx, Ly, Lz, bed_height)
         n = len(xs) * len(ys) * len(zs)
         if n == 0:

@@ -65,6 +65,16 @@ def _relative(path: Path) -> str:
         return str(path.resolve())
 
 
+def particle_roles(r: ResolvedRun) -> list[str]:
+    """"small"/"large" for a bi-disperse bed (segregation index), else "single"."""
+    d = [p.diameter for p in r.spec.particles]
+    if len(d) == 1:
+        return ["single"]
+    if len(d) == 2:
+        return ["small", "large"] if d[0] < d[1] else ["large", "small"]
+    return ["mixed"] * len(d)
+
+
 def run_manifest(r: ResolvedRun, spec_file: Path, np_: int) -> dict[str, Any]:
     solver = r.spec.solver
     if np_ == 1:
@@ -72,6 +82,7 @@ def run_manifest(r: ResolvedRun, spec_file: Path, np_: int) -> dict[str, Any]:
     else:
         commands = {"prepare": [["blockMesh"], ["decomposePar", "-force"]],
                     "solve": [["mpirun", "-np", str(np_), solver, "-parallel"]]}
+    roles = particle_roles(r)
     monitors = []
     for m in r.monitors:
         entry: dict[str, Any] = {"name": m.name, "type": m.type, "file": f"monitors/{m.name}.csv",
@@ -80,6 +91,8 @@ def run_manifest(r: ResolvedRun, spec_file: Path, np_: int) -> dict[str, Any]:
             entry.update(elevation=m.elevation, boxes=[[list(a), list(b)] for a, b in m.boxes], x_centres=m.x_centres)
         if m.field:
             entry["field"] = m.field
+        if m.type == "particleTypeHeight" and len(roles) == 2:
+            entry.update(small_type=roles.index("small") + 1, large_type=roles.index("large") + 1)
         monitors.append(entry)
     a = r.tier_spec.averaging
     return {
@@ -88,6 +101,8 @@ def run_manifest(r: ResolvedRun, spec_file: Path, np_: int) -> dict[str, Any]:
         "spec_file": _relative(spec_file), "spec_hash": spec_hash(spec_file),
         "conditions": r.conditions,
         "seed": r.seed,
+        "replicate_group": r.run_id.rsplit("_seed", 1)[0] if r.seed is not None else None,
+        "time_origin": r.spec.gas.species.initial_state_time if r.spec.gas.species else 0.0,
         "np": np_,
         "decomposition": list(decomposition(np_, r)),
         "solver": solver,
@@ -97,8 +112,9 @@ def run_manifest(r: ResolvedRun, spec_file: Path, np_: int) -> dict[str, Any]:
         "averaging": {"method": a.method, "discard": a.discard, "batch_length": a.batch_length, "n_batches": a.n_batches},
         "monitors": monitors,
         "particle_types": [
-            {"type": i + 1, "name": p.name, "diameter": p.diameter, "density": p.density, "count": n}
-            for i, (p, n) in enumerate(zip(r.spec.particles, r.type_counts))
+            {"type": i + 1, "name": p.name, "diameter": p.diameter, "density": p.density, "count": n,
+             "role": role}
+            for i, (p, n, role) in enumerate(zip(r.spec.particles, r.type_counts, roles))
         ],
         "n_particles": r.n_particles,
         "n_cells": r.n_cells,

@@ -84,7 +84,7 @@ def parse_quantity(value: Any, dimension: str) -> float:
     dim, factor = _UNITS[unit]
     if dim != dimension:
         raise ValueError(f"wrong unit: {value!r} is a {dim}, expected a {dimension}")
-    return number * factor
+    return float(f"{number * factor:.15g}")  # 2.49 mm -> 0.00249, not 0.0024900000000000005
 
 
 def _q(dimension: str) -> BeforeValidator:
@@ -437,7 +437,12 @@ def parse_spec(data: Any, file: Path | str) -> CaseSpec:
         spec = CaseSpec.model_validate(data)
     except ValidationError as exc:
         err = exc.errors()[0]
-        raise SpecError(file, _dotted(tuple(err["loc"])), _reason(err)) from None
+        key, reason = _dotted(tuple(err["loc"])), _reason(err)
+        # whole-spec checks name their key at the start of the message
+        m = re.match(r"^([A-Za-z_][\w.\[\]]*): (.*)$", reason)
+        if key == "(top level)" and m:
+            key, reason = m.group(1), m.group(2)
+        raise SpecError(file, key, reason) from None
     # Checks that need the whole resolved model (domain, bed, monitors) per tier.
     from harness.derived import check_case  # local import: derived imports this module
 

@@ -1,0 +1,131 @@
+"""Derived values against the numbers the report prints (small-scale-validation-report.txt)."""
+
+from __future__ import annotations
+
+import math
+
+import pytest
+
+from harness.derived import (collision_time, goldschmidt_counts, mass_fraction, particle_mass,
+                             reduced_mass, runs_of_tier)
+from harness.specs import CaseSpec, load_all_specs
+
+
+@pytest.fixture(scope="module")
+def specs() -> dict[str, CaseSpec]:
+    return load_all_specs()
+
+
+# Tables 1-5: spring stiffness printed by the report
+@pytest.mark.parametrize("case,k_n", [("muller", 440.0), ("link", 4.3e4), ("goldschmidt", 2290.3),
+                                      ("patil", 646.0), ("li_janssen", 1950.0)])
+def test_normal_stiffness_matches_report(specs: dict[str, CaseSpec], case: str, k_n: float) -> None:
+    run = runs_of_tier(specs[case], "release")[0]
+    assert run.contact.k_n[0, 0] == pytest.approx(k_n, rel=0.03)
+
+
+@pytest.mark.parametrize("case", ["muller", "link", "goldschmidt", "patil", "li_janssen"])
+def test_contact_pairs_recover_collision_time_and_restitution(specs: dict[str, CaseSpec], case: str) -> None:
+    spec = specs[case]
+    c = runs_of_tier(spec, "release")[0].contact
+    masses = [particle_mass(p.diameter, p.density) for p in spec.particles]
+    a, b = (t - 1 for t in spec.contact.reference_pair)
+    # the reference pair collides in exactly tau_coll (report eq. 2)
+    tau = collision_time(reduced_mass(masses[a], masses[b]), c.k_n[a, b], c.eta_n[a, b])
+    assert tau == pytest.approx(spec.contact.collision_time, rel=1e-9)
+    wall = len(masses)
+    for i, m in enumerate(masses):
+        # particle-wall: effective mass is the particle's; damping reproduces e_pw
+        m_eff = m
+        w0 = math.sqrt(c.k_n[i, wall] / m_eff)
+        zeta = c.eta_n[i, wall] / (2 * math.sqrt(m_eff * c.k_n[i, wall]))
+        e = math.exp(-zeta * math.pi / math.sqrt(1 - zeta**2))
+        assert e == pytest.approx(c.restitution[i, wall], rel=1e-9)
+        assert w0 > 0
+    assert (c.k_t == pytest.approx(0.9 * c.k_n))
+    assert (c.eta_t == pytest.approx(0.9 * c.eta_n))
+    assert c.dem_timestep == pytest.approx(spec.contact.collision_time / 32)
+    assert (c.k_n == c.k_n[0, 0]).all()  # one k_n for all pairs
+
+
+def test_goldschmidt_collision_times_of_larger_pairs(specs: dict[str, CaseSpec]) -> None:
+    """Report ch. 5: small-large and large-large pairs last about 1.3e-4 and 2.1e-4 s."""
+    spec = specs["goldschmidt"]
+    c = runs_of_tier(spec, "release")[0].contact
+    m1, m2 = (particle_mass(p.diameter, p.density) for p in spec.particles)
+    assert collision_time(reduced_mass(m1, m2), c.k_n[0, 1], c.eta_n[0, 1]) == pytest.approx(1.3e-4, rel=0.05)
+    assert collision_time(reduced_mass(m2, m2), c.k_n[1, 1], c.eta_n[1, 1]) == pytest.approx(2.1e-4, rel=0.05)
+
+
+@pytest.mark.parametrize("x_small,n1,n2", [(0.25, 29_400, 20_000), (0.75, 88_200, 6_700)])
+def test_goldschmidt_counts_eqs_5_6(specs: dict[str, CaseSpec], x_small: float, n1: int, n2: int) -> None:
+    # 88,200 corrects the report's typo 881000 (eq. 5 gives 3 x N_1(0.25))
+    spec = specs["goldschmidt"]
+    small, large = spec.particles
+    g = spec.geometry
+    got = goldschmidt_counts(x_small, 0.64, g.Lx, 0.15, g.Lz, small.diameter, large.diameter)
+    assert got[0] == pytest.approx(n1, rel=0.03)
+    assert got[1] == pytest.approx(n2, rel=0.03)
+    run = next(r for r in runs_of_tier(spec, "release") if r.conditions["X_small"] == x_small)
+    assert run.type_counts == list(got)
+
+
+def test_link_jet_velocities_preserve_flux(specs: dict[str, CaseSpec]) -> None:
+    runs = {r.run_id: r for r in runs_of_tier(specs["link"], "release")}
+    for run_id, u in (("B1", 55.0), ("B2", 82.5), ("B3", 59.58)):
+        assert runs[run_id].conditions["U_jet_model"] == pytest.approx(u, rel=1e-3)
+        assert runs[run_id].jet_schedule == [(0.0, pytest.approx(u, rel=1e-3))]
+
+
+def test_patil_inlet_velocities_and_bed_counts(specs: dict[str, CaseSpec]) -> None:
+    runs = {r.run_id: r for r in runs_of_tier(specs["patil"], "release")}
+    for run_id, u in (("M75_U1.20", 1.343), ("M75_U1.54", 1.724), ("M75_U1.71", 1.914),
+                      ("M125_U1.20", 1.343), ("M125_U1.54", 1.724)):
+        assert runs[run_id].inlet_schedule == [(0.0, pytest.approx(u, abs=5e-4))]
+        assert runs[run_id].jet_schedule == [(0.0, 0.0)]
+    # report ch. 6: N_p = 57876 (75.76 g) and 95004 (124.36 g)
+    assert runs["M75_U1.20"].n_particles == 57876
+    assert runs["M125_U1.20"].n_particles == 95004
+    m = particle_mass(1e-3, 2500.0)
+    assert 57876 * m == pytest.approx(75.76e-3, rel=1e-3)
+
+
+def test_li_janssen_co2_mass_fractions(specs: dict[str, CaseSpec]) -> None:
+    runs = {r.run_id: r for r in runs_of_tier(specs["li_janssen"], "release")}
+    for run_id, x in (("Y0.2", 0.282), ("Y0.4", 0.5116), ("Y0.6", 0.7021)):
+        assert runs[run_id].inlet_co2_mass_fraction == pytest.approx(x, abs=2e-4)
+    assert mass_fraction(1.0, 0.044, 0.028) == 1.0
+
+
+def test_muller_ramp_and_monitors(specs: dict[str, CaseSpec]) -> None:
+    runs = {r.run_id: r for r in runs_of_tier(specs["muller"], "release")}
+    assert runs["U0.6"].inlet_schedule == [(0.0, 0.4), (1.0, 0.6)]
+    assert runs["U0.9"].inlet_schedule == [(0.0, 0.4), (1.0, 0.6), (2.0, 0.9)]
+    vf = {m.name: m for m in runs["U0.9"].monitors}["voidfraction_y16.5"]
+    assert len(vf.boxes) == 16  # 2 dx boxes across 44 mm
+    (x0, y0, z0), (x1, y1, z1) = vf.boxes[0]
+    assert (y0, y1) == (pytest.approx(11 * 1.375e-3), pytest.approx(13 * 1.375e-3))
+    assert (z0, z1) == (0.0, pytest.approx(0.01))
+
+
+def test_goldschmidt_ramp(specs: dict[str, CaseSpec]) -> None:
+    run = runs_of_tier(specs["goldschmidt"], "release")[0]
+    assert run.inlet_schedule == [(0.0, 0.8), (1.8, 0.8), (2.0, 1.15)]
+
+
+def test_tiers(specs: dict[str, CaseSpec]) -> None:
+    release = [r for s in specs.values() for r in runs_of_tier(s, "release")]
+    assert len(release) == 23
+    per_case = {c: sum(r.case == c for r in release) for c in specs}
+    assert per_case == {"muller": 2, "link": 3, "goldschmidt": 10, "patil": 5, "li_janssen": 3}
+    for tier in ("smoke", "nightly"):
+        runs = [r for s in specs.values() for r in runs_of_tier(s, tier)]
+        assert len(runs) == sum(len(s.runs) for s in specs.values()) == 15  # every condition once
+        for r in runs:
+            a = r.tier_spec.averaging
+            assert a.n_batches >= (3 if tier == "smoke" else 5)
+            assert r.end_time / r.max_delta_t >= 50  # >= 50 CFD steps
+            assert min(m.interval for m in r.monitors) <= a.batch_length / 2
+    smoke_cost = sum(r.estimated_cost_s for s in specs.values() for r in runs_of_tier(s, "smoke"))
+    # the whole smoke campaign on 2 cores within ~20 minutes (estimate in core-seconds)
+    assert smoke_cost / 2 < 20 * 60
