@@ -90,11 +90,20 @@ def control_dict(r: ResolvedRun) -> DictProxy:
     )
 
 
+def _div_schemes() -> DictProxy:
+    d = DictProxy()
+    d["default"] = ("Gauss", "linear")
+    d["div(epsPhi,U)"] = ("Gauss", "limitedLinearV", 1)
+    return d
+
+
 def fv_schemes() -> DictProxy:
     return _dict(
         ddtSchemes=_dict(default="Euler"),
         gradSchemes=_dict(default=("Gauss", "linear")),
-        divSchemes=_dict(default=("Gauss", "limitedLinear", 1)),
+        # bounded scheme for the gas momentum convection (the solver's epsPhi flux);
+        # central for everything else (the viscous dev2 term must be linear)
+        divSchemes=_div_schemes(),
         laplacianSchemes=_dict(default=("Gauss", "linear", "corrected")),
         interpolationSchemes=_dict(default="linear"),
         snGradSchemes=_dict(default="corrected"),
