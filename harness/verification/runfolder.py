@@ -198,7 +198,11 @@ functions
     _foam(folder / "system/fvSchemes", "dictionary", "fvSchemes", """
 ddtSchemes { default Euler; }
 gradSchemes { default Gauss linear; }
-divSchemes { default Gauss linear; div(phi,U) Gauss limitedLinearV 1; }
+divSchemes
+{
+    default Gauss linear;
+    div(epsPhi,U) Gauss limitedLinearV 1;
+}
 laplacianSchemes { default Gauss linear corrected; }
 interpolationSchemes { default linear; }
 snGradSchemes { default corrected; }
@@ -206,9 +210,10 @@ snGradSchemes { default corrected; }
     _foam(folder / "system/fvSolution", "dictionary", "fvSolution", """
 solvers
 {
-    "p.*"  { solver GAMG; smoother GaussSeidel; tolerance 1e-8; relTol 0.01; }
-    "pFinal.*" { solver GAMG; smoother GaussSeidel; tolerance 1e-8; relTol 0; }
+    // OpenFOAM tries regex keys last-defined first: the catch-all comes first
     ".*"   { solver smoothSolver; smoother symGaussSeidel; tolerance 1e-8; relTol 0; }
+    p      { solver GAMG; smoother GaussSeidel; tolerance 1e-8; relTol 0.01; }
+    pFinal { solver GAMG; smoother GaussSeidel; tolerance 1e-8; relTol 0; }
 }
 PIMPLE
 {

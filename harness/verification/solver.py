@@ -39,7 +39,7 @@ def _run_logged(cmd: list[str], cwd: Path, log: Path, end_time: float | None, ti
         cmd, cwd=cwd, env=env, stdout=subprocess.PIPE, stderr=subprocess.STDOUT, text=True
     ) as proc:
         bar = tqdm(total=end_time, desc=label, unit="s(sim)", leave=False, disable=end_time is None,
-                   bar_format="{desc}: {percentage:3.0f}%|{bar}| {n:.4g}/{total:.4g} s [{elapsed}<{remaining}]")
+                   mininterval=5.0, bar_format="{desc}: {percentage:3.0f}%|{bar}| {n:.4g}/{total:.4g} s [{elapsed}<{remaining}]")
         assert proc.stdout is not None
         try:
             for line in proc.stdout:

@@ -1,0 +1,136 @@
+"""The four measured legs of `harness bench`. Each returns a LegResult with the
+process wall time (setup included, as a user would see it) and what it stepped."""
+
+from __future__ import annotations
+
+import json
+import re
+import shutil
+import subprocess
+import time
+from dataclasses import dataclass, field
+from pathlib import Path
+
+import numpy as np
+
+from harness.benchmark import muller as bed
+from harness.benchmark.dpmfoam import write_dpmfoam_case
+from harness.foam import foam_environment
+from harness.verification.liggghts import run_liggghts
+from harness.verification.runfolder import write_run_folder
+from harness.verification.solver import _run_logged, run_case
+
+GRID = {1: (1, 1, 1), 2: (2, 1, 1)}
+
+
+@dataclass
+class LegResult:
+    name: str
+    np: int
+    sim_time: float
+    wall_s: float
+    dem_steps: int | None = None
+    gas_steps: int | None = None
+    extra: dict[str, object] = field(default_factory=dict)
+
+    @property
+    def s_per_s(self) -> float:
+        return self.wall_s / self.sim_time
+
+
+def _count_time_lines(log: Path) -> int:
+    return sum(1 for line in log.read_text(errors="replace").splitlines() if re.match(r"^Time = ", line))
+
+
+def coupled(work: Path, positions: np.ndarray, sim_time: float, np_: int) -> LegResult:
+    """(a) cfdDemFoam on the bench run folder; cost split from its timing.json."""
+    folder = work / f"coupled_np{np_}"
+    shutil.rmtree(folder, ignore_errors=True)
+    write_run_folder(folder, bed.bench_case(positions, sim_time, GRID[np_]), f"bench_np{np_}")
+    start = time.monotonic()
+    run_case(folder, timeout_s=900, label=f"coupled np{np_}")
+    wall = time.monotonic() - start
+    timing = json.loads((folder / "timing.json").read_text())
+    return LegResult(
+        "coupled", np_, sim_time, wall, dem_steps=int(timing["n_dem_steps"]), gas_steps=int(timing["n_gas_steps"]),
+        extra={"timing": timing, "mean_gas_dt": sim_time / max(1, int(timing["n_gas_steps"]))},
+    )
+
+
+def dem_alone(work: Path, positions: np.ndarray, sim_time: float, np_: int) -> LegResult:
+    """(b) LIGGGHTS alone: the same in.liggghts, particles, contacts and DEM step, no gas."""
+    folder = work / f"dem_alone_np{np_}"
+    shutil.rmtree(folder, ignore_errors=True)
+    case = bed.bench_case(positions, sim_time, GRID[np_])
+    write_run_folder(folder, case, f"dem_np{np_}")
+    n_steps = int(round(sim_time / case.dem_time_step))
+    px, py, pz = GRID[np_]
+    (folder / "in.dem_alone").write_text(
+        f"variable px index {px}\nvariable py index {py}\nvariable pz index {pz}\n"
+        "variable restart index none\nvariable restarted index 0\n"
+        + (folder / "in.liggghts").read_text() + f"thermo 1000\nrun {n_steps}\n"
+    )
+    start = time.monotonic()
+    log = run_liggghts(folder / "in.dem_alone", folder, timeout_s=900, np=np_)
+    wall = time.monotonic() - start
+    loop = re.search(r"Loop time of (\S+) on", log)
+    return LegResult("dem_alone", np_, sim_time, wall, dem_steps=n_steps,
+                     extra={"liggghts_loop_s": float(loop.group(1)) if loop else None})
+
+
+def _foam(cmd: list[str], cwd: Path, log: str, timeout: float = 900) -> None:
+    proc = subprocess.run(cmd, cwd=cwd, env=foam_environment(), capture_output=True, text=True, timeout=timeout)
+    (cwd / log).write_text(proc.stdout + proc.stderr)
+    if proc.returncode != 0:
+        raise RuntimeError(f"{' '.join(cmd)} failed in {cwd}:\n{(proc.stdout + proc.stderr)[-2500:]}")
+
+
+def gas_alone(work: Path, sim_time: float, gas_steps: int, np_: int) -> LegResult:
+    """(c) the gas solve alone: OpenFOAM's pimpleFoam (Debian binary), same mesh,
+    same PIMPLE settings and fixed step sim_time/gas_steps, empty column at U."""
+    folder = work / f"gas_alone_np{np_}"
+    shutil.rmtree(folder, ignore_errors=True)
+    case = bed.bench_case(np.zeros((0, 3)), sim_time, GRID[np_])
+    write_run_folder(folder, case, f"gas_np{np_}")
+    dt = sim_time / gas_steps
+    ctrl = folder / "system/controlDict"
+    text = ctrl.read_text().replace("application     cfdDemFoam;", "application     pimpleFoam;")
+    text = re.sub(r"deltaT\s+\S+;", f"deltaT          {dt:.10g};", text, count=1)
+    text = text.replace("adjustTimeStep  yes;", "adjustTimeStep  no;")
+    ctrl.write_text(text)
+    nu = bed.MU_GAS / bed.RHO_GAS
+    (folder / "constant/transportProperties").write_text(
+        "FoamFile { version 2.0; format ascii; class dictionary; object transportProperties; }\n"
+        f"transportModel Newtonian;\nnu {nu:.10g};\n")
+    (folder / "constant/turbulenceProperties").write_text(
+        "FoamFile { version 2.0; format ascii; class dictionary; object turbulenceProperties; }\n"
+        "simulationType laminar;\n")
+    p = folder / "0/p"
+    p.write_text(p.read_text().replace("[1 -1 -2 0 0 0 0]", "[0 2 -2 0 0 0 0]"))
+    _foam(["blockMesh"], folder, "log.blockMesh")
+    if np_ > 1:
+        _foam(["decomposePar", "-force"], folder, "log.decomposePar")
+    cmd = ["pimpleFoam"] if np_ == 1 else ["mpirun", "-np", str(np_), "pimpleFoam", "-parallel"]
+    start = time.monotonic()
+    _run_logged(cmd, folder, folder / "log.pimpleFoam", sim_time, 900, f"gas alone np{np_}")
+    wall = time.monotonic() - start
+    return LegResult("gas_alone", np_, sim_time, wall, gas_steps=_count_time_lines(folder / "log.pimpleFoam"),
+                     extra={"solver": "pimpleFoam", "deltaT": dt})
+
+
+def dpmfoam(work: Path, positions: np.ndarray, sim_time: float, np_: int) -> LegResult:
+    """(d) OpenFOAM's DPMFoam (Debian /usr/bin/DPMFoam) on the same bed."""
+    folder = work / f"dpmfoam_np{np_}"
+    shutil.rmtree(folder, ignore_errors=True)
+    info = write_dpmfoam_case(folder, positions, sim_time, GRID[np_])
+    _foam(["blockMesh"], folder, "log.blockMesh")
+    if np_ > 1:
+        _foam(["decomposePar", "-force"], folder, "log.decomposePar")
+    cmd = ["DPMFoam"] if np_ == 1 else ["mpirun", "-np", str(np_), "DPMFoam", "-parallel"]
+    start = time.monotonic()
+    _run_logged(cmd, folder, folder / "log.DPMFoam", sim_time, 900, f"DPMFoam np{np_}")
+    wall = time.monotonic() - start
+    log = (folder / "log.DPMFoam").read_text(errors="replace")
+    counts = [int(m) for m in re.findall(r"Current number of parcels\s*=\s*(\d+)", log)]
+    return LegResult("dpmfoam", np_, sim_time, wall, gas_steps=_count_time_lines(folder / "log.DPMFoam"),
+                     extra={**info, "parcels_last": counts[-1] if counts else None})

@@ -1,0 +1,123 @@
+"""Orchestration of `harness bench`: the legs in a fixed order, then the figures
+of issue 3 (wall seconds per simulated second unless named otherwise)."""
+
+from __future__ import annotations
+
+import math
+import time
+from collections.abc import Callable
+from pathlib import Path
+
+from harness.benchmark import legs
+from harness.benchmark import muller as bed
+from harness.verification.solver import SolverMissing, solver_path
+
+TARGETS = {"overhead_max": 1.15, "speedup_vs_dpmfoam_min": 20.0, "parallel_speedup_min": 1.6}
+
+
+def estimated_gas_steps(sim_time: float) -> int:
+    """Gas steps of the coupled run when it cannot be run: the Courant limit 0.9 at
+    the interstitial inlet velocity of a bed at eps = 0.45, capped by maxDeltaT."""
+    dx = bed.BOX.lx / bed.BOX.nx
+    dt = min(bed.MAX_DELTA_T, 0.9 * dx / (bed.U_IN / 0.45))
+    return max(1, math.ceil(sim_time / dt))
+
+
+def _ratio(a: float | None, b: float | None) -> float | None:
+    return None if a is None or b is None or b == 0 else a / b
+
+
+def run_bench(work: Path, sim_time: float, dpmfoam_time: float, ranks: tuple[int, ...] = (1, 2),
+              log: Callable[[str], None] = print) -> dict[str, object]:
+    start = time.monotonic()
+    work.mkdir(parents=True, exist_ok=True)
+    positions = bed.settled_bed(log)
+    notes: list[str] = [
+        f"bed: {bed.N_PARTICLES} particles, settled {bed.SETTLE_TIME} s by LIGGGHTS alone (cached in .cache/bench)",
+        "wall times are whole-process wall clock (setup included) divided by the simulated time",
+        "gas alone (c): OpenFOAM pimpleFoam on the same mesh, PIMPLE settings and gas steps, no particles",
+        f"DPMFoam (d): measured over {dpmfoam_time} s only (it needs ~1e5 s per simulated s here); "
+        "pairSpringSliderDashpot with b = 1 and kN = k_n (same undamped collision duration)",
+    ]
+    results: dict[str, legs.LegResult] = {}
+
+    def leg(key: str, fn: Callable[[], legs.LegResult]) -> None:
+        log(f"[bench] {key} ...")
+        r = fn()
+        results[key] = r
+        log(f"[bench] {key}: {r.wall_s:.1f} s wall for {r.sim_time:g} s simulated = {r.s_per_s:.4g} s/s")
+
+    try:
+        solver_path()
+        have_solver = True
+    except SolverMissing as err:
+        have_solver = False
+        notes.append(f"coupled legs (a) not run: {err}")
+        log(f"[bench] coupled legs skipped: {err}")
+    for n in ranks:
+        if have_solver:
+            leg(f"coupled_np{n}", lambda n=n: legs.coupled(work, positions, sim_time, n))
+    for n in ranks:
+        leg(f"dem_alone_np{n}", lambda n=n: legs.dem_alone(work, positions, sim_time, n))
+    for n in ranks:
+        coupled_run = results.get(f"coupled_np{n}")
+        gas_steps = coupled_run.gas_steps if coupled_run and coupled_run.gas_steps else estimated_gas_steps(sim_time)
+        if not coupled_run:
+            notes.append(f"gas alone np{n}: {gas_steps} gas steps estimated from the Courant limit (no coupled run)")
+        leg(f"gas_alone_np{n}", lambda n=n, g=gas_steps: legs.gas_alone(work, sim_time, g, n))
+    for n in ranks:
+        leg(f"dpmfoam_np{n}", lambda n=n: legs.dpmfoam(work, positions, dpmfoam_time, n))
+
+    def sps(key: str) -> float | None:
+        return results[key].s_per_s if key in results else None
+
+    figures: dict[str, object] = {}
+    for n in ranks:
+        a, b, c, d = (sps(f"{k}_np{n}") for k in ("coupled", "dem_alone", "gas_alone", "dpmfoam"))
+        figures[f"coupled_np{n}_s_per_s"] = a
+        figures[f"dem_alone_np{n}_s_per_s"] = b
+        figures[f"gas_alone_np{n}_s_per_s"] = c
+        figures[f"dpmfoam_np{n}_s_per_s"] = d
+        figures[f"overhead_np{n}"] = _ratio(a, None if b is None or c is None else b + c)
+        figures[f"speedup_vs_dpmfoam_np{n}"] = _ratio(d, a)
+    main = max(ranks)
+    for key in ("coupled", "dem_alone", "gas_alone", "dpmfoam"):
+        figures[f"{key}_s_per_s"] = figures[f"{key}_np{main}_s_per_s"]
+    figures["overhead"] = figures[f"overhead_np{main}"]
+    figures["speedup_vs_dpmfoam"] = figures[f"speedup_vs_dpmfoam_np{main}"]
+    figures["rank_count"] = main
+    figures["parallel_speedup"] = _ratio(sps("coupled_np1"), sps("coupled_np2"))
+    figures["dem_alone_parallel_speedup"] = _ratio(sps("dem_alone_np1"), sps("dem_alone_np2"))
+    a_main = results.get(f"coupled_np{main}")
+    dem = results[f"dem_alone_np{main}"]
+    figures["dem_steps"] = a_main.dem_steps if a_main else dem.dem_steps
+    figures["gas_steps"] = a_main.gas_steps if a_main else results[f"gas_alone_np{main}"].gas_steps
+    figures["dpmfoam_gas_steps"] = results[f"dpmfoam_np{main}"].gas_steps
+    if a_main:
+        t = a_main.extra["timing"]
+        total = float(t.get("wall_time_s", t.get("wall_s", 0.0))) or 1.0
+        figures["cost_split"] = {k: float(t[f"{k}_s"]) for k in ("dem", "gas", "coupling", "io")}
+        figures["cost_split_fraction"] = {k: float(t[f"{k}_s"]) / total for k in ("dem", "gas", "coupling", "io")}
+        figures["peak_rss_mb"] = t.get("peak_rss_mb")
+    else:
+        figures["cost_split"] = None
+        figures["peak_rss_mb"] = None
+    figures["targets"] = TARGETS
+    figures["targets_met"] = {
+        "overhead": None if figures["overhead"] is None else figures["overhead"] <= TARGETS["overhead_max"],
+        "speedup_vs_dpmfoam": None if figures["speedup_vs_dpmfoam"] is None
+        else figures["speedup_vs_dpmfoam"] >= TARGETS["speedup_vs_dpmfoam_min"],
+        "parallel_speedup": None if figures["parallel_speedup"] is None
+        else figures["parallel_speedup"] >= TARGETS["parallel_speedup_min"],
+    }
+    figures["sim_time"] = sim_time
+    figures["dpmfoam_sim_time"] = dpmfoam_time
+    figures["legs"] = {
+        k: {"np": r.np, "sim_time": r.sim_time, "wall_s": r.wall_s, "s_per_s": r.s_per_s,
+            "dem_steps": r.dem_steps, "gas_steps": r.gas_steps,
+            **{kk: vv for kk, vv in r.extra.items() if kk != "timing"}}
+        for k, r in results.items()
+    }
+    figures["bench_wall_s"] = time.monotonic() - start
+    figures["notes"] = notes
+    return figures
