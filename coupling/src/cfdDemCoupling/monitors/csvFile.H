@@ -88,11 +88,11 @@ public:
     void row(scalar time, const UList<scalar>& values)
     {
         if (!Pstream::master()) return;
-        os_ << std::setprecision(12) << time;
+        os_ << std::setprecision(15) << time;
         for (const scalar v : values)
         {
             os_ << ',';
-            if (std::isfinite(v)) os_ << std::setprecision(10) << v;
+            if (std::isfinite(v)) os_ << std::setprecision(15) << v;
             else os_ << "nan";
         }
         os_ << '\n';

@@ -1,0 +1,98 @@
+"""Verification checks 5 and 6 (issue 3) on the coupled solver, on 1 and 2 ranks.
+
+A small box bed (8 x 12 x 6 cells of dx = 1.38 mm, i.e. dx/d_p = 1.15) holds a
+lattice of 1.2 mm particles whose outer layers touch every side wall and the floor,
+slightly overlapping them (0.04 mm), so that satellite points of the wall particles
+fall outside the box and must be moved back into it. The solver writes
+monitors/conservation.csv every coupling step.
+
+check 5: sum over cells of (1 - eps) V_cell = total particle volume to 1e-9 relative.
+check 6: sum of fluid forces on particles = - volume integral of the particle source
+         in the gas momentum equation, to 1e-8 relative, every coupling step.
+"""
+
+from __future__ import annotations
+
+import math
+from pathlib import Path
+
+import numpy as np
+import pytest
+
+from fixtures.solver_case import SolverCase, wall_lattice, write_case
+from fixtures.solver_run import prepare_and_solve, read_csv, read_internal_scalar_field
+
+pytestmark = pytest.mark.verification
+
+CELLS = (8, 12, 6)
+DX = 1.38e-3
+D_P = 1.2e-3
+WALL_OVERLAP = 0.04e-3
+
+
+def _case(np_: int) -> SolverCase:
+    positions = wall_lattice(CELLS, DX, D_P, layers=4, wall_gap=WALL_OVERLAP)
+    grid = {1: (1, 1, 1), 2: (2, 1, 1)}[np_]
+    return SolverCase(cells=CELLS, dx=DX, positions=positions, diameter=D_P, u_superficial=0.3,
+                      end_time=0.002, write_interval=0.001, decomposition=grid)
+
+
+@pytest.fixture(scope="module", params=[1, 2], ids=["np1", "np2"])
+def conservation_run(request: pytest.FixtureRequest, tmp_path_factory: pytest.TempPathFactory) -> tuple[Path, SolverCase]:
+    np_ = request.param
+    case = _case(np_)
+    folder = write_case(tmp_path_factory.mktemp(f"conservation_np{np_}") / "run", case)
+    prepare_and_solve(folder, np_)
+    return folder, case
+
+
+def test_fixture_particles_cross_walls() -> None:
+    """The bed really tests wall handling: at dx/d_p = 1.15, outer particles overlap the walls."""
+    case = _case(1)
+    r = D_P / 2
+    Lx, _, Lz = case.box
+    p = case.positions
+    assert DX / D_P == pytest.approx(1.15)
+    assert np.isclose(p[:, 0].min(), r - WALL_OVERLAP) and np.isclose(p[:, 0].max(), Lx - r + WALL_OVERLAP)
+    assert np.isclose(p[:, 2].min(), r - WALL_OVERLAP) and np.isclose(p[:, 2].max(), Lz - r + WALL_OVERLAP)
+    assert np.isclose(p[:, 1].min(), r - WALL_OVERLAP)
+    # outermost satellite shell of the divided model: r (5/6)^(1/3) > r - overlap
+    assert r * (2.5 / 3) ** (1 / 3) > r - WALL_OVERLAP
+
+
+def test_check5_volume_conservation(conservation_run: tuple[Path, SolverCase]) -> None:
+    folder, case = conservation_run
+    header, rows = read_csv(folder / "monitors/conservation.csv")
+    assert header[:3] == ["time", "particle_volume", "solid_volume_in_cells"]
+    assert len(rows) >= 15, "expected one row per coupling step"
+    expected = len(case.positions) * math.pi / 6 * D_P**3
+    for t, particle_volume, solid_in_cells, *_ in rows:
+        assert particle_volume == pytest.approx(expected, rel=1e-12), t
+        assert abs(solid_in_cells - particle_volume) <= 1e-9 * particle_volume, (
+            f"t = {t}: solid volume in cells {solid_in_cells!r} vs particles {particle_volume!r}")
+
+
+def test_deposition_is_smooth_at_dx_over_dp_1_15(conservation_run: tuple[Path, SolverCase]) -> None:
+    """No cell lumps particles: a lumping scheme at dx/d_p = 1.15 gives cells with eps near
+    0 (or below) next to empty ones; spreading keeps every cell well above random close
+    packing's 0.36 here (lattice bed, solid fraction about 0.4)."""
+    folder, _ = conservation_run
+    eps_files = sorted(folder.glob("processor*/0.001/voidfraction")) or [folder / "0.001/voidfraction"]
+    eps = np.concatenate([read_internal_scalar_field(f) for f in eps_files])
+    assert eps.size == math.prod(CELLS)
+    bed = eps[eps < 0.999]
+    assert bed.size > 0
+    assert bed.min() > 0.45, f"min voidfraction {bed.min()}"
+
+
+def test_check6_momentum_exchange(conservation_run: tuple[Path, SolverCase]) -> None:
+    folder, _ = conservation_run
+    header, rows = read_csv(folder / "monitors/conservation.csv")
+    assert header[3:] == ["fluid_force_x", "fluid_force_y", "fluid_force_z",
+                          "gas_source_x", "gas_source_y", "gas_source_z"]
+    for row in rows:
+        force = np.array(row[3:6])
+        source = np.array(row[6:9])
+        assert np.linalg.norm(force) > 0, f"t = {row[0]}: no fluid force on the particles"
+        mismatch = np.linalg.norm(force + source) / np.linalg.norm(force)
+        assert mismatch <= 1e-8, f"t = {row[0]}: |F + S|/|F| = {mismatch:.3e}"

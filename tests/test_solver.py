@@ -1,0 +1,126 @@
+"""Integration: a tiny fluidized bed runs in cfdDemFoam, writes the run-folder outputs
+of harness/RUN_FOLDER.md (monitor CSVs, timing.json, restart files, VTK particles),
+and resumes from its last written time without duplicate monitor samples."""
+
+from __future__ import annotations
+
+import json
+import re
+from pathlib import Path
+
+import numpy as np
+import pytest
+
+from fixtures.solver_case import SolverCase, write_case
+from fixtures.solver_run import prepare_and_solve, read_csv
+
+pytestmark = pytest.mark.integration
+
+CELLS = (8, 20, 4)
+DX = 1.38e-3
+D_P = 1.2e-3
+MONITORS = """
+    voidfraction_low { type gasVolumeFraction; interval 0.001;
+                       boxes ( ((0 0 0) (0.00552 0.00552 0.00552)) ((0.00552 0 0) (0.01104 0.00552 0.00552))
+                               ((0 0.025 0) (0.01104 0.0276 0.00552)) ); }
+    velocity_low     { type particleVelocity; interval 0.001;
+                       boxes ( ((0 0 0) (0.01104 0.004 0.00552)) ((0 0.025 0) (0.01104 0.0276 0.00552)) ); }
+    typeHeights      { type particleTypeHeight; interval 0.001; }
+"""
+
+
+def _bed() -> SolverCase:
+    """About 170 particles on a loose lattice with two types, fluidized at 3 U_mf."""
+    r = D_P / 2
+    xs = np.linspace(r, CELLS[0] * DX - r, 7)
+    zs = np.linspace(r, CELLS[2] * DX - r, 4)
+    ys = r + 1.3 * D_P * np.arange(6)
+    pos = np.array([(x, y, z) for y in ys for z in zs for x in xs])
+    types = np.where(np.arange(len(pos)) % 2 == 0, 1, 2)
+    return SolverCase(cells=CELLS, dx=DX, positions=pos, types=types, u_superficial=0.9,
+                      end_time=0.004, write_interval=0.002, conservation_log=False)
+
+
+@pytest.fixture(scope="module")
+def bed_run(tmp_path_factory: pytest.TempPathFactory) -> tuple[Path, str]:
+    folder = write_case(tmp_path_factory.mktemp("bed") / "run", _bed(), MONITORS)
+    proc = prepare_and_solve(folder, 1, log="log.cfdDemFoam")
+    return folder, proc.stdout
+
+
+def test_run_prints_time_every_step_and_ends(bed_run: tuple[Path, str]) -> None:
+    folder, out = bed_run
+    times = [float(t) for t in re.findall(r"^Time = (\S+)$", out, flags=re.M)]
+    assert len(times) >= 40 and times == sorted(times)
+    assert times[-1] == pytest.approx(0.004, abs=1e-12)
+    steps = [int(n) for n in re.findall(r"\((\d+) DEM steps\)", out)]
+    assert len(steps) == len(times) and all(n >= 1 for n in steps)
+    # every gas step is a whole number of DEM steps and never above maxDeltaT = 1e-4
+    assert max(steps) <= 32 and sum(steps) * 3.125e-6 == pytest.approx(0.004, rel=1e-9)
+
+
+def test_monitor_csvs_follow_the_contract(bed_run: tuple[Path, str]) -> None:
+    folder, _ = bed_run
+    header, rows = read_csv(folder / "monitors/voidfraction_low.csv")
+    assert header == ["time", "eps_0", "eps_1", "eps_2"]
+    assert [r[0] for r in rows] == pytest.approx([0.001, 0.002, 0.003, 0.004], abs=1e-9)
+    for r in rows:
+        assert 0.2 < r[1] < 1 and 0.2 < r[2] < 1  # bed region holds particles
+        assert r[3] == pytest.approx(1.0)         # freeboard holds none
+    header, rows = read_csv(folder / "monitors/velocity_low.csv")
+    assert header == ["time", "n_0", "ux_0", "uy_0", "uz_0", "n_1", "ux_1", "uy_1", "uz_1"]
+    text = (folder / "monitors/velocity_low.csv").read_text().splitlines()[1:]
+    assert all(line.endswith(",0,nan,nan,nan") for line in text), "empty box must give nan"
+    assert all(r[1] > 0 for r in rows)
+    header, rows = read_csv(folder / "monitors/typeHeights.csv")
+    assert header == ["time", "n_1", "ymean_1", "n_2", "ymean_2"]
+    n = len(_bed().positions)
+    assert all(r[1] + r[3] == n for r in rows)
+    # the loose lattice settles, but the gas carries part of its weight: the mean
+    # drop after 4 ms stays well below free fall (0.5 g t^2; the floor layer cannot fall)
+    y0 = float(np.mean(_bed().positions[:, 1]))
+    free_fall_drop = 0.5 * 9.81 * 0.004**2
+    for t_index in (2, 4):
+        drop = y0 - rows[-1][t_index]
+        assert 0 < drop < 0.75 * free_fall_drop, (drop, free_fall_drop)
+
+
+def test_timing_restart_and_particle_files(bed_run: tuple[Path, str]) -> None:
+    folder, _ = bed_run
+    timing = json.loads((folder / "timing.json").read_text())
+    for key in ("wall_time_s", "dem_s", "gas_s", "coupling_s", "io_s", "n_gas_steps", "n_dem_steps"):
+        assert key in timing
+    assert timing["n_dem_steps"] == round(0.004 / 3.125e-6)
+    assert 0 < timing["dem_s"] + timing["gas_s"] + timing["coupling_s"] + timing["io_s"] <= timing["wall_time_s"]
+    assert len(timing["peak_rss_mb"]) == 1 and 10 < timing["peak_rss_mb"][0] < 1024
+    for t in ("0.002", "0.004"):
+        assert (folder / "dem/restart" / f"{t}.restart").is_file()
+        assert (folder / t / "U").is_file() and (folder / t / "voidfraction").is_file()
+    vtk = sorted((folder / "dem").glob("particles_*.vtk"))
+    assert len(vtk) == 3
+    assert f"POINTS {len(_bed().positions)} double" in vtk[-1].read_text()
+
+
+def test_resume_continues_monitors_without_duplicates(bed_run: tuple[Path, str]) -> None:
+    folder, _ = bed_run
+    control = folder / "system/controlDict"
+    control.write_text(re.sub(r"endTime\s+[^;]+;", "endTime 0.006;", control.read_text()))
+    proc = prepare_and_solve(folder, 1, log="log.cfdDemFoam.resume")
+    assert 'restart "dem/restart/0.004.restart"' in proc.stdout
+    first = float(re.search(r"^Time = (\S+)$", proc.stdout, flags=re.M).group(1))
+    assert 0.004 < first <= 0.0041 + 1e-12
+    for name in ("voidfraction_low", "velocity_low", "typeHeights"):
+        _, rows = read_csv(folder / f"monitors/{name}.csv")
+        times = [r[0] for r in rows]
+        assert times == pytest.approx([0.001, 0.002, 0.003, 0.004, 0.005, 0.006], abs=1e-9), name
+    _, rows = read_csv(folder / "monitors/typeHeights.csv")
+    assert rows[-1][1] + rows[-1][3] == len(_bed().positions)
+
+
+def test_unknown_coupling_key_is_an_error(tmp_path: Path) -> None:
+    folder = write_case(tmp_path / "run", _bed(), MONITORS)
+    props = folder / "constant/couplingProperties"
+    props.write_text(props.read_text().replace("couplingInterval", "dragModle Gidaspow;\ncouplingInterval"))
+    proc = prepare_and_solve(folder, 1, check=False)
+    assert proc.returncode != 0
+    assert "Unknown key 'dragModle'" in proc.stdout + proc.stderr
