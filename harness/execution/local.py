@@ -36,6 +36,7 @@ from harness.execution.runfolder import (
     run_key,
     save_run_state,
     solver_log_path,
+    task_is_alive,
 )
 from harness.foam import REPO_ROOT
 
@@ -81,7 +82,8 @@ def prepare_manifest(
                 continue
             record = manifest.runs.get(key) or RunRecord(case=spec.case, run_id=spec.run_id)
             record.np = spec.np
-            record.state = RunState.pending if state.state == RunState.running else state.state
+            stale = state.state == RunState.running and task_is_alive(state) is False
+            record.state = RunState.pending if stale else state.state
             manifest.runs[key] = record
         return manifest
 
@@ -159,6 +161,13 @@ class LocalRunner:
     def run(self) -> bool:
         """Run every unfinished run; True when all of them finished."""
         todo = [r for r in self.run_dirs if not _is_finished(r)]
+        for run_dir in list(todo):
+            state = load_run_state(run_dir)
+            if task_is_alive(state):
+                # Another `harness run` is executing it right now: leave it alone.
+                self._print(f"{run_key(self.campaign, run_dir)}: already running "
+                            f"(pid {state.pid}); skipped")
+                todo.remove(run_dir)
         specs = {r: load_run_spec(r) for r in todo}
         todo.sort(key=lambda r: -(specs[r].estimated_cost_s or 0.0))
         done_before = len(self.run_dirs) - len(todo)

@@ -13,6 +13,7 @@ from __future__ import annotations
 import json
 import math
 import os
+import socket
 from pathlib import Path
 
 from pydantic import BaseModel, ConfigDict, Field, ValidationError
@@ -78,12 +79,28 @@ class RunStateFile(BaseModel):
     prepared_at: str | None = None
     state: RunState = RunState.pending
     attempts: int = 0
+    host: str | None = None  # where the last attempt ran
+    pid: int | None = None  # its task process, to tell a live run from a killed one
     started: str | None = None
     ended: str | None = None
     wall_time_s: float = 0.0
     exit_status: int | None = None
     failure: str | None = None
     log_tail: str | None = None
+
+
+def task_is_alive(state: RunStateFile) -> bool | None:
+    """Whether a run recorded as running still has its task process: True/False on
+    the host it ran on, None elsewhere (ask the scheduler there)."""
+    if state.state != RunState.running or state.pid is None:
+        return False
+    if state.host != socket.gethostname():
+        return None
+    try:
+        cmdline = Path(f"/proc/{state.pid}/cmdline").read_bytes()
+    except OSError:
+        return False
+    return b"harness.execution.task" in cmdline
 
 
 def load_run_spec(run_dir: Path) -> RunSpec:

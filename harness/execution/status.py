@@ -16,6 +16,7 @@ from harness.execution.runfolder import (
     load_run_state,
     run_key,
     solver_log_path,
+    task_is_alive,
 )
 from harness.execution.slurm import SlurmError, scheduler_states
 
@@ -75,8 +76,11 @@ def campaign_status(campaign: Path, env: Mapping[str, str] | None = None) -> lis
         record = records.get(key)
         job_id = record.job_id if record is not None else None
         scheduler = states.get(job_id, "gone") if job_id else "-"
+        shown = state.state.value
+        if task_is_alive(state) is False and state.state.value == "running":
+            shown = "interrupted"  # its task process is gone; `harness run` resumes it
         rows.append(RunStatus(
-            run=key, state=state.state.value, scheduler=scheduler, job_id=job_id,
+            run=key, state=shown, scheduler=scheduler, job_id=job_id,
             written_time=latest_written_time(run_dir),
             log_time=last_logged_time(solver_log_path(run_dir, spec)),
             end_time=spec.end_time, wall_time_s=round(state.wall_time_s, 1),

@@ -208,6 +208,8 @@ class RunExecutor:
         self.state.attempts += 1
         self.state.state = RunState.running
         self.state.started = now_iso()
+        self.state.host = socket.gethostname()
+        self.state.pid = os.getpid()
         self.state.ended = None
         self.state.failure = None
         self.state.log_tail = None
