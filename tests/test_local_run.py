@@ -82,6 +82,12 @@ def test_failed_runs_are_recorded_and_the_others_go_on(tmp_path: Path) -> None:
         assert "Time = " in record["log_tail"]
         assert f"bad/{run_id}: FAILED" in proc.stderr
         assert record["log_tail"].splitlines()[-1] in proc.stderr
+    table = subprocess.run([sys.executable, "-m", "harness", "status", "--campaign",
+                            str(tmp_path)], capture_output=True, text=True, check=True).stdout
+    rows = {line.split()[0]: line.split() for line in table.splitlines()[1:-1]}
+    assert rows["good/ok"][1:3] == ["finished", "-"] and rows["good/ok"][4:7] == ["0.3", "/", "0.3"]
+    assert rows["bad/exit"][1] == "failed" and rows["bad/exit"][4] == "0.1"
+    assert table.splitlines()[-1] == "5 failed, 1 finished"
     # A diverging solver that keeps going is stopped, not left to run to the end.
     for run_id in ("nan", "courant"):
         times = monitor_times(tmp_path / "bad" / run_id / "monitors/probe.csv")
