@@ -38,13 +38,13 @@ test:
 
 ## report: run the $(TIER) campaign, post-process it and write the report
 report:
-	$(HARNESS) report --campaign campaigns/$(TIER)
+	report/campaign.sh $(TIER) $(SCHEDULER) print
 
 nightly:
-	@echo "make nightly: needs the statistics/report issue (harness compare)" >&2; exit 3
+	report/campaign.sh nightly $(SCHEDULER) exit
 
 release:
-	@echo "make release: needs the statistics/report issue (Slurm release campaign)" >&2; exit 3
+	report/campaign.sh release slurm exit-if-baseline
 
 bench:
 	$(HARNESS) bench --json bench.json

@@ -121,18 +121,15 @@ def ensure_results(campaign_dir: Path) -> Path:
     if results_file.is_file():
         return results_file
     try:
-        import postproc  # lazy: the statistics stage is a separate package
+        # lazy: the statistics stage is a separate package; import the module itself so
+        # an environment installed before postproc/__init__.py existed still finds it
+        from postproc.campaign_results import campaign_results
     except ImportError as err:
         raise CampaignError(
-            f"{results_file} does not exist and the post-processing package `postproc` "
+            f"{results_file} does not exist and the post-processing (postproc.campaign_results) "
             f"cannot be imported ({err}); run the statistics first"
         ) from err
-    if not hasattr(postproc, "campaign_results"):
-        raise CampaignError(
-            f"{results_file} does not exist and postproc has no campaign_results(); "
-            "the statistics stage has not landed"
-        )
-    postproc.campaign_results(campaign_dir)
+    campaign_results(campaign_dir)
     if not results_file.is_file():
         raise CampaignError(f"postproc.campaign_results did not write {results_file}")
     return results_file

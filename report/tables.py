@@ -11,7 +11,7 @@ import math
 from dataclasses import dataclass, field
 from typing import Any
 
-from report.campaign import Campaign, Run, Spec
+from report.campaign import CASE_ORDER, Campaign, Run, Spec
 from report.regression import verdict_lookup
 
 DASH = "–"
@@ -82,13 +82,14 @@ def agreement_text(q: dict[str, Any]) -> str:
 
 def summary_table(campaign: Campaign) -> Table:
     verdicts = verdict_lookup(campaign.comparison)
+    unmatched = "not in baseline" if campaign.comparison else DASH
     table = Table(["case", "run", "quantity", "agreement with experiment", "regression", "wall time"])
     for case in campaign.cases():
         for run in campaign.runs_of(case):
             if not run.quantities:
                 table.add([case, run.run_id, DASH, f"no results ({run_state(run)})", DASH, fmt_seconds(run.wall_time_s)], "fail")
             for q in run.quantities:
-                verdict = verdicts.get((case, run.run_id, str(q.get("name"))), "not compared")
+                verdict = verdicts.get((case, run.run_id, str(q.get("name"))), unmatched)
                 table.add(
                     [case, run.run_id, str(q.get("name")), agreement_text(q), verdict, fmt_seconds(run.wall_time_s)],
                     verdict if verdict in ("pass", "fail") else "",
@@ -96,15 +97,20 @@ def summary_table(campaign: Campaign) -> Table:
         for group in campaign.replicate_groups(case):
             for q in group.get("quantities", []):
                 run_id = f"group {group.get('group')}"
-                verdict = verdicts.get((case, run_id, str(q.get("name"))), "not compared")
+                verdict = verdicts.get((case, run_id, str(q.get("name"))), unmatched)
                 n = q.get("n_replicates") or len(group.get("runs") or [])
-                table.add([case, f"{group.get('group')} ({n} replicates)", str(q.get("name")), agreement_text(q), verdict, DASH],
+                table.add([case, f"{group.get('group')} ({n} replicate{'' if n == 1 else 's'})", str(q.get("name")), agreement_text(q), verdict, DASH],
                           verdict if verdict in ("pass", "fail") else "")
     return table
 
 
 def run_state(run: Run) -> str:
-    return str(run.state.get("state") or run.state.get("status") or "state not recorded")
+    state = str(run.state.get("state") or run.state.get("status") or "state not recorded")
+    failure = run.state.get("failure")
+    if failure:
+        text = " ".join(str(failure).split())
+        state = f"{state}: {text if len(text) <= 80 else text[:77] + '…'}"
+    return state
 
 
 # ------------------------------------------------------------------ spec parameters
@@ -162,7 +168,7 @@ def conditions_table(runs: list[Run]) -> Table:
     for run in runs:
         cond = run.manifest.get("conditions") or {}
         table.add([run.run_id, *(fmt(cond.get(n)) for n in names), fmt(run.manifest.get("end_time")),
-                   fmt(run.manifest.get("np")), run_state(run)], "fail" if run_state(run) == "failed" else "")
+                   fmt(run.manifest.get("np")), run_state(run)], "fail" if run_state(run).startswith("failed") else "")
     return table
 
 
@@ -189,7 +195,7 @@ def metrics_table(runs: list[Run], groups: list[dict[str, Any]]) -> Table:
             unit = q.get("unit")
             table.add(
                 [label, f"{q.get('name')} [{unit}]" if unit else str(q.get("name")), value,
-                 ", ".join(str(b) for b in batches) or (f"{q.get('n_replicates')} replicates" if q.get("n_replicates") else DASH),
+                 ", ".join(str(b) for b in batches) or (f"{q.get('n_replicates')} replicate(s)" if q.get("n_replicates") else DASH),
                  "; ".join(warnings) or "none", agreement_text(q)],
                 "warn" if warnings else "",
             )
@@ -244,7 +250,7 @@ PROVENANCE_KEYS: tuple[tuple[str, tuple[str, ...]], ...] = (
     ("host", ("host", "hostname")),
     ("cores", ("cores", "ncpus", "cpu_count")),
     ("started", ("start_time", "started", "start", "started_at")),
-    ("finished", ("end_time", "finished", "end", "finished_at")),
+    ("finished", ("end_time", "ended", "finished", "end", "finished_at")),
     ("scheduler", ("scheduler",)),
 )
 
@@ -291,7 +297,9 @@ def spec_hash_table(campaign: Campaign) -> Table:
 
 def comparison_table(comparison: dict[str, Any]) -> Table:
     table = Table(["case", "run", "quantity", "points flagged", "max |difference|", "verdict", "reason"])
-    for q in comparison.get("quantities", []):
+    order = {case: i for i, case in enumerate(CASE_ORDER)}
+    rows = sorted(comparison.get("quantities", []), key=lambda q: (order.get(str(q.get("case")), len(order)), str(q.get("case"))))
+    for q in rows:
         table.add([str(q.get("case")), str(q.get("run_id")), str(q.get("name")),
                    f"{q.get('n_flagged')}/{q.get('n_points')}", fmt(q.get("max_abs_difference"), 3),
                    str(q.get("verdict")), "; ".join(q.get("reasons") or []) or DASH], str(q.get("verdict")))
