@@ -55,10 +55,11 @@ def run(args: argparse.Namespace) -> int:
         return 130
     manifest = load_manifest(campaign)
     assert manifest is not None
+    already = len(runs) - len(runner.finished) - len(runner.failed) - len(runner.skipped)
     print(f"campaign {campaign}: {len(runner.finished)} run(s) finished now, "
-          f"{len(runner.failed)} failed, {len(runs) - len(runner.finished) - len(runner.failed)} "
-          "were already finished")
+          f"{len(runner.failed)} failed, {already} were already finished"
+          + (f", {len(runner.skipped)} running elsewhere" if runner.skipped else ""))
     for key in runner.failed:
         record = manifest.runs[key]
         print(f"  FAILED {key}: {record.failure}")
-    return 0 if ok else 1
+    return 0 if ok and not runner.skipped else 1

@@ -114,6 +114,7 @@ class LocalRunner:
         self.out = out if out is not None else sys.stderr
         self.failed: list[str] = []
         self.finished: list[str] = []
+        self.skipped: list[str] = []  # live in another harness process
 
     def _print(self, text: str) -> None:
         if self.progress:
@@ -168,6 +169,7 @@ class LocalRunner:
                 self._print(f"{run_key(self.campaign, run_dir)}: already running "
                             f"(pid {state.pid}); skipped")
                 todo.remove(run_dir)
+                self.skipped.append(run_key(self.campaign, run_dir))
         specs = {r: load_run_spec(r) for r in todo}
         todo.sort(key=lambda r: -(specs[r].estimated_cost_s or 0.0))
         done_before = len(self.run_dirs) - len(todo)

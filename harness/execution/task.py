@@ -222,10 +222,12 @@ class RunExecutor:
             ok = (self.state.prepared or self._prepare(env)) and self._solve(env)
             if ok:
                 self.state.state = RunState.finished
-        except Interrupted as err:
+        except (Interrupted, KeyboardInterrupt) as err:
             self.state.state = RunState.failed
-            self.state.failure = f"interrupted by {err}"
+            self.state.failure = f"interrupted by {err or 'SIGINT'}"
             self.state.log_tail = log_tail(solver_log_path(self.run_dir, self.spec), LOG_TAIL_LINES)
+            if isinstance(err, KeyboardInterrupt):
+                raise
         except Exception as err:  # noqa: BLE001 - any error is this run's failure
             self.state.state = RunState.failed
             self.state.failure = f"{type(err).__name__}: {err}"
