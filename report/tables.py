@@ -76,7 +76,8 @@ def agreement_text(q: dict[str, Any]) -> str:
     if q.get("kind") == "scalar":
         mean, ci = _finite_list(q.get("mean")), _finite_list(q.get("ci95"))
         value = f"{fmt(mean[0])} ± {fmt(ci[0], 2)}" if mean and ci else fmt(mean[0] if mean else None)
-        return f"{value} {q.get('unit') or ''} (no experimental data)".replace("  ", " ")
+        unit = q.get("unit") if q.get("unit") not in (None, "-", "") else ""
+        return f"{value} {unit} (no experimental data)".replace("  ", " ")
     return "no experimental data"
 
 
