@@ -86,10 +86,11 @@ def test_sigkill_mid_campaign_then_resume(tmp_path: Path) -> None:
 
     status = subprocess.run([sys.executable, "-m", "harness", "status", "--campaign",
                              str(tmp_path), "--json"], capture_output=True, text=True, check=True)
-    shown = {row["run"]: row["state"] for row in json.loads(status.stdout)}
+    shown = {row["run"]: row for row in json.loads(status.stdout)}
     for name, (_, state) in at_kill.items():
         if state.state == "running":  # its task was killed: status must not say running
-            assert shown[f"muller/{name}"] == "interrupted"
+            row = shown[f"muller/{name}"]
+            assert row["state"] == "failed" and row["failure"].startswith("interrupted"), row
 
     rerun = subprocess.run(command, cwd=REPO_ROOT, capture_output=True, text=True, timeout=90)
     assert rerun.returncode == 0, rerun.stdout + rerun.stderr

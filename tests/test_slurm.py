@@ -154,3 +154,25 @@ def test_cancelled_job_resumes_on_resubmit(
         assert monitor_times(run_dir / "monitors" / f"{name}.csv") == expected_sample_times(
             2.0, interval)
     assert (run_dir / "prepare-calls.txt").read_text().count("prepare") == 1
+
+
+@pytest.mark.parametrize(
+    ("state", "alive", "scheduler", "shown"),
+    [
+        ("running", True, "RUNNING", "running"),
+        ("running", False, "-", "failed"),  # local run killed with its harness
+        ("running", None, "RUNNING", "running"),  # on another node, still queued
+        ("running", None, "gone", "failed"),  # node lost / SIGKILL after scancel
+        ("pending", False, "PENDING", "pending"),
+        ("pending", False, "CANCELLED", "failed"),
+        ("pending", False, "-", "pending"),  # never submitted
+        ("finished", False, "gone", "finished"),
+    ],
+)
+def test_effective_state(state: str, alive: bool | None, scheduler: str, shown: str) -> None:
+    from harness.campaign import RunState
+    from harness.execution.status import effective_state
+
+    result, failure = effective_state(RunState(state), alive, scheduler, None)
+    assert result.value == shown
+    assert (failure is not None) == (shown != state)

@@ -6,7 +6,7 @@ from collections.abc import Mapping
 from dataclasses import asdict, dataclass
 from pathlib import Path
 
-from harness.campaign import load_manifest
+from harness.campaign import RunState, load_manifest
 from harness.execution.logwatch import time_in_line
 from harness.execution.runfolder import (
     RunFolderError,
@@ -18,7 +18,7 @@ from harness.execution.runfolder import (
     solver_log_path,
     task_is_alive,
 )
-from harness.execution.slurm import SlurmError, scheduler_states
+from harness.execution.slurm import ACTIVE_STATES, SlurmError, scheduler_states
 
 TAIL_BYTES = 64 * 1024
 
@@ -55,6 +55,23 @@ def last_logged_time(log: Path) -> float | None:
     return None
 
 
+def effective_state(
+    state: RunState, task_alive: bool | None, scheduler: str, failure: str | None
+) -> tuple[RunState, str | None]:
+    """What a run's state really is when its recorded one can no longer be true: a
+    'running' run whose task process is gone (killed with SIGKILL, node lost) and a
+    'pending' run whose job left the queue without running it are failed (and
+    resumable), so nobody waits for them forever."""
+    scheduler_gone = scheduler != "-" and scheduler not in ACTIVE_STATES
+    if state == RunState.running and (
+        task_alive is False or (task_alive is None and scheduler_gone)
+    ):
+        return RunState.failed, "interrupted: its task process is gone (run or submit resumes it)"
+    if state == RunState.pending and scheduler_gone:
+        return RunState.failed, f"its job left the queue ({scheduler}) before it ran"
+    return state, failure
+
+
 def campaign_status(campaign: Path, env: Mapping[str, str] | None = None) -> list[RunStatus]:
     manifest = load_manifest(campaign)
     records = manifest.runs if manifest is not None else {}
@@ -76,15 +93,14 @@ def campaign_status(campaign: Path, env: Mapping[str, str] | None = None) -> lis
         record = records.get(key)
         job_id = record.job_id if record is not None else None
         scheduler = states.get(job_id, "gone") if job_id else "-"
-        shown = state.state.value
-        if task_is_alive(state) is False and state.state.value == "running":
-            shown = "interrupted"  # its task process is gone; `harness run` resumes it
+        shown, failure = effective_state(state.state, task_is_alive(state), scheduler,
+                                         state.failure)
         rows.append(RunStatus(
-            run=key, state=shown, scheduler=scheduler, job_id=job_id,
+            run=key, state=shown.value, scheduler=scheduler, job_id=job_id,
             written_time=latest_written_time(run_dir),
             log_time=last_logged_time(solver_log_path(run_dir, spec)),
             end_time=spec.end_time, wall_time_s=round(state.wall_time_s, 1),
-            attempts=state.attempts, failure=state.failure,
+            attempts=state.attempts, failure=failure,
         ))
     return rows
 
