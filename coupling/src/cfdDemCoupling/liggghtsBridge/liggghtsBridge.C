@@ -225,6 +225,46 @@ const double* Foam::cfdDem::liggghtsBridge::scalarProperty
     return fix ? fix->vector_atom : nullptr;
 }
 
+double* Foam::cfdDem::liggghtsBridge::scalarPropertyRef(const word& name)
+{
+    LAMMPS_NS::Fix* fix = lmp_->modify->find_fix_property
+    (
+        name.c_str(), "property/atom", "scalar", 0, 0, "cfdDemFoam", false
+    );
+    return fix ? fix->vector_atom : nullptr;
+}
+
+double** Foam::cfdDem::liggghtsBridge::vectorProperty(const word& name)
+{
+    LAMMPS_NS::Fix* fix = lmp_->modify->find_fix_property
+    (
+        name.c_str(), "property/atom", "vector", 0, 0, "cfdDemFoam", false
+    );
+    return fix ? fix->array_atom : nullptr;
+}
+
+void Foam::cfdDem::liggghtsBridge::forwardCommProperty(const word& name)
+{
+    const int i = lmp_->modify->find_fix(name.c_str());
+    if (i < 0)
+    {
+        FatalErrorInFunction << "LIGGGHTS fix " << name << " missing"
+            << exit(FatalError);
+    }
+    fpeTrapsOff guard;
+    lmp_->comm->forward_comm_fix(lmp_->modify->fix[i]);
+}
+
+double* Foam::cfdDem::liggghtsBridge::rmass()
+{
+    return lmp_->atom->rmass;
+}
+
+double* Foam::cfdDem::liggghtsBridge::density()
+{
+    return lmp_->atom->density;
+}
+
 void Foam::cfdDem::liggghtsBridge::updateGhosts()
 {
     // Ghost velocities are half a step old after `run` (they travel with the

@@ -118,6 +118,22 @@ public:
             //- Per-atom scalar property/atom by name, nullptr if none
             const double* scalarProperty(const word& name) const;
 
+        // Generic per-atom fields (thermal/reacting coupling)
+
+            //- Writable per-atom scalar property/atom by name, nullptr if none
+            double* scalarPropertyRef(const word& name);
+
+            //- Per-atom vector property/atom by name, nullptr if none
+            double** vectorProperty(const word& name);
+
+            //- Send owned values of a property/atom fix (created with
+            //  comm_ghost yes) to their ghost copies
+            void forwardCommProperty(const word& name);
+
+            //- Per-atom mass and density (owned + ghost; writable)
+            double* rmass();
+            double* density();
+
         // Coupling data
 
             //- Refresh ghost positions and velocities from their owners

@@ -101,6 +101,9 @@ public:
             const volVectorField& KslUp
         );
 
+        //- Share matrix of the last depositVolume (owned + ghost rows)
+        const particleCellWeights& weights() const { return weights_; }
+
         scalar particleVolume() const { return particleVolume_; }
         scalar solidVolumeInCells() const { return solidVolumeInCells_; }
         const vector& fluidForce() const { return fluidForce_; }
