@@ -4,7 +4,9 @@ A small box bed (8 x 12 x 6 cells of dx = 1.38 mm, i.e. dx/d_p = 1.15) holds a
 lattice of 1.2 mm particles whose outer layers touch every side wall and the floor,
 slightly overlapping them (0.04 mm), so that satellite points of the wall particles
 fall outside the box and must be moved back into it. The solver writes
-monitors/conservation.csv every coupling step.
+monitors/conservation.csv every coupling step. The same bed also runs on a
+three-block mesh whose x cells are 1.495/1.38/1.495 mm (the 13/12/13 ratio of the
+Link jet mesh): a tensor-product grid, not a uniform one.
 
 check 5: sum over cells of (1 - eps) V_cell = total particle volume to 1e-9 relative.
 check 6: sum of fluid forces on particles = - volume integral of the particle source
@@ -14,6 +16,7 @@ check 6: sum of fluid forces on particles = - volume integral of the particle so
 from __future__ import annotations
 
 import math
+import re
 from pathlib import Path
 
 import numpy as np
@@ -28,22 +31,38 @@ CELLS = (8, 12, 6)
 DX = 1.38e-3
 D_P = 1.2e-3
 WALL_OVERLAP = 0.04e-3
+LINK_LIKE_X_BLOCKS = ((3, DX * 13 / 12), (2, DX), (3, DX * 13 / 12))
 
 
-def _case(np_: int) -> SolverCase:
-    positions = wall_lattice(CELLS, DX, D_P, layers=4, wall_gap=WALL_OVERLAP)
+def _case(np_: int, x_blocks: tuple[tuple[int, float], ...] | None = None) -> SolverCase:
+    lx = sum(n * w for n, w in x_blocks) if x_blocks else None
+    positions = wall_lattice(CELLS, DX, D_P, layers=4, wall_gap=WALL_OVERLAP, lx=lx)
     grid = {1: (1, 1, 1), 2: (2, 1, 1)}[np_]
     return SolverCase(cells=CELLS, dx=DX, positions=positions, diameter=D_P, u_superficial=0.3,
-                      end_time=0.002, write_interval=0.001, decomposition=grid)
+                      end_time=0.002, write_interval=0.001, decomposition=grid, x_blocks=x_blocks)
 
 
-@pytest.fixture(scope="module", params=[1, 2], ids=["np1", "np2"])
+@pytest.fixture(scope="module", params=[(1, None), (2, None), (1, LINK_LIKE_X_BLOCKS), (2, LINK_LIKE_X_BLOCKS)],
+                ids=["np1", "np2", "np1_xblocks", "np2_xblocks"])
 def conservation_run(request: pytest.FixtureRequest, tmp_path_factory: pytest.TempPathFactory) -> tuple[Path, SolverCase]:
-    np_ = request.param
-    case = _case(np_)
-    folder = write_case(tmp_path_factory.mktemp(f"conservation_np{np_}") / "run", case)
+    np_, x_blocks = request.param
+    case = _case(np_, x_blocks)
+    name = f"conservation_np{np_}" + ("_xblocks" if x_blocks else "")
+    folder = write_case(tmp_path_factory.mktemp(name) / "run", case)
     prepare_and_solve(folder, np_)
     return folder, case
+
+
+def test_xblocks_mesh_is_a_non_uniform_tensor_grid(conservation_run: tuple[Path, SolverCase]) -> None:
+    """The locator sees the blocks' widths (and the uniform case as uniform)."""
+    folder, case = conservation_run
+    log = (folder / "log.cfdDemFoam").read_text()
+    m = re.search(r"^boxCellLocator: \((\d+) (\d+) (\d+)\) cells .* widths x \[(\S+), (\S+)\]", log, re.M)
+    assert m, "no locator summary in the solver log"
+    assert tuple(int(v) for v in m.groups()[:3]) == CELLS
+    widths = sorted({w for _, w in case.x_blocks} if case.x_blocks else {DX})
+    assert float(m.group(4)) == pytest.approx(widths[0], rel=1e-5)
+    assert float(m.group(5)) == pytest.approx(widths[-1], rel=1e-5)
 
 
 def test_fixture_particles_cross_walls() -> None:

@@ -6,6 +6,7 @@ from __future__ import annotations
 
 import json
 import re
+from dataclasses import replace
 from pathlib import Path
 
 import numpy as np
@@ -124,3 +125,24 @@ def test_unknown_coupling_key_is_an_error(tmp_path: Path) -> None:
     proc = prepare_and_solve(folder, 1, check=False)
     assert proc.returncode != 0
     assert "Unknown key 'dragModle'" in proc.stdout + proc.stderr
+
+
+def test_sheared_mesh_is_rejected_by_the_box_locator(tmp_path: Path) -> None:
+    """A mesh whose cells are not axis-aligned boxes (top face shifted by half a
+    cell) cannot use the tensor-product locator: the solver stops with a clear error."""
+    case = replace(_bed(), top_shear=0.5 * DX)
+    folder = write_case(tmp_path / "run", case, MONITORS)
+    proc = prepare_and_solve(folder, 1, check=False)
+    assert proc.returncode != 0
+    assert "is not an axis-aligned box with 8 corners" in proc.stdout + proc.stderr
+
+
+def test_graded_mesh_is_a_tensor_grid(tmp_path: Path) -> None:
+    """Three x blocks of different width (a tensor-product grid) run to the end."""
+    blocks = ((3, 1.5 * DX), (2, DX), (3, 1.5 * DX))
+    case = replace(_bed(), x_blocks=blocks, end_time=0.001, write_interval=0.001)
+    folder = write_case(tmp_path / "run", case, MONITORS)
+    proc = prepare_and_solve(folder, 1)
+    assert re.search(r"^boxCellLocator: \(8 20 4\) cells", proc.stdout, re.M)
+    times = [float(t) for t in re.findall(r"^Time = (\S+)$", proc.stdout, flags=re.M)]
+    assert times[-1] == pytest.approx(0.001, abs=1e-12)

@@ -3,15 +3,22 @@ Class
     Foam::cfdDem::boxCellLocator
 
 Description
-    Point-to-cell lookup for a uniform box mesh (blockMesh, one block, cells
-    of equal size dx, dy, dz). A point maps to the global cell (i, j, k) by
-    division; points outside the box are clamped to the nearest inside cell
-    (which, for a box, is the cell whose index range holds the clamped
-    point). The global cell is then looked up among this rank's cells, so the
-    same mapping works serial and decomposed.
+    Point-to-cell lookup for a box mesh whose cells form a tensor-product
+    grid: per direction a sorted list of cell-face coordinates x_0 < ... <
+    x_n (spacing may differ from cell to cell, e.g. a multi-block blockMesh
+    whose blocks have different cell widths so that a jet is its own patch),
+    and every cell the axis-aligned box [x_i, x_i+1] x [y_j, y_j+1] x
+    [z_k, z_k+1]. A point maps to the global cell (i, j, k) by one binary
+    search per direction (O(log n)); points outside the box are clamped per
+    direction to the first or last interval, which for a box is the nearest
+    inside cell. The global cell is then looked up among this rank's cells,
+    so the same mapping works serial and decomposed.
 
-    The constructor checks that every cell centre sits at its (i, j, k)
-    position and fails otherwise: other meshes need another locator.
+    The constructor checks that the mesh really is such a grid and fails
+    otherwise: every cell has exactly the 8 corners of its axis-aligned
+    bounding box, spans exactly one interval of the global face lists in
+    each direction, no (i, j, k) is held twice, and the global cell count is
+    n_x n_y n_z. Other meshes need another locator.
 
 \*---------------------------------------------------------------------------*/
 
@@ -21,6 +28,8 @@ Description
 #include "fvMesh.H"
 #include "boundBox.H"
 #include "labelVector.H"
+
+#include <algorithm>
 
 namespace Foam
 {
@@ -34,14 +43,29 @@ class boxCellLocator
         //- Global mesh bounds
         boundBox bounds_;
 
+        //- Sorted cell-face coordinates per direction (n_d + 1 values)
+        FixedList<scalarList, 3> faces_;
+
         //- Global cell counts per direction
         labelVector n_;
 
-        //- Cell size per direction
-        vector delta_;
-
         //- Global cell index (i + nx (j + ny k)) -> local cell, -1 elsewhere
         labelList globalToLocal_;
+
+
+    // Private Member Functions
+
+        //- Interval index of coordinate s on axis d, clamped to [0, n_d - 1]
+        inline label interval(direction d, scalar s) const
+        {
+            const scalarList& f = faces_[d];
+            // First interior face above s; s on a face belongs to the upper cell
+            const label i = label
+            (
+                std::upper_bound(f.cbegin() + 1, f.cend() - 1, s) - f.cbegin()
+            ) - 1;
+            return i;
+        }
 
 
 public:
@@ -55,20 +79,18 @@ public:
 
         const boundBox& bounds() const { return bounds_; }
         const labelVector& nCells() const { return n_; }
-        const vector& delta() const { return delta_; }
+
+        //- Cell-face coordinates along direction d (n_d + 1 sorted values)
+        const scalarList& faces(direction d) const { return faces_[d]; }
+
+        //- True when every cell of direction d has the same width (to 1e-9)
+        bool uniform(direction d) const;
 
         //- Global index of the cell holding p (clamped into the box)
         inline label globalCell(const point& p) const
         {
-            label ijk[3];
-            for (direction d = 0; d < 3; ++d)
-            {
-                const scalar s = (p[d] - bounds_.min()[d])/delta_[d];
-                label i = label(std::floor(s));
-                i = (i < 0 ? 0 : (i >= n_[d] ? n_[d] - 1 : i));
-                ijk[d] = i;
-            }
-            return ijk[0] + n_.x()*(ijk[1] + n_.y()*ijk[2]);
+            return interval(0, p.x())
+              + n_.x()*(interval(1, p.y()) + n_.y()*interval(2, p.z()));
         }
 
         //- Local cell holding p (clamped into the box), -1 if not on this rank
