@@ -1,7 +1,14 @@
 """Check 7: the same short Muller-like run on 1 and 2 MPI ranks (simple 2 1 1,
-LIGGGHTS on the same grid): particle count and bed mass equal, mean bed height
-after 0.05 s equal to 1e-6 relative (the runs are compared sample by sample, so
-this tests bitwise-close trajectories, not only statistics)."""
+LIGGGHTS on the same grid).
+
+Particle count and bed mass must be equal. The two runs differ only by round-off
+(summation order of ghost forces and of parallel reductions; the linear solvers
+run to 1e-13 so that their tolerance is not the seed). Measured: the mean height
+agrees to ~1e-14 at 0.02 s and ~1e-12 at 0.03 s, then the collapsing lattice
+amplifies round-off chaotically (~1e-7 at 0.04 s, ~1e-5 at 0.05 s). So the
+trajectory check is made at 0.03 s to 1e-6, and at 0.05 s the runs must give
+the same statistic (mean bed height) to 1e-3 relative.
+"""
 
 from __future__ import annotations
 
@@ -13,9 +20,11 @@ import numpy as np
 from harness.verification.liggghts import ContactSpec, ParticleType
 from harness.verification.result import CheckResult, compare, not_run
 from harness.verification.runfolder import Box, VerificationCase, lattice_positions, write_run_folder
-from harness.verification.solver import SolverMissing, read_monitor, run_case
+from harness.verification.solver import SolverFailed, SolverMissing, read_monitor, run_case
 
 TOL = 1e-6
+STATISTIC_TOL = 1e-3
+EXACT_TIME = 0.03
 END_TIME = 0.05
 
 
@@ -29,28 +38,42 @@ def build_case() -> VerificationCase:
         particle_type=np.ones(len(pos), dtype=int), positions=pos,
         inlet_table=[(0.0, 0.6), (10.0, 0.6)], end_time=END_TIME, max_delta_t=2.5e-4,
         monitors={"typeHeights": {"type": "particleTypeHeight", "interval": 0.01}},
+        solver_tolerance=1e-13, p_rel_tol=0.0,
     )
+
+
+def _row_at(mon, t: float):
+    row = mon.iloc[(mon["time"] - t).abs().argmin()]
+    if abs(row["time"] - t) > 1e-3:
+        raise SolverFailed(f"no typeHeights sample near t = {t}")
+    return row
 
 
 def check_decomposition(workdir: Path) -> list[CheckResult]:
     base = build_case()
     mass = base.types[0].mass
-    names = ("decomposition_particle_count", "decomposition_bed_mass", "decomposition_mean_height")
+    names = ("decomposition_particle_count", "decomposition_bed_mass",
+             f"decomposition_mean_height_t{EXACT_TIME:g}", f"decomposition_mean_height_t{END_TIME:g}")
     try:
-        finals = []
+        monitors = []
         for n, grid in ((1, (1, 1, 1)), (2, (2, 1, 1))):
             folder = write_run_folder(workdir / f"decomposition_np{n}", replace(base, decomposition=grid), f"np{n}")
             run_case(folder, label=f"decomposition np{n}")
-            mon = read_monitor(folder, "typeHeights")
-            finals.append(mon.iloc[(mon["time"] - END_TIME).abs().argmin()])
+            monitors.append(read_monitor(folder, "typeHeights"))
     except SolverMissing as err:
-        return [not_run(nm, float("nan"), TOL, u, str(err)) for nm, u in zip(names, ("-", "kg", "m"))]
-    one, two = finals
+        return [not_run(nm, float("nan"), TOL, u, str(err)) for nm, u in zip(names, ("-", "kg", "m", "m"))]
+    one, two = monitors
+    e1, e2 = _row_at(one, END_TIME), _row_at(two, END_TIME)
+    x1, x2 = _row_at(one, EXACT_TIME), _row_at(two, EXACT_TIME)
     return [
-        compare(names[0], float(two["n_1"]), float(one["n_1"]), 0.0, "-",
-                detail=f"np2 vs np1 at t = {one['time']:g} s (initial {len(base.positions)})"),
-        compare(names[1], float(two["n_1"]) * mass, float(one["n_1"]) * mass, TOL, "kg",
+        compare(names[0], float(e2["n_1"]), float(e1["n_1"]), 0.0, "-",
+                detail=f"np2 vs np1 at t = {e1['time']:g} s (initial {len(base.positions)})"),
+        compare(names[1], float(e2["n_1"]) * mass, float(e1["n_1"]) * mass, TOL, "kg",
                 detail="count x particle mass (one particle type)"),
-        compare(names[2], float(two["ymean_1"]), float(one["ymean_1"]), TOL, "m",
-                detail=f"mean particle height, np2 vs np1 at t = {one['time']:g} s (exact trajectories, not statistics)"),
+        compare(names[2], float(x2["ymean_1"]), float(x1["ymean_1"]), TOL, "m",
+                detail=f"mean particle height np2 vs np1 at t = {x1['time']:g} s: same trajectories "
+                f"(relative difference {abs(x2['ymean_1'] / x1['ymean_1'] - 1):.1e})"),
+        compare(names[3], float(e2["ymean_1"]), float(e1["ymean_1"]), STATISTIC_TOL, "m",
+                detail=f"at t = {e1['time']:g} s round-off has grown chaotically (relative difference "
+                f"{abs(e2['ymean_1'] / e1['ymean_1'] - 1):.1e}): same statistic to {STATISTIC_TOL:g}, not the same trajectory"),
     ]

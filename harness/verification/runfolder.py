@@ -9,6 +9,7 @@ as arrays, optional frozen particles, monitors and OpenFOAM function objects
 from __future__ import annotations
 
 import json
+import shutil
 from dataclasses import dataclass, field
 from pathlib import Path
 
@@ -60,6 +61,10 @@ class VerificationCase:
     decomposition: tuple[int, int, int] = (1, 1, 1)
     monitors: dict[str, dict[str, object]] = field(default_factory=dict)
     function_objects: str = ""
+    # Linear-solver tolerance; decomposition check: tight, so that 1 and 2 ranks
+    # differ by round-off rather than by solver tolerance.
+    solver_tolerance: float = 1e-8
+    p_rel_tol: float = 0.01
 
     @property
     def dem_time_step(self) -> float:
@@ -155,7 +160,9 @@ def solve_command(case: VerificationCase) -> list[str]:
 
 def write_run_folder(folder: Path, case: VerificationCase, case_name: str) -> Path:
     b = case.box
-    folder.mkdir(parents=True, exist_ok=True)
+    # A fresh folder: left-over time directories would make the solver resume.
+    shutil.rmtree(folder, ignore_errors=True)
+    folder.mkdir(parents=True)
     (folder / "monitors").mkdir(exist_ok=True)
     (folder / "dem").mkdir(exist_ok=True)
     _foam(folder / "system/blockMeshDict", "dictionary", "blockMeshDict", f"""
@@ -207,23 +214,24 @@ laplacianSchemes { default Gauss linear corrected; }
 interpolationSchemes { default linear; }
 snGradSchemes { default corrected; }
 """)
-    _foam(folder / "system/fvSolution", "dictionary", "fvSolution", """
+    tol, rel = case.solver_tolerance, case.p_rel_tol
+    _foam(folder / "system/fvSolution", "dictionary", "fvSolution", f"""
 solvers
-{
+{{
     // OpenFOAM tries regex keys last-defined first: the catch-all comes first
-    ".*"   { solver smoothSolver; smoother symGaussSeidel; tolerance 1e-8; relTol 0; }
-    p      { solver GAMG; smoother GaussSeidel; tolerance 1e-8; relTol 0.01; }
-    pFinal { solver GAMG; smoother GaussSeidel; tolerance 1e-8; relTol 0; }
-}
+    ".*"   {{ solver smoothSolver; smoother symGaussSeidel; tolerance {tol:g}; relTol 0; }}
+    p      {{ solver GAMG; smoother GaussSeidel; tolerance {tol:g}; relTol {rel:g}; }}
+    pFinal {{ solver GAMG; smoother GaussSeidel; tolerance {tol:g}; relTol 0; }}
+}}
 PIMPLE
-{
+{{
     nOuterCorrectors 1;
     nCorrectors      2;
     momentumPredictor yes;
     nNonOrthogonalCorrectors 0;
     pRefCell 0;
     pRefValue 0;
-}
+}}
 """)
     px, py, pz = case.decomposition
     _foam(folder / "system/decomposeParDict", "dictionary", "decomposeParDict", f"""

@@ -6,6 +6,7 @@ from __future__ import annotations
 import json
 import re
 import subprocess
+import time
 from pathlib import Path
 
 import numpy as np
@@ -39,16 +40,18 @@ def _run_logged(cmd: list[str], cwd: Path, log: Path, end_time: float | None, ti
         cmd, cwd=cwd, env=env, stdout=subprocess.PIPE, stderr=subprocess.STDOUT, text=True
     ) as proc:
         bar = tqdm(total=end_time, desc=label, unit="s(sim)", leave=False, disable=end_time is None,
-                   mininterval=5.0, bar_format="{desc}: {percentage:3.0f}%|{bar}| {n:.4g}/{total:.4g} s [{elapsed}<{remaining}]")
+                   bar_format="{desc}: {percentage:3.0f}%|{bar}| {n:.4g}/{total:.4g} s [{elapsed}<{remaining}]")
         assert proc.stdout is not None
+        last_refresh = 0.0
         try:
             for line in proc.stdout:
                 out.write(line)
                 m = TIME_LINE.match(line)
-                if m and end_time is not None:
+                if m and end_time is not None and time.monotonic() - last_refresh > 2.0:
                     try:
                         bar.n = min(float(m.group(1)), end_time)
                         bar.refresh()
+                        last_refresh = time.monotonic()
                     except ValueError:
                         pass
             proc.wait(timeout=timeout_s)
@@ -136,3 +139,23 @@ def time_window_mean(rows: np.ndarray, t0: float, t1: float, column: int = 1) ->
     ts, vs = t[sel], rows[sel, column]
     w = np.diff(np.concatenate([[max(t0, ts[0] - (ts[1] - ts[0]))], ts]))
     return float(np.sum(w * vs) / np.sum(w))
+
+
+def read_internal_field(path: Path) -> np.ndarray:
+    """internalField of an ascii OpenFOAM volScalarField/volVectorField file:
+    (n,) or (n, 3); a `uniform` value comes back as one row."""
+    text = path.read_text()
+    m = re.search(r"internalField\s+nonuniform\s+List<(scalar|vector)>\s*(\d+)\s*\((.*?)\)\s*;", text, re.S)
+    if m:
+        body = m.group(3).replace("(", " ").replace(")", " ")
+        values = np.array(body.split(), dtype=float)
+        return values.reshape(int(m.group(2)), 3) if m.group(1) == "vector" else values
+    m = re.search(r"internalField\s+uniform\s+(\([^)]*\)|\S+);", text)
+    if not m:
+        raise SolverFailed(f"no internalField in {path}")
+    return np.array(m.group(1).strip("()").split(), dtype=float)[None, :]
+
+
+def block_cell_index(i: int, j: int, k: int, nx: int, ny: int) -> int:
+    """Cell label of a single-block blockMesh box (x fastest, then y, then z)."""
+    return i + nx * (j + ny * k)
