@@ -91,3 +91,19 @@ def test_overdamped_contact_raises() -> None:
     with pytest.raises(ValueError):
         ref.collision_duration(1.0, 1.0, 10.0)
     assert math.isfinite(ref.collision_duration(1.0, 1.0, 1.0))
+
+
+def test_dpmfoam_contact_matches_liggghts_stiffness() -> None:
+    """The bench's DPMFoam contact (pairSpringSliderDashpot, b = 1) reproduces the
+    LIGGGHTS k_n for particle pairs (R = d/4) and walls (R = d/2), so both codes
+    have the same undamped collision duration (report eq. 2 with eta = 0)."""
+    from harness.benchmark import dpmfoam
+    from harness.benchmark import muller as bed
+
+    c = dpmfoam.contact_coefficients()
+    d, nu, nu_w = bed.PARTICLE.diameter, dpmfoam.POISSON, dpmfoam.WALL_POISSON
+    e_star_pair = c["youngsModulus"] / (2.0 * (1.0 - nu**2))
+    assert 4.0 / 3.0 * math.sqrt(d / 4.0) * e_star_pair == pytest.approx(bed.CONTACT.k_n, rel=1e-12)
+    e_star_wall = 1.0 / ((1.0 - nu**2) / c["youngsModulus"] + (1.0 - nu_w**2) / c["wallYoungsModulus"])
+    assert 4.0 / 3.0 * math.sqrt(d / 2.0) * e_star_wall == pytest.approx(bed.CONTACT.k_n, rel=1e-12)
+    assert c["collision_duration_undamped"] == pytest.approx(bed.TAU_COLL, rel=0.002)

@@ -4,6 +4,7 @@ of issue 3 (wall seconds per simulated second unless named otherwise)."""
 from __future__ import annotations
 
 import math
+import os
 import time
 from collections.abc import Callable
 from pathlib import Path
@@ -30,6 +31,7 @@ def _ratio(a: float | None, b: float | None) -> float | None:
 def run_bench(work: Path, sim_time: float, dpmfoam_time: float, ranks: tuple[int, ...] = (1, 2),
               log: Callable[[str], None] = print) -> dict[str, object]:
     start = time.monotonic()
+    load_start = os.getloadavg()
     work.mkdir(parents=True, exist_ok=True)
     positions = bed.settled_bed(log)
     notes: list[str] = [
@@ -119,5 +121,7 @@ def run_bench(work: Path, sim_time: float, dpmfoam_time: float, ranks: tuple[int
         for k, r in results.items()
     }
     figures["bench_wall_s"] = time.monotonic() - start
+    # Other work on the machine shows up in every wall time: record it.
+    figures["load_average_1min"] = {"start": load_start[0], "end": os.getloadavg()[0], "cpus": os.cpu_count()}
     figures["notes"] = notes
     return figures
