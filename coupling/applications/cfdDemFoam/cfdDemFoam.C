@@ -26,6 +26,7 @@ Usage
 #include "fvCFD.H"
 #include "pimpleControl.H"
 #include "uniformDimensionedFields.H"
+#include "wallFvPatch.H"
 
 #include "dictionaryKeys.H"
 #include "liggghtsBridge.H"

@@ -3,6 +3,27 @@
 {
     volVectorField HbyA(constrainHbyA(rAU*UEqn.H(), U, p));
 
+    // Inlets and jets: HbyA extrapolated from the adjacent cell instead of
+    // set to U_b (what fixedFluxExtrapolatedPressure does). fixedFluxPressure
+    // then gives the boundary face the pressure gradient that drives the
+    // adjacent cell's momentum balance (drag included) to U_b; with HbyA_b = U_b
+    // it gives only rho g, so the first half cell of a bed carried no
+    // pressure drop and its particles about half their drag and pressure
+    // force (coupling/README.md, "Inlet"). The boundary flux is U_b . S_f
+    // either way. Walls keep HbyA_b = U_b = 0.
+    forAll(HbyA.boundaryField(), patchi)
+    {
+        if
+        (
+            U.boundaryField()[patchi].fixesValue()
+         && !isA<wallFvPatch>(mesh.boundary()[patchi])
+        )
+        {
+            HbyA.boundaryFieldRef()[patchi] =
+                HbyA.boundaryField()[patchi].patchInternalField();
+        }
+    }
+
     surfaceScalarField phiHbyA
     (
         "phiHbyA",
