@@ -1,0 +1,43 @@
+// Gas momentum, model A, ideal gas (rho from the thermo, p absolute in Pa):
+//   d(eps rho u)/dt + div(eps rho phi u) - u [d(eps rho)/dt + div(eps rho phi)]
+//     - div(eps mu grad u) - div(eps mu dev2(grad u^T))
+//     = -eps grad p + eps rho g - Ksl (u - KslUp/Ksl)
+// The bracket equals the adsorption mass source Sm by continuity, so mass
+// leaves the gas with the gas velocity. Drag semi-implicit; pressure and
+// gravity enter through face fluxes (pEqn.H).
+surfaceScalarField epsPhi("epsPhi", epsf*phi);
+const volScalarField mu(thermo.mu());
+
+fvVectorMatrix UEqn
+(
+    fvm::ddt(eps, rho, U) + fvm::div(epsPhi, U)
+  - fvm::Sp(fvc::ddt(eps, rho) + fvc::div(epsPhi), U)
+  - fvm::laplacian(epsf*fvc::interpolate(mu), U)
+  - fvc::div((eps*mu)*dev2(T(fvc::grad(U))))
+  + fvm::Sp(Ksl, U)
+ ==
+    KslUp
+);
+
+UEqn.relax();
+
+volScalarField rAU(1.0/UEqn.A());
+surfaceScalarField rhorAUf("rhorAUf", fvc::interpolate(rho*rAU));
+surfaceScalarField rhof("rhof", fvc::interpolate(rho));
+
+// Mass flux per unit snGrad(p) |Sf| (the face velocity sees -eps grad p)
+surfaceScalarField Dp("Dp", epsf*rhorAUf);
+
+// Gravity as a face mass flux (balances hydrostatic p)
+surfaceScalarField phig("phig", epsf*rhorAUf*rhof*(g & mesh.Sf()));
+
+if (pimple.momentumPredictor())
+{
+    solve
+    (
+        UEqn
+     ==
+        fvc::reconstruct((phig - Dp*fvc::snGrad(p)*mesh.magSf())/rhorAUf)
+    );
+    inletVelocity.correct(U, eps);
+}
