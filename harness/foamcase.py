@@ -94,6 +94,9 @@ def _div_schemes() -> DictProxy:
     d = DictProxy()
     d["default"] = ("Gauss", "linear")
     d["div(epsPhi,U)"] = ("Gauss", "limitedLinearV", 1)
+    # cfdDemRhoFoam: bounded convection of enthalpy and species
+    d["div(epsPhi,h)"] = ("Gauss", "limitedLinear", 1)
+    d["div(epsPhi,Yi)"] = ("Gauss", "limitedLinear01", 1)
     return d
 
 
@@ -117,7 +120,7 @@ def fv_solution() -> DictProxy:
     solvers = DictProxy()
     solvers["p"] = p
     solvers["pFinal"] = p_final
-    solvers['"(U|UFinal|T|TFinal|h|hFinal|Yi|YiFinal)"'] = transported
+    solvers['"(U|UFinal|T|TFinal|h|hFinal|Yi|YiFinal|rho|rhoFinal)"'] = transported
     return _dict(
         solvers=solvers,
         PIMPLE=_dict(nOuterCorrectors=1, nCorrectors=2, nNonOrthogonalCorrectors=0, momentumPredictor="yes"),
@@ -149,14 +152,11 @@ def transport_properties(r: ResolvedRun) -> DictProxy:
     sp = gas.species
     if sp is not None and r.inlet_co2_mass_fraction is not None:
         a = sp.adsorption
-        t0, t1 = sp.feed_ramp_start, sp.feed_ramp_start + sp.feed_ramp_duration
-        x = r.inlet_co2_mass_fraction
         d["species"] = _dict(
             names=list(sp.molar_masses), molarMasses=_dict(**sp.molar_masses),
             carrier=sp.carrier, feed=sp.feed, diffusivity=sp.diffusivity,
-            inletFeedMassFraction=("table", [[0.0, 0.0], [t0, 0.0], [t1, x]]),
             initialStateTime=sp.initial_state_time,
-            adsorption=_dict(k0=a.pre_exponential, Ea=a.activation_energy, n=a.order,
+            adsorption=_dict(model="fractionalOrder", k0=a.pre_exponential, Ea=a.activation_energy, n=a.order,
                              qeCoefficient=a.equilibrium_coefficient, qeExponent=a.equilibrium_exponent,
                              heatOfAdsorption=a.heat_of_adsorption_per_mass),
         )
@@ -172,11 +172,15 @@ def coupling_properties(r: ResolvedRun) -> DictProxy:
         if m.field:
             md["field"] = m.field
         monitors[m.name] = md
-    return _dict(
+    d = _dict(
         demScript="in.liggghts", demTimeStep=r.contact.dem_timestep, dragModel=r.spec.gas.drag_model,
         voidFractionModel="divided", couplingInterval=1, conservationLog="no",
         dumpInterval=r.tier_spec.write_interval, monitors=monitors,
     )
+    if r.spec.gas.thermal is not None:
+        # cfdDemRhoFoam's monitors/thermal.csv at the monitors' sampling rate
+        d["thermalLogInterval"] = min((m.interval for m in r.monitors), default=0.0)
+    return d
 
 
 # --- 0/ ----------------------------------------------------------------------------------
@@ -200,13 +204,92 @@ def velocity_field(r: ResolvedRun) -> DictProxy:
 
 
 def pressure_field(r: ResolvedRun) -> DictProxy:
+    # incompressible: relative to the outlet; ideal gas (cfdDemRhoFoam): absolute
+    th = r.spec.gas.thermal
+    p0 = th.outlet_pressure if th is not None else 0.0
     bf = DictProxy()
-    bf["inlet"] = _dict(type="fixedFluxPressure", value=Field(0))
+    bf["inlet"] = _dict(type="fixedFluxPressure", value=Field(p0))
     if r.jet_schedule is not None:
-        bf["jet"] = _dict(type="fixedFluxPressure", value=Field(0))
-    bf["outlet"] = _dict(type="fixedValue", value=Field(0))
-    bf["walls"] = _dict(type="fixedFluxPressure", value=Field(0))
-    return _dict(dimensions=Dimension(1, -1, -2, 0, 0, 0, 0), internalField=Field(0), boundaryField=bf)
+        bf["jet"] = _dict(type="fixedFluxPressure", value=Field(p0))
+    bf["outlet"] = _dict(type="fixedValue", value=Field(p0))
+    bf["walls"] = _dict(type="fixedFluxPressure", value=Field(p0))
+    return _dict(dimensions=Dimension(1, -1, -2, 0, 0, 0, 0), internalField=Field(p0), boundaryField=bf)
+
+
+# --- thermal cases (cfdDemRhoFoam) ---------------------------------------------------------
+
+
+def _gas_species(r: ResolvedRun) -> list[tuple[str, float, float]]:
+    """(name, molar mass kg/mol, c_p J/kg/K) of each gas species; the carrier alone
+    when the case has no species section."""
+    th = r.spec.gas.thermal
+    sp = r.spec.gas.species
+    assert th is not None
+    if sp is None:
+        assert isinstance(th.gas_heat_capacity, float)
+        return [("N2", th.gas_molar_mass, th.gas_heat_capacity)]
+    cps = sp.heat_capacities or {}
+    out = []
+    for name, w in sp.molar_masses.items():
+        cp = cps.get(name, th.gas_heat_capacity)
+        assert isinstance(cp, float), f"species {name} has no heat capacity"
+        out.append((name, w, cp))
+    return out
+
+
+def thermophysical_properties(r: ResolvedRun) -> DictProxy:
+    """heRhoThermo / multiComponentMixture: constant c_p, mu and Pr per species, perfect
+    gas; Pr = c_p mu / k so that each species has the spec's conductivity."""
+    th = r.spec.gas.thermal
+    assert th is not None
+    mu = r.spec.gas.viscosity
+    d = _dict(
+        thermoType=_dict(type="heRhoThermo", mixture="multiComponentMixture", transport="const",
+                         thermo="hConst", equationOfState="perfectGas", specie="specie",
+                         energy="sensibleEnthalpy"),
+    )
+    species = _gas_species(r)
+    d["species"] = [name for name, _, _ in species]
+    for name, w, cp in species:
+        d[name] = _dict(
+            specie=_dict(molWeight=w * 1e3),  # kg/kmol
+            thermodynamics=_dict(Cp=cp, Hf=0),
+            transport=_dict(mu=mu, Pr=cp * mu / th.gas_conductivity),
+        )
+    return d
+
+
+def temperature_field(r: ResolvedRun) -> DictProxy:
+    th = r.spec.gas.thermal
+    assert th is not None
+    bf = DictProxy()
+    bf["inlet"] = _dict(type="fixedValue", value=Field(th.inlet_temperature))
+    if r.jet_schedule is not None:
+        bf["jet"] = _dict(type="fixedValue", value=Field(th.inlet_temperature))
+    bf["outlet"] = _dict(type="inletOutlet", inletValue=Field(th.inlet_temperature), value=Field(th.gas_initial_temperature))
+    bf["walls"] = _dict(type="fixedValue", value=Field(th.wall_temperature))
+    return _dict(dimensions=Dimension(0, 0, 0, 1, 0, 0, 0), internalField=Field(th.gas_initial_temperature), boundaryField=bf)
+
+
+def species_field(r: ResolvedRun, name: str) -> DictProxy:
+    """Mass fraction of one species: carrier 1 initially; the feed ramps linearly at the
+    inlet from 0 to its mass fraction over feed_ramp_start .. + feed_ramp_duration."""
+    sp = r.spec.gas.species
+    is_feed = sp is not None and name == sp.feed
+    initial = 0.0 if is_feed else 1.0
+    bf = DictProxy()
+    if sp is not None and r.inlet_co2_mass_fraction is not None:
+        x = r.inlet_co2_mass_fraction if is_feed else 1.0 - r.inlet_co2_mass_fraction
+        t0, t1 = sp.feed_ramp_start, sp.feed_ramp_start + sp.feed_ramp_duration
+        inlet = _dict(type="uniformFixedValue", uniformValue=("table", [[0.0, initial], [t0, initial], [t1, x]]))
+    else:
+        inlet = _dict(type="fixedValue", value=Field(initial))
+    bf["inlet"] = inlet
+    if r.jet_schedule is not None:
+        bf["jet"] = inlet
+    bf["outlet"] = _dict(type="inletOutlet", inletValue=Field(initial), value=Field(initial))
+    bf["walls"] = _dict(type="zeroGradient")
+    return _dict(dimensions=Dimension(0, 0, 0, 0, 0, 0, 0), internalField=Field(initial), boundaryField=bf)
 
 
 def write_foam_case(folder: Path, r: ResolvedRun, np_: int) -> None:
@@ -224,3 +307,8 @@ def write_foam_case(folder: Path, r: ResolvedRun, np_: int) -> None:
     write_foam_file(folder / "constant" / "couplingProperties", coupling_properties(r), location="constant")
     write_foam_file(folder / "0" / "U", velocity_field(r), cls="volVectorField", location="0")
     write_foam_file(folder / "0" / "p", pressure_field(r), cls="volScalarField", location="0")
+    if r.spec.gas.thermal is not None:
+        write_foam_file(folder / "constant" / "thermophysicalProperties", thermophysical_properties(r), location="constant")
+        write_foam_file(folder / "0" / "T", temperature_field(r), cls="volScalarField", location="0")
+        for name, _, _ in _gas_species(r):
+            write_foam_file(folder / "0" / name, species_field(r, name), cls="volScalarField", location="0")

@@ -54,4 +54,11 @@ def liggghts_script(r: ResolvedRun) -> str:
         "fix gravity all gravity 9.81 vector 0 -1 0",
         "fix integrate all nve/sphere",
     ]
+    th = r.spec.gas.thermal
+    if th is not None:
+        # cfdDemRhoFoam's per-particle state; restart yes: read_restart restores it
+        lines.append("# per-particle temperature (K) and CO2 loading q (kg/kg), set by the coupled solver")
+        lines.append(f"fix temperature all property/atom temperature scalar yes no no {th.particle_initial_temperature!r}")
+        if r.spec.gas.species is not None:
+            lines.append("fix loading all property/atom loading scalar yes no no 0")
     return "\n".join(lines) + "\n"

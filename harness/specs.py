@@ -163,6 +163,7 @@ class Species(_Model):
     """N2/CO2 gas with CO2 fed after a linear ramp (Li-Janssen)."""
 
     molar_masses: dict[str, MolarMass]
+    heat_capacities: dict[str, SpecificHeat] | None = None  # per species (gas_heat_capacity: mixture)
     diffusivity: Diffusivity
     carrier: str
     feed: str
@@ -176,6 +177,9 @@ class Species(_Model):
         for role in ("carrier", "feed"):
             if getattr(self, role) not in self.molar_masses:
                 raise ValueError(f"{role} {getattr(self, role)!r} has no entry in molar_masses")
+        for name in self.heat_capacities or {}:
+            if name not in self.molar_masses:
+                raise ValueError(f"heat_capacities: species {name!r} has no entry in molar_masses")
         return self
 
 
@@ -193,6 +197,10 @@ class Gas(_Model):
             raise ValueError("an idealGas case needs a thermal section")
         if self.model == "incompressible" and self.density is None:
             raise ValueError("an incompressible case needs density")
+        if self.thermal is not None and self.thermal.gas_heat_capacity == "mixture":
+            missing = [] if self.species is None else [n for n in self.species.molar_masses if n not in (self.species.heat_capacities or {})]
+            if self.species is None or missing:
+                raise ValueError(f"gas_heat_capacity: mixture needs species.heat_capacities for every species (missing: {missing or 'species section'})")
         return self
 
 

@@ -26,6 +26,8 @@ gas:
     heat_transfer_model: Gunn
   species:
     molar_masses: {N2: 0.028013 kg/mol, CO2: 0.04401 kg/mol}
+    # ideal-gas c_p at 300 K (not in the report, which says "mixture")
+    heat_capacities: {N2: 1041 J/kg/K, CO2: 846 J/kg/K}
     diffusivity: 16e-6 m2/s
     carrier: N2
     feed: CO2
