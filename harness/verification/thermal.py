@@ -1,0 +1,388 @@
+"""Thermal and reacting checks of cfdDemRhoFoam (issue 6), from monitors/thermal.csv:
+
+1. lumped cooling: hot particles held fixed in a plug flow (one-cell cross-section,
+   slip walls) of fixed gas temperature: T_p - T_g follows exp(-h A t / (m c_p)) with
+   Gunn's h (Re, eps known exactly); relative error of T_p - T_g at t = 3 tau;
+2. energy conservation: closed adiabatic box, hot particles falling into cold gas:
+   max |H(t) - H(0)| / H_p(0) with H = particle + gas sensible enthalpy;
+3. adsorption kinetics: (a) particles in gas of held composition and temperature:
+   mean q(t) vs scipy solve_ivp of dq/dt = k (q_e - q)^n, max relative error;
+   (b) closed box with the species solved: CO2 lost by the gas vs mass gained by
+   the particles, relative to the mass adsorbed.
+
+The run folders are the incompressible verification folders of
+harness/verification/runfolder.py with the ideal-gas files of the thermal cases laid
+over them (0/T, 0/<species>, thermophysicalProperties, absolute p)."""
+
+from __future__ import annotations
+
+import json
+import math
+from dataclasses import dataclass
+from pathlib import Path
+
+import numpy as np
+from scipy.integrate import solve_ivp
+
+from harness.verification.liggghts import ContactSpec, ParticleType
+from harness.verification.result import CheckResult, compare, not_run
+from harness.verification.runfolder import Box, VerificationCase, _foam, write_run_folder
+from harness.verification.solver import SolverFailed, SolverMissing, read_internal_field, read_monitor, run_case
+from harness.foam import user_appbin
+
+SOLVER = "cfdDemRhoFoam"
+R_GAS = 8.314462  # J/mol/K, as OpenFOAM's RR / 1000
+T_STD = 298.15  # K, reference of OpenFOAM's sensible enthalpy
+
+LUMPED = "thermal_lumped_cooling"
+ENERGY = "thermal_energy_conservation"
+KINETICS = "adsorption_kinetics"
+MASS = "adsorption_mass_balance"
+LUMPED_TOL = 0.01
+ENERGY_TOL = 1e-6
+KINETICS_TOL = 0.01
+MASS_TOL = 1e-8
+
+
+# --- closures (pure functions, DESIGN.md section 4) --------------------------------------
+
+
+def gunn_nusselt(eps: float, re: float, pr: float) -> float:
+    """Gunn (1978): Nu = (7 - 10 eps + 5 eps^2)(1 + 0.7 Re^0.2 Pr^1/3)
+    + (1.33 - 2.4 eps + 1.2 eps^2) Re^0.7 Pr^1/3."""
+    pr3 = pr ** (1.0 / 3.0)
+    return (7 - 10 * eps + 5 * eps**2) * (1 + 0.7 * re**0.2 * pr3) + (1.33 - 2.4 * eps + 1.2 * eps**2) * re**0.7 * pr3
+
+
+@dataclass(frozen=True)
+class AdsorptionLaw:
+    """Report eqs. 7-9: dq/dt = k0 exp(-E_a/(R T)) (q_e - q)^n, q_e = a Y^b, q <= q_e."""
+
+    k0: float = 1.5e-5
+    activation_energy: float = -29.38e3
+    order: float = 2.47
+    qe_coefficient: float = 0.17
+    qe_exponent: float = 0.3
+    heat_of_adsorption: float = -6.82e5
+
+    def qe(self, y: float) -> float:
+        return self.qe_coefficient * y**self.qe_exponent
+
+    def rate(self, q: float, temperature: float, y: float) -> float:
+        u = self.qe(y) - q
+        k = self.k0 * math.exp(-self.activation_energy / (R_GAS * temperature))
+        return k * u**self.order if u > 0 else 0.0
+
+
+def loading_reference(law: AdsorptionLaw, temperature: float, y: float, times: np.ndarray) -> np.ndarray:
+    """q(t) from q(0) = 0 by scipy's solve_ivp (tight tolerances)."""
+    sol = solve_ivp(lambda t, q: [law.rate(q[0], temperature, y)], (0.0, float(times[-1])), [0.0],
+                    t_eval=times, method="LSODA", rtol=1e-10, atol=1e-14)
+    return sol.y[0]
+
+
+# --- run folders -------------------------------------------------------------------------
+
+
+@dataclass(frozen=True)
+class ThermalSetup:
+    t_gas: float
+    t_particle: float
+    cp_particle: float
+    pressure: float = 101325.0
+    molar_mass: float = 0.028013
+    cp_gas: float = 1041.0
+    kappa: float = 0.0254
+    closed: bool = False  # all six faces walls (adiabatic), else inlet/outlet open
+    solve_energy: bool = True
+    species_mass_fraction: float | None = None  # CO2 mass fraction (adsorption checks)
+    solve_species: bool = True
+    law: AdsorptionLaw | None = None
+
+
+def _species(s: ThermalSetup) -> list[tuple[str, float, float, float]]:
+    """(name, kg/mol, c_p, initial mass fraction)."""
+    if s.species_mass_fraction is None:
+        return [("N2", s.molar_mass, s.cp_gas, 1.0)]
+    y = s.species_mass_fraction
+    return [("N2", 0.028013, 1041.0, 1.0 - y), ("CO2", 0.04401, 846.0, y)]
+
+
+def _overlay_thermal(folder: Path, case: VerificationCase, s: ThermalSetup) -> None:
+    mu = case.mu_gas
+    species = _species(s)
+    blocks = "\n".join(
+        f"{n} {{ specie {{ molWeight {w * 1e3:.10g}; }} thermodynamics {{ Cp {cp:.10g}; Hf 0; }} "
+        f"transport {{ mu {mu:.10g}; Pr {cp * mu / s.kappa:.10g}; }} }}" for n, w, cp, _ in species)
+    _foam(folder / "constant/thermophysicalProperties", "dictionary", "thermophysicalProperties", f"""
+thermoType {{ type heRhoThermo; mixture multiComponentMixture; transport const; thermo hConst;
+             equationOfState perfectGas; specie specie; energy sensibleEnthalpy; }}
+species ({' '.join(n for n, *_ in species)});
+{blocks}
+""")
+    species_block = ""
+    if s.species_mass_fraction is not None:
+        law = s.law or AdsorptionLaw()
+        species_block = f"""
+species
+{{
+    carrier N2; feed CO2; diffusivity 16e-6; solveSpecies {'yes' if s.solve_species else 'no'};
+    adsorption {{ model fractionalOrder; k0 {law.k0:.10g}; Ea {law.activation_energy:.10g}; n {law.order:.10g};
+                 qeCoefficient {law.qe_coefficient:.10g}; qeExponent {law.qe_exponent:.10g};
+                 heatOfAdsorption {law.heat_of_adsorption:.10g}; }}
+}}"""
+    rho = s.pressure * (species[0][1] if len(species) == 1 else 0.028013) / (R_GAS * s.t_gas)
+    _foam(folder / "constant/transportProperties", "dictionary", "transportProperties", f"""
+rhoGas [1 -3 0 0 0 0 0] {rho:.10g};
+muGas  [1 -1 -1 0 0 0 0] {mu:.10g};
+thermal
+{{
+    kappa {s.kappa:.10g}; CpParticle {s.cp_particle:.10g}; heatTransferModel Gunn;
+    solveEnergy {'yes' if s.solve_energy else 'no'};
+}}
+{species_block}
+""")
+    wall = "{ type fixedFluxPressure; value uniform %.10g; }" % s.pressure
+    outlet_p = wall if s.closed else "{ type fixedValue; value uniform %.10g; }" % s.pressure
+    _foam(folder / "0/p", "volScalarField", "p", f"""
+dimensions [1 -1 -2 0 0 0 0];
+internalField uniform {s.pressure:.10g};
+boundaryField {{ inlet {wall} outlet {outlet_p} walls {wall} }}
+""")
+    zg = "{ type zeroGradient; }"
+    t_in = "{ type fixedValue; value uniform %.10g; }" % s.t_gas
+    t_out = "{ type inletOutlet; inletValue uniform %.10g; value uniform %.10g; }" % (s.t_gas, s.t_gas)
+    _foam(folder / "0/T", "volScalarField", "T", f"""
+dimensions [0 0 0 1 0 0 0];
+internalField uniform {s.t_gas:.10g};
+boundaryField {{ inlet {zg if s.closed else t_in} outlet {zg if s.closed else t_out} walls {zg} }}
+""")
+    for name, _, _, y0 in species:
+        y_in = "{ type fixedValue; value uniform %.10g; }" % y0
+        y_out = "{ type inletOutlet; inletValue uniform %.10g; value uniform %.10g; }" % (y0, y0)
+        _foam(folder / f"0/{name}", "volScalarField", name, f"""
+dimensions [0 0 0 0 0 0 0];
+internalField uniform {y0:.10g};
+boundaryField {{ inlet {zg if s.closed else y_in} outlet {zg if s.closed else y_out} walls {zg} }}
+""")
+    if s.closed:
+        u = (folder / "0/U").read_text()
+        u = u.replace("type pressureInletOutletVelocity; value uniform (0 0 0);", "type noSlip;")
+        (folder / "0/U").write_text(u)
+    # tight linear solvers: the conservation checks measure to 1e-8..1e-6
+    sol = (folder / "system/fvSolution").read_text()
+    sol = sol.replace('".*"   { solver smoothSolver; smoother symGaussSeidel; tolerance 1e-08; relTol 0; }',
+                      '".*"   { solver PBiCGStab; preconditioner DILU; tolerance 1e-14; relTol 0; }')
+    (folder / "system/fvSolution").write_text(sol)
+    schemes = (folder / "system/fvSchemes").read_text()
+    schemes = schemes.replace("div(epsPhi,U) Gauss limitedLinearV 1;",
+                              "div(epsPhi,U) Gauss limitedLinearV 1;\n    div(epsPhi,h) Gauss limitedLinear 1;\n"
+                              "    div(epsPhi,Yi) Gauss limitedLinear01 1;")
+    (folder / "system/fvSchemes").write_text(schemes)
+    cp = (folder / "constant/couplingProperties").read_text()
+    cp = cp.replace("conservationLog     no;", "conservationLog     no;\nthermalLogInterval  0;")
+    cp = cp.replace("conservationLog     yes;", "conservationLog     no;\nthermalLogInterval  0;")
+    (folder / "constant/couplingProperties").write_text(cp)
+    lig = (folder / "in.liggghts").read_text()
+    lig += f"fix temperature all property/atom temperature scalar yes no no {s.t_particle:.10g}\n"
+    if s.species_mass_fraction is not None:
+        lig += "fix loading all property/atom loading scalar yes no no 0\n"
+    (folder / "in.liggghts").write_text(lig)
+    manifest = json.loads((folder / "run.json").read_text())
+    manifest["solver"] = SOLVER
+    manifest["commands"]["solve"] = [[SOLVER] if case.n_ranks == 1 else
+                                     ["mpirun", "-np", str(case.n_ranks), SOLVER, "-parallel"]]
+    manifest["expected_outputs"] = ["monitors/thermal.csv", "timing.json"]
+    (folder / "run.json").write_text(json.dumps(manifest, indent=2) + "\n")
+
+
+def write_thermal_folder(folder: Path, case: VerificationCase, setup: ThermalSetup, name: str) -> Path:
+    write_run_folder(folder, case, name)
+    _overlay_thermal(folder, case, setup)
+    return folder
+
+
+def _solver_missing() -> str | None:
+    path = user_appbin() / SOLVER
+    return None if path.is_file() else f"{path} not built (coupling/Allwmake)"
+
+
+def _run(folder: Path, label: str) -> None:
+    run_case(folder, label=label)
+
+
+# --- check 1: lumped cooling -------------------------------------------------------------
+
+GLASS = ParticleType(1.0e-3, 2500.0)
+COLUMN_CELL = 2.0e-3
+
+
+def lumped_case() -> tuple[VerificationCase, ThermalSetup, float]:
+    """A 2 x 20 x 2 mm column of 2 mm cells, slip walls, U_sup = 0.5 m/s; one glass bead
+    at the centre of every cell (all satellites inside: eps = 1 - V_p/V_cell in every
+    cell, so the interstitial gas velocity is U_sup/eps everywhere)."""
+    box = Box(COLUMN_CELL, 10 * COLUMN_CELL, COLUMN_CELL, 1, 10, 1)
+    ys = [(j + 0.5) * COLUMN_CELL for j in range(10)]
+    pos = np.array([[COLUMN_CELL / 2, y, COLUMN_CELL / 2] for y in ys])
+    # The cell-centred interstitial velocity of the solver deviates from U_sup/eps by
+    # a few per cent although the face mass flux is uniform (coupling/README.md): the
+    # reference takes Re per particle from the solver's cell velocity (written at the
+    # end; steady flow), eps and the closure are computed here
+    u_sup = 0.5
+    case = VerificationCase(
+        box=box, types=[GLASS], contact=ContactSpec.from_collision_time(GLASS, 1e-4, 0.9, 0.9),
+        particle_type=np.ones(len(pos), dtype=int), positions=pos,
+        inlet_table=[(0.0, u_sup), (10.0, u_sup)], end_time=0.09, max_delta_t=5e-4,
+        frozen=True, gas_slip_walls=True, mu_gas=1.75e-5,
+    )
+    # a small particle heat capacity makes tau = m c / (h A) about 27 ms
+    setup = ThermalSetup(t_gas=293.15, t_particle=363.15, cp_particle=10.0, solve_energy=False)
+    return case, setup, u_sup
+
+
+def lumped_reference(case: VerificationCase, setup: ThermalSetup, gas_speed: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
+    """(h W/m2/K, tau s) per particle from Gunn with eps = 1 - V_p / V_cell and
+    Re = eps rho |u| d / mu (u the interstitial gas speed in the particle's cell)."""
+    d = GLASS.diameter
+    v_p = math.pi / 6 * d**3
+    eps = 1 - v_p / case.box.cell_volume
+    rho = setup.pressure * setup.molar_mass / (R_GAS * setup.t_gas)
+    pr = setup.cp_gas * case.mu_gas / setup.kappa
+    h = np.array([gunn_nusselt(eps, eps * rho * u * d / case.mu_gas, pr) * setup.kappa / d for u in gas_speed])
+    tau = GLASS.mass * setup.cp_particle / (h * math.pi * d**2)
+    return h, tau
+
+
+def check_lumped_cooling(workdir: Path) -> list[CheckResult]:
+    """Check 1 (issue 6)."""
+    missing = _solver_missing()
+    if missing:
+        return [not_run(LUMPED, 0.0, LUMPED_TOL, "-", missing, "absolute")]
+    case, setup, u_sup = lumped_case()
+    folder = write_thermal_folder(workdir / "lumped_cooling", case, setup, "lumped_cooling")
+    try:
+        _run(folder, "lumped cooling")
+    except (SolverFailed, SolverMissing) as err:
+        return [not_run(LUMPED, 0.0, LUMPED_TOL, "-", str(err), "absolute")]
+    log = read_monitor(folder, "thermal")
+    u_cells = read_internal_field(folder / f"{case.end_time:g}" / "U")
+    speed = np.linalg.norm(u_cells.reshape(-1, 3), axis=1)  # one particle per cell
+    h, tau = lumped_reference(case, setup, speed)
+    t = log["time"].to_numpy()
+    theta = log["mean_particle_temperature"].to_numpy() - setup.t_gas
+    t3 = 3 * float(np.mean(tau))
+    theta_at = float(np.interp(t3, t, theta))
+    theta_ref = float(np.mean((setup.t_particle - setup.t_gas) * np.exp(-t3 / tau)))
+    err = abs(theta_at - theta_ref) / theta_ref
+    return [compare(LUMPED, err, 0.0, LUMPED_TOL, "-", tolerance_kind="absolute",
+                    detail=f"|dT_sim - dT_ref| / dT_ref of the mean particle at t = 3 tau = {t3:.4g} s "
+                           f"(Gunn h {h.min():.4g}..{h.max():.4g} W/m2/K, gas {speed.min():.4g}..{speed.max():.4g} m/s); "
+                           f"dT_sim {theta_at:.6g} K, dT_ref {theta_ref:.6g} K")]
+
+
+# --- check 2: energy conservation --------------------------------------------------------
+
+
+def energy_case() -> tuple[VerificationCase, ThermalSetup]:
+    """Closed adiabatic 8 x 16 x 8 mm box (4 x 8 x 4 cells), 32 hot glass beads in a
+    lattice falling into cold gas."""
+    box = Box(8e-3, 16e-3, 8e-3, 4, 8, 4)
+    g = np.arange(4) * 2e-3 + 1e-3
+    pos = np.array([[x, 10e-3 + y, z] for x in g for y in (0.0, 2e-3) for z in g])
+    case = VerificationCase(
+        box=box, types=[GLASS], contact=ContactSpec.from_collision_time(GLASS, 1e-4, 0.9, 0.9),
+        particle_type=np.ones(len(pos), dtype=int), positions=pos,
+        inlet_table=[(0.0, 0.0), (10.0, 0.0)], end_time=0.04, max_delta_t=2.5e-4, mu_gas=1.75e-5,
+    )
+    setup = ThermalSetup(t_gas=300.0, t_particle=400.0, cp_particle=84.0, closed=True)
+    return case, setup
+
+
+def check_energy_conservation(workdir: Path) -> list[CheckResult]:
+    missing = _solver_missing()
+    if missing:
+        return [not_run(ENERGY, 0.0, ENERGY_TOL, "-", missing, "absolute")]
+    case, setup = energy_case()
+    folder = write_thermal_folder(workdir / "energy_conservation", case, setup, "energy_conservation")
+    try:
+        _run(folder, "energy conservation")
+    except (SolverFailed, SolverMissing) as err:
+        return [not_run(ENERGY, 0.0, ENERGY_TOL, "-", str(err), "absolute")]
+    log = read_monitor(folder, "thermal")
+    total = (log["particle_enthalpy"] + log["gas_enthalpy"]).to_numpy()
+    hp0 = float(log["particle_enthalpy"].iloc[0])
+    drift = float(np.max(np.abs(total - total[0])) / abs(hp0))
+    exchanged = float(log["heat_to_gas"].iloc[-1]) / abs(hp0)
+    return [compare(ENERGY, drift, 0.0, ENERGY_TOL, "-", tolerance_kind="absolute",
+                    detail=f"max over {len(log)} steps of |H(t) - H(0)| / H_p(0) (sensible, T_ref {T_STD} K); "
+                           f"heat exchanged {exchanged:.3g} H_p(0)")]
+
+
+# --- check 3: adsorption -----------------------------------------------------------------
+
+ZEOLITE = ParticleType(1.9e-3, 1100.0)
+# k0 raised 1000x over the report's so that q nears q_e within the short run
+FAST_LAW = AdsorptionLaw(k0=1.5e-2)
+Y_CO2_MOLE = 0.4
+
+
+def _co2_mass_fraction(x: float) -> float:
+    return x * 0.04401 / (x * 0.04401 + (1 - x) * 0.028013)
+
+
+def adsorption_case(closed: bool) -> tuple[VerificationCase, ThermalSetup]:
+    """8 fixed zeolite beads in a 16 x 16 x 16 mm box (4^3 cells); (a) gas composition and
+    temperature held, huge particle heat capacity (T_p fixed): q(t) is the ODE's; (b)
+    closed box, species solved: gas CO2 inventory vs particle mass."""
+    box = Box(16e-3, 16e-3, 16e-3, 4, 4, 4)
+    g = (6e-3, 10e-3)
+    pos = np.array([[x, y, z] for x in g for y in g for z in g])
+    case = VerificationCase(
+        box=box, types=[ZEOLITE], contact=ContactSpec.from_collision_time(ZEOLITE, 1e-4, 0.9, 0.9),
+        particle_type=np.ones(len(pos), dtype=int), positions=pos,
+        inlet_table=[(0.0, 0.0), (10.0, 0.0)], end_time=0.3 if not closed else 0.05, max_delta_t=1e-3,
+        frozen=True, mu_gas=1.782e-5,
+    )
+    setup = ThermalSetup(
+        t_gas=297.0, t_particle=297.0, cp_particle=1e9 if not closed else 760.0, closed=closed,
+        kappa=0.0259, solve_energy=closed, species_mass_fraction=_co2_mass_fraction(Y_CO2_MOLE),
+        solve_species=closed, law=FAST_LAW,
+    )
+    return case, setup
+
+
+def check_adsorption(workdir: Path) -> list[CheckResult]:
+    missing = _solver_missing()
+    if missing:
+        return [not_run(KINETICS, 0.0, KINETICS_TOL, "-", missing, "absolute"),
+                not_run(MASS, 0.0, MASS_TOL, "-", missing, "absolute")]
+    results: list[CheckResult] = []
+    case, setup = adsorption_case(closed=False)
+    folder = write_thermal_folder(workdir / "adsorption_kinetics", case, setup, "adsorption_kinetics")
+    try:
+        _run(folder, "adsorption kinetics")
+        log = read_monitor(folder, "thermal")
+        t = log["time"].to_numpy()
+        q = log["mean_loading"].to_numpy()
+        q_ref = loading_reference(FAST_LAW, setup.t_particle, Y_CO2_MOLE, t)
+        sel = t > 0
+        err = float(np.max(np.abs(q[sel] - q_ref[sel]) / q_ref[sel]))
+        results.append(compare(KINETICS, err, 0.0, KINETICS_TOL, "-", tolerance_kind="absolute",
+                               detail=f"max over {int(sel.sum())} steps of |q - q_ref| / q_ref; q(end) {q[-1]:.5g}, "
+                                      f"q_e {FAST_LAW.qe(Y_CO2_MOLE):.5g} (Y_CO2 {Y_CO2_MOLE}, T {setup.t_particle} K, "
+                                      f"k0 {FAST_LAW.k0:g} 1/s)"))
+    except (SolverFailed, SolverMissing) as err_:
+        results.append(not_run(KINETICS, 0.0, KINETICS_TOL, "-", str(err_), "absolute"))
+    case, setup = adsorption_case(closed=True)
+    folder = write_thermal_folder(workdir / "adsorption_mass", case, setup, "adsorption_mass")
+    try:
+        _run(folder, "adsorption mass balance")
+        log = read_monitor(folder, "thermal")
+        gas_lost = float(log["gas_feed_mass"].iloc[0] - log["gas_feed_mass"].iloc[-1])
+        gained = float(log["particle_mass"].iloc[-1] - log["particle_mass"].iloc[0])
+        err = abs(gas_lost - gained) / gained
+        results.append(compare(MASS, err, 0.0, MASS_TOL, "-", tolerance_kind="absolute",
+                               detail=f"closed box: gas CO2 lost {gas_lost:.6g} kg, particles gained {gained:.6g} kg"))
+    except (SolverFailed, SolverMissing) as err_:
+        results.append(not_run(MASS, 0.0, MASS_TOL, "-", str(err_), "absolute"))
+    return results

@@ -1,0 +1,91 @@
+"""Issue 6: cfdDemRhoFoam thermal and reacting checks (harness/verification/thermal.py)
+and the Patil / Li-Janssen smoke runs through the generated run folders."""
+
+from __future__ import annotations
+
+import json
+import math
+import subprocess
+from pathlib import Path
+
+import numpy as np
+import pandas as pd
+import pytest
+
+from harness.foam import foam_environment, user_appbin
+from harness.verification import thermal
+
+REPO = Path(__file__).resolve().parents[1]
+needs_solver = pytest.mark.skipif(not (user_appbin() / thermal.SOLVER).is_file(),
+                                  reason="cfdDemRhoFoam not built (coupling/Allwmake)")
+
+
+def test_gunn_nusselt_limits() -> None:
+    # eps = 1, Re = 0: 7 - 10 + 5 = 2 (the lone-sphere conduction limit)
+    assert thermal.gunn_nusselt(1.0, 0.0, 0.7) == pytest.approx(2.0)
+    # hand evaluation of eq. at eps 0.5, Re 100, Pr 0.7
+    pr3 = 0.7 ** (1 / 3)
+    expected = (7 - 5 + 1.25) * (1 + 0.7 * 100**0.2 * pr3) + (1.33 - 1.2 + 0.3) * 100**0.7 * pr3
+    assert thermal.gunn_nusselt(0.5, 100.0, 0.7) == pytest.approx(expected, rel=1e-12)
+
+
+def test_adsorption_law_has_no_desorption() -> None:
+    law = thermal.AdsorptionLaw()
+    assert law.qe(1.0) == pytest.approx(0.17)
+    assert law.rate(0.2, 300.0, 0.2) == 0.0  # q above q_e: no desorption
+    # E_a < 0: faster when colder
+    assert law.rate(0.0, 290.0, 0.4) > law.rate(0.0, 310.0, 0.4) > 0
+
+
+@pytest.mark.verification
+@needs_solver
+def test_lumped_cooling(tmp_path: Path) -> None:
+    [r] = thermal.check_lumped_cooling(tmp_path)
+    assert r.passed, r.detail
+
+
+@pytest.mark.verification
+@needs_solver
+def test_energy_conservation(tmp_path: Path) -> None:
+    [r] = thermal.check_energy_conservation(tmp_path)
+    assert r.passed, r.detail
+    assert "heat exchanged" in r.detail
+
+
+@pytest.mark.verification
+@needs_solver
+def test_adsorption_kinetics_and_mass(tmp_path: Path) -> None:
+    results = thermal.check_adsorption(tmp_path)
+    assert [r.name for r in results] == [thermal.KINETICS, thermal.MASS]
+    for r in results:
+        assert r.passed, f"{r.name}: {r.detail}"
+
+
+@pytest.mark.integration
+@needs_solver
+@pytest.mark.parametrize("case,run_id", [("patil", "M75_U1.20"), ("li_janssen", "Y0.4")])
+def test_smoke_run_writes_mean_temperature(tmp_path: Path, case: str, run_id: str) -> None:
+    env = foam_environment()
+    subprocess.run([str(REPO / ".venv/bin/python"), "-m", "harness", "generate", "--tier", "smoke",
+                    "--case", case, "--out", str(tmp_path)], cwd=REPO, check=True, env=env)
+    folder = tmp_path / case / run_id
+    manifest = json.loads((folder / "run.json").read_text())
+    for cmd in manifest["commands"]["prepare"] + manifest["commands"]["solve"]:
+        with (folder / f"log.{cmd[0]}").open("w") as log:
+            subprocess.run(cmd, cwd=folder, env=env, check=True, stdout=log, stderr=subprocess.STDOUT, timeout=170)
+    mean_t = pd.read_csv(folder / "monitors" / "meanTemperature.csv")
+    assert mean_t["time"].iloc[-1] == pytest.approx(manifest["end_time"], rel=1e-6)
+    assert len(mean_t) >= 10
+    t = mean_t["mean_temperature"].to_numpy()
+    assert np.all(np.isfinite(t))
+    log = pd.read_csv(folder / "monitors" / "thermal.csv")
+    t_gas = log["mean_gas_temperature"].to_numpy()
+    if case == "patil":
+        # hot beads in cold nitrogen: they cool, the gas warms, all within 293..363 K
+        assert t[-1] < t[0] - 0.1
+        assert t_gas[-1] > t_gas[0]
+        assert 293.0 < t.min() and t.max() <= 363.15 + 1e-6
+    else:
+        # before the CO2 feed: beads at 297 K cool in 289 K gas, no loading yet
+        assert t[-1] < t[0]
+        assert math.isclose(log["mean_loading"].iloc[-1], 0.0, abs_tol=1e-12)
