@@ -38,7 +38,7 @@ def run_bench(work: Path, sim_time: float, dpmfoam_time: float, ranks: tuple[int
         f"bed: {bed.N_PARTICLES} particles, settled {bed.SETTLE_TIME} s by LIGGGHTS alone (cached in .cache/bench)",
         "wall times are whole-process wall clock (setup included) divided by the simulated time",
         "gas alone (c): OpenFOAM pimpleFoam on the same mesh, PIMPLE settings and gas steps, no particles",
-        f"DPMFoam (d): measured over {dpmfoam_time} s only (it needs ~1e5 s per simulated s here); "
+        f"DPMFoam (d): measured over {dpmfoam_time} s only (5.8e4 s per simulated s on 1 rank here, 2026-12-13); "
         "pairSpringSliderDashpot with b = 1 and kN = k_n (same undamped collision duration)",
     ]
     results: dict[str, legs.LegResult] = {}

@@ -17,7 +17,7 @@ def add_arguments(parser: argparse.ArgumentParser) -> None:
     parser.add_argument("--sim-time", type=float, default=0.05, metavar="S",
                         help="simulated seconds of the coupled, DEM-alone and gas-alone legs (default 0.05)")
     parser.add_argument("--dpmfoam-time", type=float, default=1e-3, metavar="S",
-                        help="simulated seconds of the DPMFoam leg (default 0.001: it is ~1e5 x slower than real time)")
+                        help="simulated seconds of the DPMFoam leg (default 0.001: it runs ~6e4 x slower than real time here)")
     parser.add_argument("--ranks", type=int, nargs="+", default=[1, 2], choices=[1, 2],
                         help="MPI rank counts to measure (default 1 2)")
     parser.add_argument("--work", metavar="DIR", default=str(REPO_ROOT / ".cache" / "bench" / "runs"),

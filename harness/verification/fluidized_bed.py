@@ -1,22 +1,24 @@
 """Check 4: bubbling bed of Muller particles (1.2 mm, 1000 kg/m^3, U_mf ~ 0.3 m/s)
 at U = 0.9 m/s (3 U_mf, Muller's higher velocity) in a 16 x 10 mm section.
 
-A bed this narrow slugs: 50 ms means of the fluid force on the particles swing
-between 0.78 and 1.19 x their weight, so a 0.4 s mean of the raw pressure drop is
-only known to ~+-10 %, and seconds of averaging would be needed for 3 %. The
-check therefore uses the exact finite-window balance of model A,
-A (p_in - rho_g g L_y) = W - B + dP/dt (+ wall support), with the particle
-momentum P = M mean(v_y) from a whole-domain particleVelocity monitor at the
-window ends: value = mean(p_in - rho_g g L_y) - (P(t1) - P(t0)) / (A (t1 - t0)).
-The raw mean is reported alongside.
+Reference: (W - B)/A. Model A's global momentum balance over a window [t0, t1]
+is A (p(0) - rho_g g L_y) = W - B + dP/dt - (support by walls and floor), with P
+the particles' vertical momentum. A bed this narrow slugs (0.1 s means of the
+fluid force swing between 0.80 and 1.06 x the weight), so the value is the mean
+of p(0) - rho_g g L_y less (P(t1) - P(t0)) / (A (t1 - t0)), P from a whole-domain
+particleVelocity monitor; the raw mean is reported alongside.
 
-Where the distributor pressure is read: fixedFluxPressure at the inlet has a
-zero flux-driven normal gradient (only rho_g g), so the inlet FACE value equals
-the first cell's pressure and misses the half cell of bed below that cell centre
-(~8.6 Pa of 73 here). The check extrapolates linearly from the first two cell
-layers instead: p(0) = 1.5 p_0 - 0.5 p_1 (layer means of probes at cell centres). The time-averaged inlet pressure (patch area average), less the
-gas hydrostatic head rho_g g L_y, equals (bed weight - buoyancy)/area by the
-global momentum balance of model A (integrate eps grad p + particle forces)."""
+p(0), the distributor pressure, is extrapolated from the first two cell layers,
+p(0) = 1.5 p_0 - 0.5 p_1 (layer means of probes at cell centres), not read from
+the inlet face: before solver commit 81146d0 the face held the first cell's value
+and missed the bed's half-cell drop (11 % low here).
+
+Measured (solver of 15:14): the momentum-corrected fluid force is 0.93-0.94 x
+the weight in the first 0.2 s (the loose packing falls first), then 0.96-0.98;
+the remaining 2-3.5 % is carried by the floor (about 40 of 1326 particles lie
+on the distributor; frictionless side walls change nothing), so this check
+passes with only ~0.5 % margin. Window [0.4, 1.0] s.
+"""
 
 from __future__ import annotations
 
@@ -34,10 +36,10 @@ from harness.verification.solver import (
 
 NAME = "fluidized_bed_pressure_drop"
 TOL = 0.03
-END_TIME = 0.6
+END_TIME = 1.0
 U_IN = 0.9
-FRICTION_PW = 0.1  # tried 0: no change in the balance (0.905 vs 0.922 x weight, within noise)
-AVERAGE_FROM = 0.2
+FRICTION_PW = 0.1  # 0 gives the same balance (0.965 vs 0.976 x weight): the deficit is the floor, not wall friction
+AVERAGE_FROM = 0.4  # start-up: the loose packing falls, then fluidizes (0.1 s windows: 0.93, 0.94, 0.96, then 0.97-0.98)
 
 
 def bottom_probe_points(box: Box) -> list[tuple[float, float, float]]:
