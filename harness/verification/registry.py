@@ -24,7 +24,7 @@ class Check:
 
 def _solver_checks() -> list[Check]:
     # Imported lazily so that DEM-only checks work while the solver modules grow.
-    from harness.verification import conservation, decomposition, fluidized_bed, packed_bed, settling
+    from harness.verification import conservation, decomposition, fluidized_bed, packed_bed, settling, thermal
 
     return [
         Check("settling", "single particle terminal velocity vs Gidaspow (Wen-Yu) balance", True, settling.check_settling),
@@ -32,6 +32,10 @@ def _solver_checks() -> list[Check]:
         Check("fluidized_bed", "fluidized bed: mean pressure drop vs (weight - buoyancy)/area", True, fluidized_bed.check_fluidized_bed),
         Check("conservation", "volume deposition and momentum exchange from conservation.csv", True, conservation.check_conservation),
         Check("decomposition", "1 vs 2 MPI ranks: count, mass, mean bed height", True, decomposition.check_decomposition),
+        # Ideal-gas solver (cfdDemRhoFoam): issue "Thermal and reacting coupling".
+        Check("thermal_lumped_cooling", "hot particles in plug flow vs Gunn exponential", True, thermal.check_lumped_cooling),
+        Check("thermal_energy", "closed adiabatic box: particle + gas enthalpy", True, thermal.check_energy_conservation),
+        Check("adsorption", "q(t) vs solve_ivp; CO2 gas/particle mass balance", True, thermal.check_adsorption),
     ]
 
 
