@@ -15,10 +15,12 @@ import numpy as np
 
 from harness.specs import CaseSpec, LatticeBed, RandomBed, SpecError, Tier, is_close
 
-# DEM cost model: seconds per particle per DEM step on one core (LIGGGHTS, linear
-# spring-dashpot, no history). A documented, adjustable constant: measured order of
-# magnitude on this machine's class of CPU; refine with `harness bench`.
-C_DEM_S_PER_PARTICLE_STEP = 1.5e-6
+# DEM cost model: seconds per particle per DEM step on one core, coupling included
+# (LIGGGHTS linear spring-dashpot without history + deposition + drag per substep).
+# Measured here (2-core machine, 2026-12): `harness bench` coupled Muller bed 1322 s
+# per simulated second for 9240 particles = 4.5e-7; smoke runs of 700-2200 particles
+# with two runs sharing the cores 5e-7 to 9e-7. 6e-7 is the planning figure.
+C_DEM_S_PER_PARTICLE_STEP = 6.0e-7
 # Gas cost: seconds per cell per PIMPLE step on one core (small term).
 C_GAS_S_PER_CELL_STEP = 2.0e-6
 MAX_COURANT = 0.9  # report ch. 2
@@ -322,6 +324,10 @@ def resolve_run(spec: CaseSpec, tier_name: str, run_index: int, seed_index: int 
         if red is not None and red.bed_height is not None:
             notes.append(f"bed height {bed_height * 1e3:g} -> {red.bed_height * 1e3:g} mm")
             bed_height, height_key = red.bed_height, f"tiers.{tier_name}.reduce.bed_height"
+        if red is not None and red.bed_height_scale is not None:
+            scaled = bed_height * red.bed_height_scale
+            notes.append(f"bed height {bed_height * 1e3:g} -> {scaled * 1e3:.3g} mm (x {red.bed_height_scale:g})")
+            bed_height, height_key = scaled, f"tiers.{tier_name}.reduce.bed_height_scale"
         if bed_height > Ly:
             raise SpecError("", height_key, f"bed height {bed_height:g} m does not fit the domain height {Ly:g} m")
         xs, ys, zs = lattice_counts(bed, spec, Lx, Ly, Lz, bed_height)

@@ -328,7 +328,16 @@ class Reduction(_Model):
     Lz: PositiveLength | None = None
     cells: tuple[int, int, int] | None = None
     bed_height: PositiveLength | None = None  # lattice beds
+    # lattice beds: multiply each run's bed height (keeps the ratio between runs of
+    # different bed mass, e.g. Patil 75 g / 125 g, which an absolute height would erase)
+    bed_height_scale: Annotated[float, Field(gt=0.0, le=1.0)] | None = None
     static_height: PositiveLength | None = None  # random beds
+
+    @model_validator(mode="after")
+    def _one_bed_height_rule(self) -> Reduction:
+        if self.bed_height is not None and self.bed_height_scale is not None:
+            raise ValueError("give bed_height or bed_height_scale, not both")
+        return self
 
 
 class Tier(_Model):

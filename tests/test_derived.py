@@ -129,3 +129,19 @@ def test_tiers(specs: dict[str, CaseSpec]) -> None:
     smoke_cost = sum(r.estimated_cost_s for s in specs.values() for r in runs_of_tier(s, "smoke"))
     # the whole smoke campaign on 2 cores within ~20 minutes (estimate in core-seconds)
     assert smoke_cost / 2 < 20 * 60
+
+
+def test_nightly_tier_fits_two_hours_on_two_cores(specs: dict[str, CaseSpec]) -> None:
+    """DESIGN.md section 5: the whole nightly tier fits 2 hours on 2 cores (by the
+    cost model of harness/derived.py, whose constant is calibrated by `harness bench`)."""
+    nightly_cost = sum(r.estimated_cost_s for s in specs.values() for r in runs_of_tier(s, "nightly"))
+    assert nightly_cost / 2 < 2 * 3600
+
+
+def test_bed_height_scale_keeps_the_bed_mass_ratio(specs: dict[str, CaseSpec]) -> None:
+    """Patil nightly scales both beds: 125 g keeps about 88/54 times the particles of 75 g."""
+    runs = {r.run_id: r for r in runs_of_tier(specs["patil"], "nightly")}
+    light, heavy = runs["M75_U1.20"], runs["M125_U1.20"]
+    assert heavy.bed_height / light.bed_height == pytest.approx(88 / 54, rel=1e-9)
+    assert heavy.n_particles / light.n_particles == pytest.approx(88 / 54, rel=0.15)
+    assert any("x 0.075" in note for note in light.reductions)

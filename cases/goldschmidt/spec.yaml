@@ -57,11 +57,12 @@ tiers:
     replicates: 5
     averaging: {method: replicates, discard: 2 s, batch_length: 6 s, n_batches: 10}
     write_interval: 1 s
-  nightly:
+  nightly:   # settling + 1.1 s in a 75 x 150 x 15 mm box with a 12 mm static bed (2 h budget)
     end_time: 3.1 s
     averaging: {method: replicates, discard: 2 s, batch_length: 0.2 s, n_batches: 5}
     sample_interval: 0.1 s
     write_interval: 0.5 s
+    reduce: {Lx: 75 mm, Ly: 150 mm, static_height: 12 mm}
   smoke:     # a 75 x 150 x 15 mm box with a 10 mm static bed, 50 ms
     end_time: 0.05 s
     averaging: {method: replicates, discard: 0.02 s, batch_length: 0.01 s, n_batches: 3}
@@ -78,3 +79,4 @@ notes:
   - "Random placement without overlaps in the whole box, large particles first, reproducible from the replicate seed (harness/seeding.py)."
   - "Nightly samples the mean heights at 10 Hz, smoke at 500 Hz, so that their short runs have samples after the discarded start."
   - "Smoke tier: box 75 x 150 x 15 mm with a 10 mm static bed (counts from eqs. 5-6 on that box), 50 ms: the particles are still falling when it ends."
+  - "Nightly tier: box 75 x 150 x 15 mm with a 12 mm static bed, 2 s settling + 1.1 s, so that the whole nightly tier fits 2 hours on 2 cores."

@@ -80,10 +80,11 @@ tiers:
     end_time: 34 s
     averaging: {method: curve, discard: 4 s, batch_length: 3 s, n_batches: 10}
     write_interval: 0.5 s
-  nightly:   # must pass the CO2 feed (3.75-4.25 s), so longer than a twentieth
-    end_time: 5 s
-    averaging: {method: curve, discard: 0 s, batch_length: 1 s, n_batches: 5}
+  nightly:   # must pass the CO2 feed (3.75-4.25 s), so longer than a twentieth; a 9 mm bed (2 h budget)
+    end_time: 4.5 s
+    averaging: {method: curve, discard: 0 s, batch_length: 0.9 s, n_batches: 5}
     write_interval: 0.5 s
+    reduce: {bed_height: 9 mm}
   smoke:     # three lattice layers (6 mm bed), 50 ms, before the CO2 feed
     end_time: 0.05 s
     averaging: {method: curve, discard: 0.02 s, batch_length: 0.01 s, n_batches: 3}
@@ -96,5 +97,6 @@ notes:
   - "Initial bed: eight per 4 mm report cell (2 mm lattice, the report's x and z offsets), spheres inside the bed, up to 92 mm: 40 x 46 x 6 = 11040 particles (about 43.6 g; report 10508, 41.5 g; experiment 40 g)."
   - "Inlet CO2 mass fractions are computed from the mole fractions with W_N2 = 0.028013 and W_CO2 = 0.04401 kg/mol (0.282, 0.5116, 0.7021)."
   - "Gas initial temperature is not stated; the inlet temperature 289.15 K is assumed. The end time is not stated; 30 s after the 4 s initial state is assumed for release."
-  - "Nightly runs 5 s so that the CO2 feed (3.75-4.25 s) is inside it; smoke (50 ms) ends before the feed and checks the thermal pipeline only."
+  - "Nightly runs 4.5 s so that the CO2 feed (3.75-4.25 s) is inside it; smoke (50 ms) ends before the feed and checks the thermal pipeline only."
   - "Smoke tier: a 6 mm bed (3 lattice layers, 720 particles), 50 ms, 500 Hz sampling."
+  - "Nightly tier: a 9 mm bed, 4.5 s (past the end of the CO2 ramp at 4.25 s), so that the whole nightly tier fits 2 hours on 2 cores."

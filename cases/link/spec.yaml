@@ -67,10 +67,11 @@ tiers:
     end_time: 22 s
     averaging: {discard: 2 s, batch_length: 2 s, n_batches: 10}
     write_interval: 0.5 s
-  nightly:
+  nightly:   # a twentieth of release; a 48 mm shallow bed (8 lattice layers) in a 300 mm box (2 h budget)
     end_time: 1.1 s
     averaging: {discard: 0.1 s, batch_length: 0.2 s, n_batches: 5}
     write_interval: 0.1 s
+    reduce: {Ly: 300 mm, bed_height: 48 mm}
   smoke:     # a 36 mm shallow bed (6 lattice layers) in a 300 mm tall box, 50 ms
     end_time: 0.05 s
     averaging: {discard: 0.02 s, batch_length: 0.01 s, n_batches: 3}
@@ -84,3 +85,4 @@ notes:
   - "Initial bed: eight per 12 mm report cell (6 mm lattice) up to 816 mm, spheres inside the exact bed: 25 x 136 x 14 = 47600 particles (report: 45076; experiment: 44800)."
   - "Monitors: particle boxes 11 x 10 x 12 mm at y = 15 and 25 mm, independent of the mesh, as in the report; 200 Hz."
   - "Smoke tier: bed 36 mm deep in a 300 mm tall box (2100 particles), 50 ms, 500 Hz sampling."
+  - "Nightly tier: a 48 mm shallow bed (8 lattice layers) in a 300 mm tall box, 1.1 s (a twentieth of release), so that the whole nightly tier fits 2 hours on 2 cores."

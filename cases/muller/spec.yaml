@@ -65,10 +65,11 @@ tiers:
     end_time: 55 s
     averaging: {discard: 5 s, batch_length: 5 s, n_batches: 10}
     write_interval: 0.5 s
-  nightly:   # a twentieth of release
+  nightly:   # a twentieth of release, on the smoke tier's thin slice (2 h budget)
     end_time: 2.75 s
     averaging: {discard: 0.25 s, batch_length: 0.5 s, n_batches: 5}
     write_interval: 0.25 s
+    reduce: {Lz: 2.75 mm}
   smoke:     # pipeline check only: a 2.75 mm thin slice, 50 ms
     end_time: 0.05 s
     averaging: {discard: 0.02 s, batch_length: 0.01 s, n_batches: 3}
@@ -83,3 +84,4 @@ notes:
   - "k_n is computed from tau_coll = 1e-4 s and e = 0.95 with the reduced mass m/2 of a particle pair (report eq. 2): about 447 N/m against the printed 440 N/m."
   - "Nightly and smoke tiers do not reach the U = 0.9 m/s plateau of the ramp (it starts at 2 s): they check the pipeline and regressions, not the physics."
   - "Smoke tier: the bed is a 2.75 mm thin slice (Lz 10 -> 2.75 mm, one lattice layer in depth, 1568 particles), 50 ms long, monitors sampled at 500 Hz so that each of the 3 batches holds samples."
+  - "Nightly tier: the smoke tier's 2.75 mm thin slice (1568 particles) for 2.75 s, a twentieth of release, so that the whole nightly tier fits 2 hours on 2 cores."

@@ -72,10 +72,11 @@ tiers:
     end_time: 30 s
     averaging: {method: curve, discard: 0 s, batch_length: 3 s, n_batches: 10}
     write_interval: 0.5 s
-  nightly:
-    end_time: 1.5 s
-    averaging: {method: curve, discard: 0 s, batch_length: 0.3 s, n_batches: 5}
+  nightly:   # the first 0.75 s of cooling, beds cut to 7.5 % of their height (2 h budget)
+    end_time: 0.75 s
+    averaging: {method: curve, discard: 0 s, batch_length: 0.15 s, n_batches: 5}
     write_interval: 0.25 s
+    reduce: {bed_height_scale: 0.075}
   smoke:     # two lattice layers (3 mm bed), 50 ms
     end_time: 0.05 s
     averaging: {method: curve, discard: 0.02 s, batch_length: 0.01 s, n_batches: 3}
@@ -90,3 +91,4 @@ notes:
   - "The end time of the cooling curves is not given in the report; 30 s is assumed for release."
   - "Gas density is not an input: the ideal-gas density at the outlet pressure and inlet temperature is written to transportProperties as rhoGas for the reference."
   - "Smoke tier: a 3 mm bed (2 lattice layers, 2184 particles), 50 ms, 500 Hz sampling."
+  - "Nightly tier: both bed masses cut to 7.5 % of their height (the 75/125 g ratio kept), the first 0.75 s of cooling, so that the whole nightly tier fits 2 hours on 2 cores."
