@@ -28,6 +28,14 @@ else
 fi
 [ $run_status -eq 0 ] || echo "== some runs did not finish (status $run_status); the report shows which" >&2
 
+# The physics verification goes into the report (VERIFY=0 skips it, e.g. when the
+# campaign ran elsewhere and only the report is wanted).
+if [ "${VERIFY:-1}" != 0 ]; then
+    echo "== harness verify -> $campaign/verification.json"
+    "$harness" verify --json "$campaign/verification.json" \
+        || echo "== some verification checks failed; the report shows which" >&2
+fi
+
 verdict=2
 rm -f "$campaign/comparison.json"  # never show a comparison of an earlier state
 if [ -f "$baseline" ]; then
