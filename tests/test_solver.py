@@ -146,3 +146,30 @@ def test_graded_mesh_is_a_tensor_grid(tmp_path: Path) -> None:
     assert re.search(r"^boxCellLocator: \(8 20 4\) cells", proc.stdout, re.M)
     times = [float(t) for t in re.findall(r"^Time = (\S+)$", proc.stdout, flags=re.M)]
     assert times[-1] == pytest.approx(0.001, abs=1e-12)
+
+
+# --- gas step after a step shortened to land on a write time (issue 3) --------------------
+
+STEP_DEM = 4  # maxDeltaT in DEM steps
+WRITE_DEM = 42  # write interval in DEM steps: 9 x 4, then 6 left, split into 3 + 3
+
+
+def test_gas_step_recovers_after_landing_on_a_write_time(tmp_path: Path) -> None:
+    """maxDeltaT = 4 DEM steps, writes every 42: each write is reached by two 3-step
+    steps. The steps after a write must return to 4 within two steps (before the fix
+    the 1.2x growth acted on the 3-step step taken: floor(3.6) = 3, stuck at 3)."""
+    dt_dem = SolverCase(cells=(2, 4, 2), dx=2e-3, positions=np.zeros((0, 3))).dem_time_step
+    pos = np.array([(1e-3, 1e-3, 1e-3), (3e-3, 1e-3, 3e-3)])
+    case = SolverCase(cells=(2, 4, 2), dx=2e-3, positions=pos, u_superficial=0.05,
+                      end_time=3 * WRITE_DEM * dt_dem, write_interval=WRITE_DEM * dt_dem,
+                      max_delta_t=STEP_DEM * dt_dem, conservation_log=False)
+    folder = write_case(tmp_path / "run", case)
+    proc = prepare_and_solve(folder, 1)
+    steps = [int(n) for n in re.findall(r"\((\d+) DEM steps\)", proc.stdout)]
+    ends = np.cumsum(steps)
+    assert ends[-1] == 3 * WRITE_DEM
+    landings = [i for i, e in enumerate(ends[:-1]) if e % WRITE_DEM == 0]
+    assert len(landings) == 2 and all(steps[i] < STEP_DEM for i in landings), steps
+    for i in landings:
+        assert STEP_DEM in steps[i + 1:i + 3], f"DEM steps per gas step {steps}"
+    assert steps[:3] == [STEP_DEM] * 3, steps

@@ -19,7 +19,13 @@ fvVectorMatrix UEqn
 UEqn.relax();
 
 volScalarField rAU(1.0/UEqn.A());
-surfaceScalarField rAUf("rAUf", fvc::interpolate(rAU));
+// Face rAU such that the pressure conductance eps_f^2 rAU_f is that of the two
+// half cells in series (cfdDem::seriesInterpolate): a sharp bed surface keeps
+// the pressure drop of its last packed half cell
+surfaceScalarField rAUf
+(
+    "rAUf", cfdDem::seriesInterpolate(sqr(eps)*rAU)/sqr(epsf)
+);
 
 // Flux coefficient of snGrad(p): the face velocity sees -eps grad(p)/rho
 surfaceScalarField Dp("Dp", epsf*rAUf/rhoGas);

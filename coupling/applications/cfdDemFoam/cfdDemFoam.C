@@ -39,43 +39,11 @@ Usage
 #include "couplingTimer.H"
 #include "particleVtkWriter.H"
 #include "superficialInletVelocity.H"
+#include "inletHbyA.H"
+#include "seriesInterpolate.H"
+#include "gasStepControl.H"
 
 // * * * * * * * * * * * * * * * * * * * * * * * * * * * * * * * * * * * * * //
-
-namespace
-{
-
-//- Gas step in DEM steps: the largest whole number not above dtWanted,
-//  shortened to land on the next target time (write, end) and split in two
-//  rather than leave a sliver before it
-Foam::label demStepsPerGasStep
-(
-    Foam::scalar dtWanted,
-    Foam::scalar dtDem,
-    Foam::scalar t,
-    std::initializer_list<Foam::scalar> targets
-)
-{
-    using namespace Foam;
-    label n = max(label(1), label(std::floor(dtWanted/dtDem*(1 + 1e-9))));
-    for (const scalar target : targets)
-    {
-        const label toTarget = label(std::round((target - t)/dtDem));
-        if (toTarget < 1) continue;
-        if (toTarget <= n)
-        {
-            n = toTarget;
-        }
-        else if (toTarget < 2*n)
-        {
-            n = (toTarget + 1)/2;
-        }
-    }
-    return n;
-}
-
-} // End anonymous namespace
-
 
 int main(int argc, char *argv[])
 {
@@ -130,6 +98,7 @@ int main(int argc, char *argv[])
     }
 
     label nGasSteps = 0;
+    cfdDem::gasStepControl stepControl(demTimeStep, runTime.deltaTValue());
 
     Info<< "\nStarting time loop\n" << endl;
 
@@ -137,31 +106,23 @@ int main(int argc, char *argv[])
     {
         #include "readTimeControls.H"
 
-        // Courant number of the interstitial gas velocity
-        const scalar CoNum = 0.5*gMax
+        // Free-running step from the Courant number of the interstitial gas
+        // velocity; the step taken lands on write times and endTime
+        const scalar CoRate = 0.5*gMax
         (
             fvc::surfaceSum(mag(phi))().primitiveField()/mesh.V().field()
-        )*runTime.deltaTValue();
-
-        scalar dtWanted = runTime.deltaTValue();
-        if (adjustTimeStep)
-        {
-            const scalar maxDeltaFact = maxCo/(CoNum + SMALL);
-            const scalar deltaTFact = min(min(maxDeltaFact, 1.0 + 0.1*maxDeltaFact), 1.2);
-            dtWanted = min(deltaTFact*runTime.deltaTValue(), maxDeltaT);
-        }
-        else
-        {
-            dtWanted = min(runTime.controlDict().get<scalar>("deltaT"), maxDeltaT);
-        }
+        );
         const scalar t0 = runTime.value();
         const scalar nextWrite = writeOnTime
             ? (std::floor((t0 - startTime)/writeInterval + 1e-6) + 1)*writeInterval + startTime
             : GREAT;
-        const label nDem = demStepsPerGasStep
+        const label nDem = stepControl.nextSteps
         (
-            dtWanted, demTimeStep, t0, {runTime.endTime().value(), nextWrite}
+            adjustTimeStep, CoRate, maxCo, maxDeltaT,
+            runTime.controlDict().get<scalar>("deltaT"), t0,
+            {runTime.endTime().value(), nextWrite}
         );
+        const scalar CoNum = stepControl.CoNum();
         runTime.setDeltaT(nDem*demTimeStep, false);
 
         ++runTime;

@@ -3,26 +3,8 @@
 {
     volVectorField HbyA(constrainHbyA(rAU*UEqn.H(), U, p));
 
-    // Inlets and jets: HbyA extrapolated from the adjacent cell instead of
-    // set to U_b (what fixedFluxExtrapolatedPressure does). fixedFluxPressure
-    // then gives the boundary face the pressure gradient that drives the
-    // adjacent cell's momentum balance (drag included) to U_b; with HbyA_b = U_b
-    // it gives only rho g, so the first half cell of a bed carried no
-    // pressure drop and its particles about half their drag and pressure
-    // force (coupling/README.md, "Inlet"). The boundary flux is U_b . S_f
-    // either way. Walls keep HbyA_b = U_b = 0.
-    forAll(HbyA.boundaryField(), patchi)
-    {
-        if
-        (
-            U.boundaryField()[patchi].fixesValue()
-         && !isA<wallFvPatch>(mesh.boundary()[patchi])
-        )
-        {
-            HbyA.boundaryFieldRef()[patchi] =
-                HbyA.boundaryField()[patchi].patchInternalField();
-        }
-    }
+    // Inlets and jets: HbyA of the adjacent cell (coupling/README.md, "Inlet")
+    cfdDem::extrapolateInletHbyA(HbyA, U);
 
     surfaceScalarField phiHbyA
     (
@@ -52,7 +34,14 @@
 
             p.relax();
 
-            U = HbyA + rAU*fvc::reconstruct((phiForces - pEqn.flux()/epsf)/rAUf);
+            // Cell velocity from the superficial face fluxes: eps_c u_c =
+            // reconstruct(eps_f phi). HbyA + rAU reconstruct(force) instead
+            // mixes the cell's rAU with face forces set by the face rAU_f and
+            // eps_f; where eps varies (a bed surface, the inlet) that put a
+            // packed cell's velocity 25-50 % low in a uniform plug flow
+            U.primitiveFieldRef() =
+                fvc::reconstruct(epsf*phi)().primitiveField()
+               /eps.primitiveField();
             U.correctBoundaryConditions();
             inletVelocity.correct(U, eps);
         }

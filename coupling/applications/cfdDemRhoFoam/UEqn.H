@@ -22,7 +22,12 @@ fvVectorMatrix UEqn
 UEqn.relax();
 
 volScalarField rAU(1.0/UEqn.A());
-surfaceScalarField rhorAUf("rhorAUf", fvc::interpolate(rho*rAU));
+// Face rho rAU such that the pressure conductance eps_f^2 (rho rAU)_f is that
+// of the two half cells in series (cfdDem::seriesInterpolate, as cfdDemFoam)
+surfaceScalarField rhorAUf
+(
+    "rhorAUf", cfdDem::seriesInterpolate(sqr(eps)*rho*rAU)/sqr(epsf)
+);
 surfaceScalarField rhof("rhof", fvc::interpolate(rho));
 
 // Mass flux per unit snGrad(p) |Sf| (the face velocity sees -eps grad p)

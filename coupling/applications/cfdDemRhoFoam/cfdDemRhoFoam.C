@@ -43,45 +43,14 @@ Usage
 #include "couplingTimer.H"
 #include "particleVtkWriter.H"
 #include "superficialInletVelocity.H"
+#include "inletHbyA.H"
+#include "seriesInterpolate.H"
+#include "gasStepControl.H"
 #include "heatTransferModel.H"
 #include "adsorptionModel.H"
 #include "particleThermalExchange.H"
 
 // * * * * * * * * * * * * * * * * * * * * * * * * * * * * * * * * * * * * * //
-
-namespace
-{
-
-//- Gas step in DEM steps (as cfdDemFoam): the largest whole number not
-//  above dtWanted, shortened to land on the next target time
-Foam::label demStepsPerGasStep
-(
-    Foam::scalar dtWanted,
-    Foam::scalar dtDem,
-    Foam::scalar t,
-    std::initializer_list<Foam::scalar> targets
-)
-{
-    using namespace Foam;
-    label n = max(label(1), label(std::floor(dtWanted/dtDem*(1 + 1e-9))));
-    for (const scalar target : targets)
-    {
-        const label toTarget = label(std::round((target - t)/dtDem));
-        if (toTarget < 1) continue;
-        if (toTarget <= n)
-        {
-            n = toTarget;
-        }
-        else if (toTarget < 2*n)
-        {
-            n = (toTarget + 1)/2;
-        }
-    }
-    return n;
-}
-
-} // End anonymous namespace
-
 
 int main(int argc, char *argv[])
 {
@@ -174,7 +143,7 @@ int main(int argc, char *argv[])
         {
             phi = fvc::interpolate(rho)*fvc::flux(U);
         }
-        exchange.updateDrag(U, eps, Ksl, KslUp);
+        exchange.updateDrag(U, eps, Ksl, KslUp, &rho);
         gradp = fvc::reconstruct(fvc::snGrad(p)*mesh.magSf());
         exchange.updateForces(U, eps, gradp, Ksl, KslUp);
         updateFeedMoleFraction();
@@ -200,10 +169,8 @@ int main(int argc, char *argv[])
     }
 
     label nGasSteps = 0;
-    // Free-running gas step (maxCo, growth <= 1.2x), kept apart from the
-    // step actually taken: a step shortened to land on a write time must not
-    // hold the next ones short (floor(1.2 n) = n for n < 5 DEM steps)
-    scalar dtFree = runTime.deltaTValue();
+    // Free-running gas step kept apart from the step taken (gasStepControl)
+    cfdDem::gasStepControl stepControl(demTimeStep, runTime.deltaTValue());
 
     Info<< "\nStarting time loop\n" << endl;
 
@@ -211,34 +178,24 @@ int main(int argc, char *argv[])
     {
         #include "readTimeControls.H"
 
-        // Courant number of the interstitial gas velocity (mass flux / rho)
-        // for the free-running step
-        const scalar CoNum = 0.5*gMax
+        // Courant number per second of the interstitial gas velocity
+        // (mass flux / rho); the step taken lands on write times and endTime
+        const scalar CoRate = 0.5*gMax
         (
             fvc::surfaceSum(mag(phi))().primitiveField()
            /(rho.primitiveField()*mesh.V().field())
-        )*dtFree;
-
-        scalar dtWanted = dtFree;
-        if (adjustTimeStep)
-        {
-            const scalar maxDeltaFact = maxCo/(CoNum + SMALL);
-            const scalar deltaTFact = min(min(maxDeltaFact, 1.0 + 0.1*maxDeltaFact), 1.2);
-            dtWanted = min(deltaTFact*dtFree, maxDeltaT);
-            dtFree = max(dtWanted, demTimeStep);
-        }
-        else
-        {
-            dtWanted = min(runTime.controlDict().get<scalar>("deltaT"), maxDeltaT);
-        }
+        );
         const scalar t0 = runTime.value();
         const scalar nextWrite = writeOnTime
             ? (std::floor((t0 - startTime)/writeInterval + 1e-6) + 1)*writeInterval + startTime
             : GREAT;
-        const label nDem = demStepsPerGasStep
+        const label nDem = stepControl.nextSteps
         (
-            dtWanted, demTimeStep, t0, {runTime.endTime().value(), nextWrite}
+            adjustTimeStep, CoRate, maxCo, maxDeltaT,
+            runTime.controlDict().get<scalar>("deltaT"), t0,
+            {runTime.endTime().value(), nextWrite}
         );
+        const scalar CoNum = stepControl.CoNum();
         runTime.setDeltaT(nDem*demTimeStep, false);
 
         ++runTime;
@@ -262,7 +219,7 @@ int main(int argc, char *argv[])
             epsf = fvc::interpolate(eps);
             inletVelocity.update();
             inletVelocity.correct(U, eps);
-            exchange.updateDrag(U, eps, Ksl, KslUp);
+            exchange.updateDrag(U, eps, Ksl, KslUp, &rho);
             thermalExchange.prepare
             (
                 eps, U, thermo.T(), rho, thermo.Cp(),

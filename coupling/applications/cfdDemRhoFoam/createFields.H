@@ -26,7 +26,8 @@ IOdictionary transportProperties
     )
 );
 cfdDem::checkKeys(transportProperties, {"rhoGas", "muGas", "thermal", "species"});
-// Reference density: the drag law (Gidaspow) is evaluated with it
+// Reference density of the case (ideal gas at p_out, inlet T); the drag law
+// gets the local gas density at each particle (momentumExchange::updateDrag)
 const dimensionedScalar rhoGas("rhoGas", dimDensity, transportProperties);
 const dimensionedScalar muGas("muGas", dimDynamicViscosity, transportProperties);
 

@@ -6,6 +6,8 @@
     const volScalarField psip0(psi*p);
 
     volVectorField HbyA(constrainHbyA(rAU*UEqn.H(), U, p));
+    // Inlets and jets: HbyA of the adjacent cell (coupling/README.md, "Inlet")
+    cfdDem::extrapolateInletHbyA(HbyA, U);
 
     surfaceScalarField phiHbyA
     (
@@ -39,11 +41,17 @@
 
     p.relax();
 
-    U = HbyA + rAU*fvc::reconstruct((phi - phiHbyA + phig)/rhorAUf);
+    thermo.correctRho(psi*p - psip0);
+
+    // Cell velocity from the superficial face mass fluxes: eps_c rho_c u_c =
+    // reconstruct(eps_f phi) (as cfdDemFoam). HbyA + rAU reconstruct(force)
+    // put the first cells of a uniform plug flow 2-10 % off U_sup/eps
+    const volScalarField rhoNew(thermo.rho());
+    U.primitiveFieldRef() =
+        fvc::reconstruct(epsf*phi)().primitiveField()
+       /(eps.primitiveField()*rhoNew.primitiveField());
     U.correctBoundaryConditions();
     inletVelocity.correct(U, eps);
-
-    thermo.correctRho(psi*p - psip0);
 
     // Enthalpy, species and continuity convect with the corrected flux
     epsPhi = epsf*phi;

@@ -84,11 +84,17 @@ void Foam::cfdDem::momentumExchange::updateDrag
     const volVectorField& U,
     const volScalarField& eps,
     volScalarField& Ksl,
-    volVectorField& KslUp
+    volVectorField& KslUp,
+    const volScalarField* rho
 )
 {
-    const vectorField zero(U.size(), Zero);
-    interpolate(U.primitiveField(), eps.primitiveField(), zero);
+    // Slots 4-6 carry (rho, 0, 0) when the local density is wanted
+    vectorField rhoSlot(U.size(), Zero);
+    if (rho)
+    {
+        rhoSlot.replace(vector::X, rho->primitiveField());
+    }
+    interpolate(U.primitiveField(), eps.primitiveField(), rhoSlot);
 
     const label nLocal = dem_.nLocal();
     double** acc = dem_.accum();
@@ -103,7 +109,9 @@ void Foam::cfdDem::momentumExchange::updateDrag
         (
             acc[p][0] - v[p][0], acc[p][1] - v[p][1], acc[p][2] - v[p][2]
         );
-        Kp_[p] = drag_.K(acc[p][3], mag(slip), 2*r[p], type[p]);
+        Kp_[p] = rho
+            ? drag_.K(acc[p][3], mag(slip), 2*r[p], type[p], acc[p][4])
+            : drag_.K(acc[p][3], mag(slip), 2*r[p], type[p]);
         K[p] = Kp_[p];
     }
     dem_.sendKToGhosts();

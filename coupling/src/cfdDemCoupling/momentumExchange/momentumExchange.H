@@ -81,13 +81,16 @@ public:
         void depositVolume(volScalarField& eps);
 
         //- Drag coefficients from the current gas velocity; fills Ksl
-        //  (kg/m^3/s) and KslUp (kg/m^2/s^2)
+        //  (kg/m^3/s) and KslUp (kg/m^2/s^2). With rho (ideal gas) the
+        //  drag law gets the gas density at each particle, sum_c w_pc rho_c;
+        //  without, the model's reference density
         void updateDrag
         (
             const volVectorField& U,
             const volScalarField& eps,
             volScalarField& Ksl,
-            volVectorField& KslUp
+            volVectorField& KslUp,
+            const volScalarField* rho = nullptr
         );
 
         //- Particle forces from the solved gas; hands them to LIGGGHTS and

@@ -34,7 +34,8 @@ Foam::scalar Foam::cfdDem::Gidaspow::K
     scalar eps,
     scalar slip,
     scalar d,
-    label
+    label,
+    scalar rho
 ) const
 {
     using constant::mathematical::pi;
@@ -45,12 +46,12 @@ Foam::scalar Foam::cfdDem::Gidaspow::K
     if (eps < epsSwitch)
     {
         // Ergun (1952), beta/(1-eps)
-        KbyV = 150.0*(1.0 - eps)*muGas_/(eps*d*d) + 1.75*rhoGas_*slip/d;
+        KbyV = 150.0*(1.0 - eps)*muGas_/(eps*d*d) + 1.75*rho*slip/d;
     }
     else
     {
         // Wen & Yu (1966), beta/(1-eps)
-        const scalar Re = eps*rhoGas_*slip*d/muGas_;
+        const scalar Re = eps*rho*slip*d/muGas_;
         const scalar f = std::pow(eps, -2.65);
         if (Re < 1000.0)
         {
@@ -58,7 +59,7 @@ Foam::scalar Foam::cfdDem::Gidaspow::K
         }
         else
         {
-            KbyV = 0.75*0.44*eps*rhoGas_*slip*f/d;
+            KbyV = 0.75*0.44*eps*rho*slip*f/d;
         }
     }
     return KbyV*Vp;

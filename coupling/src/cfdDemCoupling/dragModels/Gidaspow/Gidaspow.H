@@ -50,7 +50,12 @@ public:
 
     Gidaspow(const dictionary& couplingDict, scalar rhoGas, scalar muGas);
 
-    virtual scalar K(scalar eps, scalar slip, scalar d, label type) const;
+    using dragModel::K;
+
+    virtual scalar K
+    (
+        scalar eps, scalar slip, scalar d, label type, scalar rho
+    ) const;
 };
 
 

@@ -76,13 +76,22 @@ public:
 
         //- K_p (kg/s) for gas volume fraction eps at the particle, slip
         //  speed |u_g - v| (m/s), diameter d (m), particle type (from 1)
+        //  and gas density rho (kg/m^3) at the particle (the ideal-gas
+        //  solver passes the local density)
         virtual scalar K
         (
             scalar eps,
             scalar slip,
             scalar d,
-            label type
+            label type,
+            scalar rho
         ) const = 0;
+
+        //- K_p with the reference density rhoGas (constant-density gas)
+        scalar K(scalar eps, scalar slip, scalar d, label type) const
+        {
+            return K(eps, slip, d, type, rhoGas_);
+        }
 };
 
 
