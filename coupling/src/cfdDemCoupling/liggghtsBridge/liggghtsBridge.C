@@ -21,6 +21,8 @@
 #include "update.h"
 #include "library.h"
 
+#include "cfdDragFix.H"
+
 namespace
 {
     //- OpenFOAM traps floating-point exceptions (FOAM_SIGFPE); LIGGGHTS'
@@ -116,16 +118,7 @@ Foam::cfdDem::liggghtsBridge::liggghtsBridge
     command("fix cfdForce all property/atom cfdForce vector no no no 0 0 0 0 0 0 0");
     command("fix cfdK all property/atom cfdK scalar no yes no 0");
     command("fix cfdAccum all property/atom cfdAccum vector no no yes 0 0 0 0 0 0 0");
-    const char* comp[3] = {"x", "y", "z"};
-    for (int d = 0; d < 3; ++d)
-    {
-        std::ostringstream os;
-        os  << "variable cfdF" << comp[d] << " atom "
-            << "f_cfdForce[1]*(f_cfdForce[" << 2 + d << "]-v" << comp[d]
-            << ")+f_cfdForce[" << 5 + d << "]";
-        command(os.str());
-    }
-    command("fix cfdDrag all addforce v_cfdFx v_cfdFy v_cfdFz");
+    installDragFix();
 
     auto findFix = [this](const char* id)
     {
@@ -144,6 +137,31 @@ Foam::cfdDem::liggghtsBridge::liggghtsBridge
     // Set up neighbour lists and ghosts without moving anything.
     command("run 0 post no");
     needSetup_ = false;
+}
+
+
+// * * * * * * * * * * * * * Private Member Functions  * * * * * * * * * * //
+
+void Foam::cfdDem::liggghtsBridge::installDragFix()
+{
+    // A placeholder under the id reserves the slot in LIGGGHTS' fix list
+    // (there is no way to register a new fix style at run time); it is then
+    // replaced by the compiled drag fix before the first run setup, which
+    // builds the per-stage fix lists from fmask.
+    command("fix cfdDrag all addforce 0 0 0");
+    LAMMPS_NS::Modify& modify = *lmp_->modify;
+    const int i = modify.find_fix("cfdDrag");
+    if (i < 0)
+    {
+        FatalErrorInFunction << "LIGGGHTS fix cfdDrag missing"
+            << exit(FatalError);
+    }
+    std::string id("cfdDrag"), group("all"), style("cfdDrag");
+    char* arg[3] = {&id[0], &group[0], &style[0]};
+    LAMMPS_NS::Fix* drag = new cfdDragFix(lmp_, arg, "cfdForce");
+    delete modify.fix[i];
+    modify.fix[i] = drag;
+    modify.fmask[i] = drag->setmask();
 }
 
 

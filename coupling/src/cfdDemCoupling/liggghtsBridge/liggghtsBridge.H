@@ -12,9 +12,10 @@ Description
       cfdForce  per-atom vector (K, ug_x, ug_y, ug_z, fo_x, fo_y, fo_z):
                 the fluid force on a particle is
                     F = K (ug - v) + fo
-                and is re-evaluated by `fix addforce` with atom-style
-                variables at every DEM substep, i.e. the drag is implicit in
-                the particle's current velocity inside the substeps;
+                and is re-evaluated by the compiled fix cfdDrag
+                (cfdDragFix.H) at every DEM substep, i.e. the drag is
+                implicit in the particle's current velocity inside the
+                substeps;
       cfdK      per-atom scalar, forward-communicated to ghosts (owner K to
                 the ranks whose cells a particle overlaps);
       cfdAccum  per-atom vector of 7, reverse-communicated (ghost partial
@@ -64,6 +65,12 @@ class liggghtsBridge
         label nStepsRun_;
 
         scalar timeStep_;
+
+
+    // Private Member Functions
+
+        //- Add the fix cfdDrag (cfdDragFix) to LIGGGHTS
+        void installDragFix();
 
 
 public:
