@@ -74,7 +74,19 @@ def write_json_atomically(path: Path, data: Any) -> None:
     os.replace(tmp, path)
 
 
-def run_compare(campaign_dir: Path, baseline: Path | None) -> tuple[dict[str, Any], Path]:
+def restrict_to_cases(results: dict[str, Any], cases: list[str]) -> dict[str, Any]:
+    """The baseline's runs and replicate groups of the named cases only (for a
+    campaign made with `harness run --case C`)."""
+    keep = set(cases)
+    return results | {
+        "runs": [r for r in results.get("runs", []) if r.get("case") in keep],
+        "replicate_groups": [g for g in results.get("replicate_groups", []) or [] if g.get("case") in keep],
+    }
+
+
+def run_compare(
+    campaign_dir: Path, baseline: Path | None, cases: list[str] | None = None
+) -> tuple[dict[str, Any], Path]:
     """Compare, print the table, write <campaign>/comparison.json."""
     current = read_json(ensure_results(campaign_dir))
     tier = str(current.get("tier") or "")
@@ -82,7 +94,12 @@ def run_compare(campaign_dir: Path, baseline: Path | None) -> tuple[dict[str, An
     base = read_json(baseline_file)
     if not isinstance(base, dict) or not isinstance(base.get("runs"), list):
         raise BaselineError(f"baseline {baseline_file}: expected a results.json with a 'runs' list")
+    if cases:
+        base = restrict_to_cases(base, cases)
+        if not base["runs"]:
+            raise BaselineError(f"baseline {baseline_file} has no run of case(s) {', '.join(cases)}")
     comparison = compare_results(current, base)
+    comparison["cases"] = cases or None
     comparison["baseline"] = str(baseline_file)
     command_file = baseline_file.parent / "command"
     if command_file.is_file():

@@ -18,6 +18,10 @@ def add_arguments(parser: argparse.ArgumentParser) -> None:
         help="baseline folder holding results.json (or the file itself); "
         "default: cases/baselines/<tier>/results.json",
     )
+    parser.add_argument(
+        "--case", action="append", metavar="C",
+        help="compare only this case's runs of the baseline (repeatable; for a campaign run with --case)",
+    )
 
 
 def run(args: argparse.Namespace) -> int:
@@ -25,7 +29,9 @@ def run(args: argparse.Namespace) -> int:
     from report.regression_cli import BaselineError, run_compare
 
     try:
-        comparison, written = run_compare(Path(args.campaign), Path(args.baseline) if args.baseline else None)
+        comparison, written = run_compare(
+            Path(args.campaign), Path(args.baseline) if args.baseline else None, args.case
+        )
     except (BaselineError, CampaignError) as err:
         print(f"harness compare: {err}", file=sys.stderr)
         return EXIT_BAD_INPUT
