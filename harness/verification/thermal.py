@@ -224,10 +224,8 @@ def lumped_case() -> tuple[VerificationCase, ThermalSetup, float]:
     box = Box(COLUMN_CELL, 10 * COLUMN_CELL, COLUMN_CELL, 1, 10, 1)
     ys = [(j + 0.5) * COLUMN_CELL for j in range(10)]
     pos = np.array([[COLUMN_CELL / 2, y, COLUMN_CELL / 2] for y in ys])
-    # The cell-centred interstitial velocity of the solver deviates from U_sup/eps by
-    # a few per cent although the face mass flux is uniform (coupling/README.md): the
-    # reference takes Re per particle from the solver's cell velocity (written at the
-    # end; steady flow), eps and the closure are computed here
+    # The reference (check_lumped_cooling) takes Re from this plug flow, U_sup/eps,
+    # not from the solver's velocity field, so a wrong gas velocity fails the check.
     u_sup = 0.5
     case = VerificationCase(
         box=box, types=[GLASS], contact=ContactSpec.from_collision_time(GLASS, 1e-4, 0.9, 0.9),
@@ -265,8 +263,13 @@ def check_lumped_cooling(workdir: Path) -> list[CheckResult]:
     except (SolverFailed, SolverMissing) as err:
         return [not_run(LUMPED, 0.0, LUMPED_TOL, "-", str(err), "absolute")]
     log = read_monitor(folder, "thermal")
+    # The reference is independent of the solver's flow field: plug flow, so the
+    # interstitial speed is U_sup / eps in every cell (one particle per cell). The
+    # solver's own cell speeds are reported beside it.
     u_cells = read_internal_field(folder / f"{case.end_time:g}" / "U")
-    speed = np.linalg.norm(u_cells.reshape(-1, 3), axis=1)  # one particle per cell
+    speed_solver = np.linalg.norm(u_cells.reshape(-1, 3), axis=1)
+    eps = 1 - math.pi / 6 * GLASS.diameter**3 / case.box.cell_volume
+    speed = np.full(len(case.positions), u_sup / eps)
     h, tau = lumped_reference(case, setup, speed)
     t = log["time"].to_numpy()
     theta = log["mean_particle_temperature"].to_numpy() - setup.t_gas
@@ -276,7 +279,8 @@ def check_lumped_cooling(workdir: Path) -> list[CheckResult]:
     err = abs(theta_at - theta_ref) / theta_ref
     return [compare(LUMPED, err, 0.0, LUMPED_TOL, "-", tolerance_kind="absolute",
                     detail=f"|dT_sim - dT_ref| / dT_ref of the mean particle at t = 3 tau = {t3:.4g} s "
-                           f"(Gunn h {h.min():.4g}..{h.max():.4g} W/m2/K, gas {speed.min():.4g}..{speed.max():.4g} m/s); "
+                           f"(Gunn h {h.min():.4g} W/m2/K at plug-flow gas speed {speed[0]:.4g} m/s; "
+                           f"solver cell speeds {speed_solver.min():.4g}..{speed_solver.max():.4g} m/s); "
                            f"dT_sim {theta_at:.6g} K, dT_ref {theta_ref:.6g} K")]
 
 
