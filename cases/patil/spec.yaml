@@ -77,12 +77,12 @@ tiers:
     averaging: {method: curve, discard: 0 s, batch_length: 0.15 s, n_batches: 5}
     write_interval: 0.25 s
     reduce: {bed_height_scale: 0.075}
-  smoke:     # two lattice layers (3 mm bed), 50 ms
+  smoke:     # beds cut to 5.6 % of their height (3 and 4.9 mm), 50 ms
     end_time: 0.05 s
     averaging: {method: curve, discard: 0.02 s, batch_length: 0.01 s, n_batches: 3}
     sample_interval: 0.002 s
     write_interval: 0.025 s
-    reduce: {bed_height: 3 mm}
+    reduce: {bed_height_scale: 0.056}
 
 notes:
   - "Exact bed 80 x 250 x 15 mm (the report's mesh was 256 mm tall and 16 mm deep with 25 % cut edge cells); the z cells are 1.75/2.0/1.75 mm so that the jet patch has mesh edges."
@@ -90,5 +90,5 @@ notes:
   - "Initial bed: eight per 2 mm report cell (1 mm lattice, the report's z offset), spheres strictly inside the bed: 78 x 14 x 53 = 57876 particles (75.76 g) for 54 mm and 78 x 14 x 87 = 95004 (124.36 g) for 88 mm, the report's counts."
   - "The end time of the cooling curves is not given in the report; 30 s is assumed for release."
   - "Gas density is not an input: the ideal-gas density at the outlet pressure and inlet temperature is written to transportProperties as rhoGas for the reference."
-  - "Smoke tier: a 3 mm bed (2 lattice layers, 2184 particles), 50 ms, 500 Hz sampling."
+  - "Smoke tier: both bed masses cut to 5.6 % of their height (75 g: 3 mm, 2184 particles; 125 g: 4.9 mm), so that the two masses still differ; 50 ms, 500 Hz sampling."
   - "Nightly tier: both bed masses cut to 7.5 % of their height (the 75/125 g ratio kept), the first 0.75 s of cooling, so that the whole nightly tier fits 2 hours on 2 cores."
