@@ -1,10 +1,16 @@
 """The four measured legs of `harness bench`. Each returns a LegResult with the
-process wall time (setup included, as a user would see it) and what it stepped."""
+process wall time (setup included, as a user would see it) and what it stepped,
+plus the CPU time its processes got: on a shared machine a leg whose ranks got
+much less than np cores for its wall time was slowed by other work, and an MPI
+rank that loses its core stalls the others at the next exchange (they busy-wait),
+so a 2-rank leg on 2 shared cores is hit much harder than a 1-rank leg."""
 
 from __future__ import annotations
 
 import json
+import os
 import re
+import resource
 import shutil
 import subprocess
 import time
@@ -38,6 +44,38 @@ class LegResult:
         return self.wall_s / self.sim_time
 
 
+class _Usage:
+    """CPU seconds of the finished child processes (mpirun waits for its ranks,
+    so theirs are included) and the 1-min load average over a leg."""
+
+    def __init__(self) -> None:
+        self.cpu_s = self.wall_s = self.load_start = self.load_end = 0.0
+        self._cpu0 = self._wall0 = 0.0
+
+    def __enter__(self) -> _Usage:
+        self._cpu0 = _children_cpu_s()
+        self._wall0 = time.monotonic()
+        self.load_start = os.getloadavg()[0]
+        return self
+
+    def __exit__(self, *exc: object) -> None:
+        self.cpu_s = _children_cpu_s() - self._cpu0
+        self.wall_s = time.monotonic() - self._wall0
+        self.load_end = os.getloadavg()[0]
+
+    def extra(self, np_: int) -> dict[str, object]:
+        """cpu_utilisation = CPU s / (ranks x wall s): about 1 when each rank had a
+        core throughout (waiting ranks spin, so they count as busy); well below 1
+        means the leg was starved by other work and its wall time is inflated."""
+        return {"cpu_s": self.cpu_s, "cpu_utilisation": self.cpu_s / (np_ * self.wall_s) if self.wall_s > 0 else None,
+                "load_average_1min": [self.load_start, self.load_end]}
+
+
+def _children_cpu_s() -> float:
+    r = resource.getrusage(resource.RUSAGE_CHILDREN)
+    return r.ru_utime + r.ru_stime
+
+
 def _count_time_lines(log: Path) -> int:
     return sum(1 for line in log.read_text(errors="replace").splitlines() if re.match(r"^Time = ", line))
 
@@ -47,13 +85,13 @@ def coupled(work: Path, positions: np.ndarray, sim_time: float, np_: int) -> Leg
     folder = work / f"coupled_np{np_}"
     shutil.rmtree(folder, ignore_errors=True)
     write_run_folder(folder, bed.bench_case(positions, sim_time, GRID[np_]), f"bench_np{np_}")
-    start = time.monotonic()
-    run_case(folder, timeout_s=900, label=f"coupled np{np_}")
-    wall = time.monotonic() - start
+    with _Usage() as usage:
+        run_case(folder, timeout_s=900, label=f"coupled np{np_}")
     timing = json.loads((folder / "timing.json").read_text())
     return LegResult(
-        "coupled", np_, sim_time, wall, dem_steps=int(timing["n_dem_steps"]), gas_steps=int(timing["n_gas_steps"]),
-        extra={"timing": timing, "mean_gas_dt": sim_time / max(1, int(timing["n_gas_steps"]))},
+        "coupled", np_, sim_time, usage.wall_s, dem_steps=int(timing["n_dem_steps"]),
+        gas_steps=int(timing["n_gas_steps"]),
+        extra={"timing": timing, "mean_gas_dt": sim_time / max(1, int(timing["n_gas_steps"])), **usage.extra(np_)},
     )
 
 
@@ -70,12 +108,11 @@ def dem_alone(work: Path, positions: np.ndarray, sim_time: float, np_: int) -> L
         "variable restart index none\nvariable restarted index 0\n"
         + (folder / "in.liggghts").read_text() + f"thermo 1000\nrun {n_steps}\n"
     )
-    start = time.monotonic()
-    log = run_liggghts(folder / "in.dem_alone", folder, timeout_s=900, np=np_)
-    wall = time.monotonic() - start
+    with _Usage() as usage:
+        log = run_liggghts(folder / "in.dem_alone", folder, timeout_s=900, np=np_)
     loop = re.search(r"Loop time of (\S+) on", log)
-    return LegResult("dem_alone", np_, sim_time, wall, dem_steps=n_steps,
-                     extra={"liggghts_loop_s": float(loop.group(1)) if loop else None})
+    return LegResult("dem_alone", np_, sim_time, usage.wall_s, dem_steps=n_steps,
+                     extra={"liggghts_loop_s": float(loop.group(1)) if loop else None, **usage.extra(np_)})
 
 
 def _foam(cmd: list[str], cwd: Path, log: str, timeout: float = 900) -> None:
@@ -111,11 +148,10 @@ def gas_alone(work: Path, sim_time: float, gas_steps: int, np_: int) -> LegResul
     if np_ > 1:
         _foam(["decomposePar", "-force"], folder, "log.decomposePar")
     cmd = ["pimpleFoam"] if np_ == 1 else ["mpirun", "-np", str(np_), "pimpleFoam", "-parallel"]
-    start = time.monotonic()
-    _run_logged(cmd, folder, folder / "log.pimpleFoam", sim_time, 900, f"gas alone np{np_}")
-    wall = time.monotonic() - start
-    return LegResult("gas_alone", np_, sim_time, wall, gas_steps=_count_time_lines(folder / "log.pimpleFoam"),
-                     extra={"solver": "pimpleFoam", "deltaT": dt})
+    with _Usage() as usage:
+        _run_logged(cmd, folder, folder / "log.pimpleFoam", sim_time, 900, f"gas alone np{np_}")
+    return LegResult("gas_alone", np_, sim_time, usage.wall_s, gas_steps=_count_time_lines(folder / "log.pimpleFoam"),
+                     extra={"solver": "pimpleFoam", "deltaT": dt, **usage.extra(np_)})
 
 
 def dpmfoam(work: Path, positions: np.ndarray, sim_time: float, np_: int) -> LegResult:
@@ -127,10 +163,9 @@ def dpmfoam(work: Path, positions: np.ndarray, sim_time: float, np_: int) -> Leg
     if np_ > 1:
         _foam(["decomposePar", "-force"], folder, "log.decomposePar")
     cmd = ["DPMFoam"] if np_ == 1 else ["mpirun", "-np", str(np_), "DPMFoam", "-parallel"]
-    start = time.monotonic()
-    _run_logged(cmd, folder, folder / "log.DPMFoam", sim_time, 900, f"DPMFoam np{np_}")
-    wall = time.monotonic() - start
+    with _Usage() as usage:
+        _run_logged(cmd, folder, folder / "log.DPMFoam", sim_time, 900, f"DPMFoam np{np_}")
     log = (folder / "log.DPMFoam").read_text(errors="replace")
     counts = [int(m) for m in re.findall(r"Current number of parcels\s*=\s*(\d+)", log)]
-    return LegResult("dpmfoam", np_, sim_time, wall, gas_steps=_count_time_lines(folder / "log.DPMFoam"),
-                     extra={**info, "parcels_last": counts[-1] if counts else None})
+    return LegResult("dpmfoam", np_, sim_time, usage.wall_s, gas_steps=_count_time_lines(folder / "log.DPMFoam"),
+                     extra={**info, "parcels_last": counts[-1] if counts else None, **usage.extra(np_)})

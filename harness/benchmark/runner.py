@@ -24,6 +24,20 @@ def estimated_gas_steps(sim_time: float) -> int:
     return max(1, math.ceil(sim_time / dt))
 
 
+MIN_CPU_UTILISATION = 0.85
+
+
+def starved_legs(results: dict[str, legs.LegResult]) -> dict[str, float]:
+    """Legs whose processes got less CPU than their ranks x wall time would give
+    (utilisation below MIN_CPU_UTILISATION): other work took their cores."""
+    out: dict[str, float] = {}
+    for key, r in results.items():
+        u = r.extra.get("cpu_utilisation")
+        if isinstance(u, float) and u < MIN_CPU_UTILISATION:
+            out[key] = u
+    return out
+
+
 def _ratio(a: float | None, b: float | None) -> float | None:
     return None if a is None or b is None or b == 0 else a / b
 
@@ -120,6 +134,12 @@ def run_bench(work: Path, sim_time: float, dpmfoam_time: float, ranks: tuple[int
             **{kk: vv for kk, vv in r.extra.items() if kk != "timing"}}
         for k, r in results.items()
     }
+    starved = starved_legs(results)
+    figures["starved_legs"] = starved
+    if starved:
+        notes.append("legs slowed by other work on the machine (CPU time / (ranks x wall) below "
+                     f"{MIN_CPU_UTILISATION}): " + ", ".join(f"{k} {u:.2f}" for k, u in starved.items())
+                     + "; their wall times, and the ratios built on them, are not representative")
     figures["bench_wall_s"] = time.monotonic() - start
     # Other work on the machine shows up in every wall time: record it.
     figures["load_average_1min"] = {"start": load_start[0], "end": os.getloadavg()[0], "cpus": os.cpu_count()}
