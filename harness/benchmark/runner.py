@@ -52,6 +52,10 @@ def run_bench(work: Path, sim_time: float, dpmfoam_time: float, ranks: tuple[int
         f"bed: {bed.N_PARTICLES} particles, settled {bed.SETTLE_TIME} s by LIGGGHTS alone (cached in .cache/bench)",
         "wall times are whole-process wall clock (setup included) divided by the simulated time",
         "gas alone (c): OpenFOAM pimpleFoam on the same mesh, PIMPLE settings and gas steps, no particles",
+        "DEM alone (b) steps the settled bed without gas (lasting contacts throughout); in (a) the gas lifts and "
+        "fluidizes the bed, with fewer contacts, so the DEM phase of (a) costs less than (b) and overhead < 1 is possible",
+        "cpu_utilisation of a leg = CPU s of its processes / (ranks x wall s); below "
+        f"{MIN_CPU_UTILISATION} the leg was slowed by other work (2-rank legs on 2 shared cores are hit hardest)",
         f"DPMFoam (d): measured over {dpmfoam_time} s only (5.8e4 s per simulated s on 1 rank here, 2026-12-13); "
         "pairSpringSliderDashpot with b = 1 and kN = k_n (same undamped collision duration)",
     ]

@@ -15,7 +15,8 @@ Description
     in the same order (the forces are bitwise the same). Measured on the
     Muller bed (9240 atoms, 1 rank): the variable parse-tree evaluation
     (Variable::eval_tree) took 36 % of the DEM CPU time, nearly as much as
-    the pair forces (43 %); this loop takes well under 1 %.
+    the pair forces (43 %); this loop takes about 1.3 % (perf, cpu-clock
+    samples of a coupled run).
 
     LIGGGHTS 3.8 has no plugin mechanism for fix styles, so the bridge
     creates a placeholder `fix ... addforce 0 0 0` under the wanted id and
