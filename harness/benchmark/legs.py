@@ -24,7 +24,7 @@ from harness.benchmark.dpmfoam import write_dpmfoam_case
 from harness.foam import foam_environment
 from harness.verification.liggghts import run_liggghts
 from harness.verification.runfolder import write_run_folder
-from harness.verification.solver import _run_logged, run_case
+from harness.verification.solver import _run_logged, solver_path
 
 GRID = {1: (1, 1, 1), 2: (2, 1, 1)}
 
@@ -81,12 +81,20 @@ def _count_time_lines(log: Path) -> int:
 
 
 def coupled(work: Path, positions: np.ndarray, sim_time: float, np_: int) -> LegResult:
-    """(a) cfdDemFoam on the bench run folder; cost split from its timing.json."""
+    """(a) cfdDemFoam on the bench run folder (the run.json commands); cost split
+    from its timing.json."""
     folder = work / f"coupled_np{np_}"
     shutil.rmtree(folder, ignore_errors=True)
     write_run_folder(folder, bed.bench_case(positions, sim_time, GRID[np_]), f"bench_np{np_}")
+    # Mesh generation and decomposition are not timed, as for the gas-alone and
+    # DPMFoam legs (about 1 s of the 2-rank leg): the solver process is.
+    solver_path()
+    manifest = json.loads((folder / "run.json").read_text())
+    for cmd in manifest["commands"]["prepare"]:
+        _run_logged(cmd, folder, folder / f"log.{cmd[0]}", None, 120.0, cmd[0])
+    (solve,) = manifest["commands"]["solve"]
     with _Usage() as usage:
-        run_case(folder, timeout_s=900, label=f"coupled np{np_}")
+        _run_logged(solve, folder, folder / "log.cfdDemFoam", sim_time, 900, f"coupled np{np_}")
     timing = json.loads((folder / "timing.json").read_text())
     return LegResult(
         "coupled", np_, sim_time, usage.wall_s, dem_steps=int(timing["n_dem_steps"]),

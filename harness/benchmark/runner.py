@@ -50,7 +50,8 @@ def run_bench(work: Path, sim_time: float, dpmfoam_time: float, ranks: tuple[int
     positions = bed.settled_bed(log)
     notes: list[str] = [
         f"bed: {bed.N_PARTICLES} particles, settled {bed.SETTLE_TIME} s by LIGGGHTS alone (cached in .cache/bench)",
-        "wall times are whole-process wall clock (setup included) divided by the simulated time",
+        "wall times are whole-process wall clock of the solver (its start-up included; blockMesh and decomposePar "
+        "not, in every leg) divided by the simulated time",
         "gas alone (c): OpenFOAM pimpleFoam on the same mesh, PIMPLE settings and gas steps, no particles",
         "DEM alone (b) steps the settled bed without gas (lasting contacts throughout); in (a) the gas lifts and "
         "fluidizes the bed, with fewer contacts, so the DEM phase of (a) costs less than (b) and overhead < 1 is possible",
