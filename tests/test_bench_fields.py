@@ -6,11 +6,12 @@ not checked (they belong to the benchmark itself)."""
 from __future__ import annotations
 
 import math
+from collections.abc import Callable
 import pytest
 
 from harness.benchmark import muller as bed
 from harness.benchmark.legs import LegResult
-from harness.benchmark.runner import MIN_CPU_UTILISATION, run_bench, starved_legs
+from harness.benchmark.runner import MIN_CPU_UTILISATION, measure_leg, run_bench, starved_legs
 
 SIM_TIME = 0.002
 DPMFOAM_TIME = 5e-5
@@ -76,3 +77,24 @@ def test_starved_legs_are_those_below_the_threshold() -> None:
     }
     assert starved_legs(results) == {"coupled_np2": 0.4}
 
+
+
+def _runs(*legs: LegResult) -> Callable[[], LegResult]:
+    """A leg function returning the given runs in turn."""
+    queue = list(legs)
+    return lambda: queue.pop(0)
+
+
+def test_a_starved_leg_is_run_again_and_the_faster_run_kept() -> None:
+    notes: list[str] = []
+    slow = LegResult("coupled", 2, 0.05, 30.0, extra={"cpu_utilisation": 0.5})
+    fast = LegResult("coupled", 2, 0.05, 20.0, extra={"cpu_utilisation": 0.97})
+    assert measure_leg("coupled_np2", _runs(slow, fast), lambda _m: None, notes) is fast
+    assert len(notes) == 1 and "coupled_np2" in notes[0]
+
+
+def test_a_leg_that_had_its_cores_runs_once() -> None:
+    notes: list[str] = []
+    ok = LegResult("coupled", 2, 0.05, 20.0, extra={"cpu_utilisation": 0.95})
+    assert measure_leg("coupled_np2", _runs(ok), lambda _m: None, notes) is ok  # a second call would fail: empty
+    assert notes == []

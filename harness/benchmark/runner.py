@@ -38,6 +38,22 @@ def starved_legs(results: dict[str, legs.LegResult]) -> dict[str, float]:
     return out
 
 
+def measure_leg(key: str, fn: Callable[[], legs.LegResult], log: Callable[[str], None],
+                notes: list[str]) -> legs.LegResult:
+    """Run a leg; if other work starved it (utilisation below MIN_CPU_UTILISATION),
+    run it once more and keep the faster run (noted)."""
+    r = fn()
+    u = r.extra.get("cpu_utilisation")
+    if isinstance(u, float) and u < MIN_CPU_UTILISATION:
+        log(f"[bench] {key}: {r.wall_s:.1f} s wall but CPU utilisation {u:.2f} (other work on the machine); "
+            "running it again")
+        again = fn()
+        notes.append(f"{key} run twice (first run starved: utilisation {u:.2f}, {r.wall_s:.1f} s wall; "
+                     f"second {again.wall_s:.1f} s wall); the faster run is kept")
+        r = min(r, again, key=lambda x: x.wall_s)
+    return r
+
+
 def _ratio(a: float | None, b: float | None) -> float | None:
     return None if a is None or b is None or b == 0 else a / b
 
@@ -64,7 +80,7 @@ def run_bench(work: Path, sim_time: float, dpmfoam_time: float, ranks: tuple[int
 
     def leg(key: str, fn: Callable[[], legs.LegResult]) -> None:
         log(f"[bench] {key} ...")
-        r = fn()
+        r = measure_leg(key, fn, log, notes)
         results[key] = r
         log(f"[bench] {key}: {r.wall_s:.1f} s wall for {r.sim_time:g} s simulated = {r.s_per_s:.4g} s/s")
 
