@@ -17,10 +17,14 @@ FOAM_ENV_SCRIPT = REPO_ROOT / "coupling" / "etc" / "foam-env.sh"
 
 # Open MPI refuses root unless told, and CI runs as root; a 2-core machine also
 # needs oversubscription allowed when hyper-threads are not counted as slots.
+# A waiting rank yields its core instead of spinning: on a loaded machine a 2-rank
+# run took 16.6 s instead of 24.7 s, and on a quiet one it costs nothing measurable
+# (22.03 vs 22.19 s for the 0.05 s bench bed).
 MPI_ENV = {
     "OMPI_ALLOW_RUN_AS_ROOT": "1",
     "OMPI_ALLOW_RUN_AS_ROOT_CONFIRM": "1",
     "OMPI_MCA_rmaps_base_oversubscribe": "1",
+    "OMPI_MCA_mpi_yield_when_idle": "1",
 }
 
 

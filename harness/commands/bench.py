@@ -39,7 +39,7 @@ def run(args: argparse.Namespace) -> int:
             "coupled_np1_s_per_s", "coupled_np2_s_per_s", "dem_alone_np1_s_per_s", "gas_alone_np1_s_per_s",
             "dpmfoam_np1_s_per_s", "overhead", "overhead_np1", "speedup_vs_dpmfoam", "speedup_vs_dpmfoam_np1",
             "parallel_speedup", "dem_alone_parallel_speedup", "dem_steps", "gas_steps", "dpmfoam_gas_steps",
-            "cost_split", "peak_rss_mb", "targets_met", "bench_wall_s", "load_average_1min"]
+            "cost_split", "peak_rss_mb", "targets_met", "starved_legs", "bench_wall_s", "load_average_1min"]
     for k in keys:
         if k in figures:
             print(f"{k:28s} {_fmt(figures[k])}")
