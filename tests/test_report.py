@@ -68,7 +68,11 @@ def test_chapters_carry_spec_parameters_notes_and_metrics(built: tuple[Path, Pat
     muller = chapters["muller"]
     assert "particles.diameter" in muller and "1.2 mm" in muller  # from the spec YAML
     assert "synthetic muller spec for tests" in muller  # the spec's notes
-    assert "RMS" in muller and "% of points in CI" in muller  # agreement metrics
+    root = data_dir()
+    if root is not None and (root / "muller").is_dir():
+        assert "RMS" in muller and "% of points in CI" in muller  # agreement metrics
+    else:  # no data directory beside this checkout: the chapter must say so
+        assert "no experimental data" in muller
     for case in ("link", "goldschmidt", "patil", "li_janssen"):
         assert "No experimental data for this case" in chapters[case], case
 
