@@ -2,11 +2,17 @@
 
 from __future__ import annotations
 
+import os
 from pathlib import Path
 from typing import Any
 
-from PyFoam.Basics.DataStructures import DictProxy, Dimension, Field, Vector
-from PyFoam.RunDictionary.ParsedParameterFile import ParsedParameterFile
+# PyFoam asks `tput` for terminal colours when it is imported; without TERM (cron, CI,
+# Slurm) tput writes an error line to stderr, which would break the one-line error
+# contract of `harness generate`. A dumb terminal has no colours and no complaint.
+os.environ.setdefault("TERM", "dumb")
+
+from PyFoam.Basics.DataStructures import DictProxy, Dimension, Field, Vector  # noqa: E402
+from PyFoam.RunDictionary.ParsedParameterFile import ParsedParameterFile  # noqa: E402
 
 from harness.derived import MAX_COURANT, ResolvedRun, ideal_gas_density
 
