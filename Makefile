@@ -13,7 +13,7 @@ SCHEDULER   ?= local
 export OPENFOAM_SRC
 
 .PHONY: setup setup-system setup-openfoam setup-python setup-coupling \
-        test report nightly release bench clean
+        test report nightly release bench clean mutation-check
 
 ## setup: everything a fresh Debian 12 machine needs (run as root); idempotent
 setup: setup-system setup-openfoam setup-python setup-coupling
@@ -52,3 +52,9 @@ bench:
 clean:
 	rm -rf coupling/platforms
 	find coupling -type d -path '*/Make/linux64*' -prune -exec rm -rf {} +
+
+## mutation-check: apply realistic physics bugs to a scratch copy and check that the
+## suite catches every one (not part of `make test`; tens of minutes)
+mutation-check:
+	@[ -x $(VENV)/bin/python ] || { echo "make mutation-check: run 'make setup' first" >&2; exit 1; }
+	$(VENV)/bin/python tests/mutation_check.py $(MUTATION_ARGS)
