@@ -13,7 +13,7 @@ SCHEDULER   ?= local
 export OPENFOAM_SRC
 
 .PHONY: setup setup-system setup-openfoam setup-python setup-coupling \
-        test report nightly release bench clean mutation-check
+        test report nightly release bench clean mutation-check install-nightly
 
 ## setup: everything a fresh Debian 12 machine needs (run as root); idempotent
 setup: setup-system setup-openfoam setup-python setup-coupling
@@ -58,3 +58,12 @@ clean:
 mutation-check:
 	@[ -x $(VENV)/bin/python ] || { echo "make mutation-check: run 'make setup' first" >&2; exit 1; }
 	$(VENV)/bin/python tests/mutation_check.py $(MUTATION_ARGS)
+
+## install-nightly: systemd user service + timer running `make nightly` every night
+## (no root; UNIT_DIR, NIGHTLY_ROOT and ON_CALENDAR override the defaults)
+UNIT_DIR    ?=
+ON_CALENDAR ?= *-*-* 01:00:00
+install-nightly:
+	@[ -x $(VENV)/bin/python ] || { echo "make install-nightly: run 'make setup' first" >&2; exit 1; }
+	$(VENV)/bin/python -m harness.pipeline.systemd install $(if $(UNIT_DIR),--unit-dir $(UNIT_DIR)) \
+	    $(if $(NIGHTLY_ROOT),--nightly-root $(NIGHTLY_ROOT)) --on-calendar "$(ON_CALENDAR)"

@@ -23,6 +23,7 @@ SUBCOMMANDS: tuple[str, ...] = (
     "bench",
     "report",
     "compare",
+    "history",
 )
 
 

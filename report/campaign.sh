@@ -14,6 +14,12 @@ harness=".venv/bin/harness"
 python=".venv/bin/python"
 campaign="campaigns/$tier"
 baseline="cases/baselines/$tier/results.json"
+if [ "$tier" = nightly ]; then
+    # One folder per night and commit, kept: <root>/<YYYY-MM-DD>-<commit> (a rerun the
+    # same night on the same commit resumes it); history.jsonl beside them.
+    nightly_root="${NIGHTLY_ROOT:-campaigns/nightly}"
+    campaign="$nightly_root/$(date -u +%F)-$(git rev-parse --short=10 HEAD 2>/dev/null || echo unknown)"
+fi
 
 echo "== $tier campaign ($scheduler) in $campaign"
 if [ "$scheduler" = slurm ]; then
@@ -48,12 +54,16 @@ fi
 
 echo "== harness report"
 "$harness" report --campaign "$campaign" || { echo "== the report could not be written" >&2; exit 2; }
-echo "== report: $here/report/out/$tier/index.html (and report.pdf)"
+echo "== report: $here/report/out/$(basename "$campaign")/index.html (and report.pdf)"
 case $verdict in
     0) echo "== regression verdict: PASS" ;;
     1) echo "== regression verdict: FAIL (see the report's regression chapter)" ;;
     *) echo "== regression verdict: none (no baseline or bad input)" ;;
 esac
+if [ "$tier" = nightly ]; then
+    "$python" -m harness.pipeline.history "$campaign" --verdict-status "$verdict" \
+        || echo "== the night could not be added to the history" >&2
+fi
 if [ "$verdict_mode" = exit ]; then exit $verdict; fi
 if [ "$verdict_mode" = exit-if-baseline ] && [ -f "$baseline" ]; then exit $verdict; fi
 exit 0
