@@ -248,6 +248,26 @@ def lattice_counts(bed: LatticeBed, spec: CaseSpec, Lx: float, Ly: float, Lz: fl
     )
 
 
+def lattice_fill_count(bed: LatticeBed, spec: CaseSpec, axes: tuple[np.ndarray, np.ndarray, np.ndarray],
+                       n_sites: int, run_sets_height: bool, where: str, notes: list[str]) -> int:
+    """Particles of a lattice bed with `count` (the report's model count): `count` on the
+    spec's own bed, every site of a bed a tier has reduced (another width, depth or
+    height gives other sites); SpecError if `count` exceeds the sites of the spec's bed."""
+    assert bed.count is not None
+    if run_sets_height:
+        raise SpecError("", f"{where}.bed_height", "initial_bed.count belongs to initial_bed.height; give one of them per run")
+    g = spec.geometry
+    full = lattice_counts(bed, spec, g.Lx, g.Ly, g.Lz, bed.height)
+    n_full = math.prod(len(a) for a in full)
+    if bed.count > n_full:
+        raise SpecError("", "initial_bed.count",
+                        f"{bed.count} particles do not fit the {n_full} lattice sites up to the bed height {bed.height:g} m")
+    if all(len(a) == len(b) and np.allclose(a, b, rtol=0.0, atol=1e-12) for a, b in zip(axes, full)):
+        return bed.count
+    notes.append(f"reduced bed: every lattice site ({n_sites}), not the full bed's count {bed.count}")
+    return n_sites
+
+
 def resolve_run(spec: CaseSpec, tier_name: str, run_index: int, seed_index: int = 0) -> ResolvedRun:
     """Everything the writers need for one run of one tier. Raises SpecError (key only)."""
     tier: Tier = getattr(spec.tiers, tier_name)
@@ -334,6 +354,8 @@ def resolve_run(spec: CaseSpec, tier_name: str, run_index: int, seed_index: int 
         n = len(xs) * len(ys) * len(zs)
         if n == 0:
             raise SpecError("", "initial_bed", "the lattice bed holds no particle inside the domain")
+        if bed.count is not None:
+            n = lattice_fill_count(bed, spec, (xs, ys, zs), n, cond.bed_height is not None, where, notes)
         type_counts = [0] * len(spec.particles)
         type_counts[bed.type - 1] = n
     else:

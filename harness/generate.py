@@ -52,7 +52,7 @@ def initial_bed(r: ResolvedRun) -> Bed:
         assert r.bed_height is not None
         xs, ys, zs = lattice_counts(r.bed, spec, r.Lx, r.Ly, r.Lz, r.bed_height)
         p = spec.particles[r.bed.type - 1]
-        return lattice_bed(xs, ys, zs, p.diameter, p.density, r.bed.type)
+        return lattice_bed(xs, ys, zs, p.diameter, p.density, r.bed.type, count=r.type_counts[r.bed.type - 1])
     assert r.seed is not None
     return random_bed((r.Lx, r.Ly, r.Lz), r.type_counts, [p.diameter for p in spec.particles],
                       [p.density for p in spec.particles], seed=r.seed)

@@ -1,7 +1,8 @@
 """Initial particle beds (pure functions) and the LIGGGHTS `read_data` file.
 
 Lattice beds place one or eight particles per cell of the report's cubic mesh
-(harness.derived.lattice_axis gives the sites); random beds place spheres one by
+(harness.derived.lattice_axis gives the sites), layer by layer from the bottom up to
+the report's particle count when the spec gives one; random beds place spheres one by
 one at uniformly drawn positions, rejecting overlaps, largest type first
 (Goldschmidt, report ch. 5), reproducibly from the seed.
 """
@@ -29,10 +30,49 @@ class Bed:
         return len(self.types)
 
 
-def lattice_bed(xs: np.ndarray, ys: np.ndarray, zs: np.ndarray, diameter: float, density: float, type_id: int = 1) -> Bed:
-    """Every combination of the axis sites, ordered x fastest, then z, then y (layers)."""
+GOLDEN_FRACTION = (math.sqrt(5.0) - 1.0) / 2.0
+
+
+def even_layer_sites(nx: int, nz: int, k: int) -> np.ndarray:
+    """k of the nx x nz sites of one layer (flat index ix + nx iz), spread evenly.
+
+    Row iz gets floor((iz+1) k/nz) - floor(iz k/nz) sites (the rows differ by at most
+    one), at ix = floor((i + phase) nx/q) for i < q: evenly spaced along the row, so any
+    w neighbouring sites of a row hold w q/nx within one. The phase of row iz is the
+    fractional part of 1/2 + iz (sqrt(5) - 1)/2, so the gaps of neighbouring rows are
+    shifted against each other (by 0.62 of their spacing) instead of lining up.
+    """
+    if not 0 <= k <= nx * nz:
+        raise ValueError(f"{k} sites asked of a layer of {nx} x {nz}")
+    out = []
+    for iz in range(nz):
+        q = (iz + 1) * k // nz - iz * k // nz
+        phase = (0.5 + iz * GOLDEN_FRACTION) % 1.0
+        ix = np.floor((np.arange(q) + phase) * nx / q).astype(int) if q else np.zeros(0, dtype=int)
+        out.append(ix + nx * iz)
+    return np.concatenate(out)
+
+
+def lattice_bed(
+    xs: np.ndarray, ys: np.ndarray, zs: np.ndarray, diameter: float, density: float, type_id: int = 1,
+    count: int | None = None,
+) -> Bed:
+    """The axis sites, ordered x fastest, then z, then y (layers).
+
+    Without `count` every site. With it the layers are filled from the bottom up and
+    the filling stops at `count` particles: the full layers, then the remainder spread
+    evenly over the next layer (even_layer_sites). Raises ValueError if count exceeds
+    the sites.
+    """
     y, z, x = np.meshgrid(ys, zs, xs, indexing="ij")
     pos = np.column_stack([x.ravel(), y.ravel(), z.ravel()])
+    if count is not None:
+        if count > len(pos):
+            raise ValueError(f"{count} particles do not fit the {len(pos)} lattice sites of the bed")
+        per_layer = len(xs) * len(zs)
+        full, rest = divmod(count, per_layer)
+        top = full * per_layer + even_layer_sites(len(xs), len(zs), rest)
+        pos = np.concatenate([pos[: full * per_layer], pos[top]])
     n = len(pos)
     return Bed(pos, np.full(n, diameter), np.full(n, density), np.full(n, type_id, dtype=int))
 

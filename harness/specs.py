@@ -251,7 +251,13 @@ class Inlet(_Model):
 
 class LatticeBed(_Model):
     """Particles on sub-cell centres of the report's cubic mesh (per_cell = 1 or 8),
-    kept where the sphere lies strictly inside the bed and its centre below `height`."""
+    sites where the sphere lies strictly inside the bed and below `height`.
+
+    With `count` (the report's model count) the sites are filled layer by layer from
+    the bottom and the filling stops at `count`: full layers, then one partly filled
+    layer whose sites are spread evenly over it (harness/seeding.py). Without it every
+    site is kept. A tier that reduces the bed (width, depth or height) keeps every
+    site of its reduced bed."""
 
     kind: Literal["lattice"]
     per_cell: Literal[1, 8]
@@ -259,6 +265,7 @@ class LatticeBed(_Model):
     # where the report's mesh started relative to the bed (its cut-cell layout)
     origin: tuple[Length, Length, Length] = (0.0, 0.0, 0.0)
     type: int = 1
+    count: Annotated[int, Field(ge=1)] | None = None
 
 
 class RandomBed(_Model):

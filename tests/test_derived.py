@@ -6,8 +6,8 @@ import math
 
 import pytest
 
-from harness.derived import (collision_time, goldschmidt_counts, mass_fraction, particle_mass,
-                             reduced_mass, runs_of_tier)
+from harness.derived import (collision_time, goldschmidt_counts, lattice_counts, mass_fraction,
+                             particle_mass, reduced_mass, runs_of_tier)
 from harness.specs import CaseSpec, load_all_specs
 
 
@@ -57,17 +57,60 @@ def test_goldschmidt_collision_times_of_larger_pairs(specs: dict[str, CaseSpec])
     assert collision_time(reduced_mass(m2, m2), c.k_n[1, 1], c.eta_n[1, 1]) == pytest.approx(2.1e-4, rel=0.05)
 
 
-@pytest.mark.parametrize("x_small,n1,n2", [(0.25, 29_400, 20_000), (0.75, 88_200, 6_700)])
-def test_goldschmidt_counts_eqs_5_6(specs: dict[str, CaseSpec], x_small: float, n1: int, n2: int) -> None:
-    # 88,200 corrects the report's typo 881000 (eq. 5 gives 3 x N_1(0.25))
+# Report ch. 5 prints N_1 = 29400 and "881000" (eq. 5 for X_1 = 0.25 and 0.75: 88,100
+# with a stray digit, as eq. 5 gives 3 N_1(0.25)), N_2 = 20000 and 6700 (eq. 6), k_n = 2290.3 N/m
+GOLDSCHMIDT_PRINTED = {0.25: (29_400, 20_000), 0.75: (88_100, 6_700)}
+
+
+@pytest.mark.parametrize("x_small", [0.25, 0.75])
+def test_goldschmidt_counts_eqs_5_6_are_the_reports(specs: dict[str, CaseSpec], x_small: float) -> None:
+    """With d_1 = 1.52 mm, eqs. 5-6 give the printed N_1, N_2 to their printed digits."""
     spec = specs["goldschmidt"]
     small, large = spec.particles
     g = spec.geometry
-    got = goldschmidt_counts(x_small, 0.64, g.Lx, 0.15, g.Lz, small.diameter, large.diameter)
-    assert got[0] == pytest.approx(n1, rel=0.03)
-    assert got[1] == pytest.approx(n2, rel=0.03)
+    n1, n2 = goldschmidt_counts(x_small, 0.64, g.Lx, 0.15, g.Lz, small.diameter, large.diameter)
+    p1, p2 = GOLDSCHMIDT_PRINTED[x_small]
+    assert round(n1, -2) == p1 and round(n2, -2 if p2 < 10_000 else -3) == p2
     run = next(r for r in runs_of_tier(spec, "release") if r.conditions["X_small"] == x_small)
-    assert run.type_counts == list(got)
+    assert run.type_counts == [n1, n2]
+    # the table's 1.51 mm misses the printed N_1 by 2 % (29955, 89864)
+    n1_table, _ = goldschmidt_counts(x_small, 0.64, g.Lx, 0.15, g.Lz, 1.51e-3, large.diameter)
+    assert round(n1_table, -2) != p1
+
+
+def test_goldschmidt_small_diameter_reproduces_printed_stiffness(specs: dict[str, CaseSpec]) -> None:
+    """k_n from tau_coll = 1e-4 s for the small-small pair (report eq. 2): 2291.4 N/m
+    with d_1 = 1.52 mm against the printed 2290.3 (1.51 mm: 2246.5, 1.9 % low)."""
+    run = runs_of_tier(specs["goldschmidt"], "release")[0]
+    assert run.contact.k_n[0, 0] == pytest.approx(2290.3, rel=1e-3)
+
+
+# Report chapters 3, 4, 6, 7: the particles the report's model seeded
+@pytest.mark.parametrize("case,run_id,count", [("muller", "U0.6", 9144), ("link", "B1", 45076),
+                                               ("li_janssen", "Y0.2", 10508), ("patil", "M75_U1.20", 57876),
+                                               ("patil", "M125_U1.20", 95004)])
+def test_lattice_beds_hold_the_reports_counts(specs: dict[str, CaseSpec], case: str, run_id: str, count: int) -> None:
+    runs = {r.run_id: r for r in runs_of_tier(specs[case], "release")}
+    assert runs[run_id].n_particles == count
+    assert runs[run_id].reductions == []
+
+
+def test_li_janssen_bed_mass(specs: dict[str, CaseSpec]) -> None:
+    """Report ch. 7: 10508 particles, M about 41.5 g."""
+    run = runs_of_tier(specs["li_janssen"], "release")[0]
+    p = specs["li_janssen"].particles[0]
+    assert run.n_particles * particle_mass(p.diameter, p.density) == pytest.approx(41.5e-3, abs=0.05e-3)
+
+
+@pytest.mark.parametrize("case,tier", [("muller", "smoke"), ("muller", "nightly"), ("link", "smoke"),
+                                       ("link", "nightly"), ("li_janssen", "smoke"), ("li_janssen", "nightly")])
+def test_reduced_beds_keep_every_lattice_site(specs: dict[str, CaseSpec], case: str, tier: str) -> None:
+    spec = specs[case]
+    for r in runs_of_tier(spec, tier):
+        assert r.bed_height is not None
+        sites = math.prod(len(a) for a in lattice_counts(r.bed, spec, r.Lx, r.Ly, r.Lz, r.bed_height))  # type: ignore[arg-type]
+        assert r.n_particles == sites < spec.initial_bed.count  # type: ignore[union-attr]
+        assert any("every lattice site" in note for note in r.reductions)
 
 
 def test_link_jet_velocities_preserve_flux(specs: dict[str, CaseSpec]) -> None:

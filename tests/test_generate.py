@@ -16,9 +16,9 @@ import pytest
 import yaml
 
 from harness.foam import foam_environment
-from harness.generate import generate_campaign
-from harness.seeding import min_gap, random_bed
-from harness.specs import CASES_DIR, CASE_NAMES
+from harness.generate import generate_campaign, initial_bed, tier_runs, write_run_folder
+from harness.seeding import even_layer_sites, lattice_bed, min_gap, random_bed
+from harness.specs import CASES_DIR, CASE_NAMES, TIERS, load_all_specs
 
 REQUIRED = ["run.json", "in.liggghts", "particles.data", "system/blockMeshDict", "system/controlDict",
             "system/fvSchemes", "system/fvSolution", "system/decomposeParDict", "constant/g",
@@ -110,6 +110,94 @@ def test_smoke_beds_fit_and_do_not_overlap(smoke: list[Path]) -> None:
         assert bed.count == run["n_particles"]
 
 
+def _atoms(folder: Path) -> np.ndarray:
+    """particles.data Atoms rows: id type diameter density x y z; checks the header count."""
+    text = (folder / "particles.data").read_text()
+    head, rows = text.split("Atoms\n\n", 1)
+    a = np.array(rows.split(), dtype=float).reshape(-1, 7)
+    assert f"{len(a)} atoms" in head.splitlines()
+    return a
+
+
+def test_lattice_bed_fills_layers_from_the_bottom() -> None:
+    xs, ys, zs = np.arange(5) * 1.0, np.arange(4) * 1.0, np.arange(3) * 1.0
+    bed = lattice_bed(xs, ys, zs, 0.5, 1000.0, count=2 * 15 + 7)
+    assert bed.count == 37
+    levels, per_level = np.unique(bed.positions[:, 1], return_counts=True)
+    assert levels.tolist() == [0.0, 1.0, 2.0] and per_level.tolist() == [15, 15, 7]
+    top = bed.positions[bed.positions[:, 1] == 2.0]
+    assert sorted(np.bincount(top[:, 2].astype(int), minlength=3).tolist()) == [2, 2, 3]
+    assert len({tuple(p) for p in bed.positions}) == 37  # distinct lattice sites
+    assert lattice_bed(xs, ys, zs, 0.5, 1000.0).count == 60 == lattice_bed(xs, ys, zs, 0.5, 1000.0, count=60).count
+    with pytest.raises(ValueError, match="do not fit"):
+        lattice_bed(xs, ys, zs, 0.5, 1000.0, count=61)
+
+
+# the partly filled top layers of the report's beds (Muller, Link, Li-Janssen) and edge cases
+@pytest.mark.parametrize("nx,nz,k", [(32, 6, 120), (25, 14, 276), (40, 6, 188), (25, 14, 14), (32, 6, 7),
+                                     (25, 14, 349), (5, 3, 15), (5, 3, 0), (1, 1, 1)])
+def test_partial_layer_is_spread_evenly(nx: int, nz: int, k: int) -> None:
+    sites = even_layer_sites(nx, nz, k)
+    assert len(sites) == len(set(sites.tolist())) == k and ((sites >= 0) & (sites < nx * nz)).all()
+    ix, iz = sites % nx, sites // nx
+    rows = np.bincount(iz, minlength=nz)
+    assert rows.max() - rows.min() <= 1
+    for row in range(nz):
+        occupied = np.zeros(nx, dtype=int)
+        occupied[ix[iz == row]] = 1
+        q = rows[row]
+        for w in range(1, nx + 1):  # every run of w neighbouring sites holds w q / nx within one
+            windows = np.convolve(occupied, np.ones(w, dtype=int), mode="valid")
+            assert (np.abs(windows - w * q / nx) < 1 + 1e-9).all(), (row, w)
+
+
+# the report's model counts (chapters 3-7) on every tier that keeps the full bed
+FULL_BED_TIERS = [t for t in TIERS if all(getattr(s.tiers, t).reduce is None for s in load_all_specs().values())]
+REPORT_COUNTS = {("muller", "U0.6"): 9144, ("muller", "U0.9"): 9144, ("link", "B1"): 45076, ("link", "B2"): 45076,
+                 ("link", "B3"): 45076, ("li_janssen", "Y0.2"): 10508, ("li_janssen", "Y0.4"): 10508,
+                 ("li_janssen", "Y0.6"): 10508, ("patil", "M75_U1.20"): 57876, ("patil", "M75_U1.54"): 57876,
+                 ("patil", "M75_U1.71"): 57876, ("patil", "M125_U1.20"): 95004, ("patil", "M125_U1.54"): 95004}
+# Goldschmidt: eqs. 5-6 with d_1 = 1.52 mm, printed as N_1 = 29400 / 88100, N_2 = 20000 / 6700
+GOLDSCHMIDT_COUNTS = {"X1_0.25": (29367, 20041), "X1_0.75": (88102, 6680)}
+
+
+@pytest.mark.parametrize("tier", FULL_BED_TIERS)
+def test_full_bed_run_folders_hold_the_reports_counts(tier: str, tmp_path: Path) -> None:
+    folders = []
+    for case in ("muller", "link", "li_janssen", "patil"):
+        folders += generate_campaign(tier, tmp_path, case=case)
+    assert {(f.parent.name, f.name) for f in folders} == set(REPORT_COUNTS)
+    for folder in folders:
+        a = _atoms(folder)
+        assert len(a) == REPORT_COUNTS[(folder.parent.name, folder.name)], folder
+        run = json.loads((folder / "run.json").read_text())
+        assert run["n_particles"] == len(a)
+        d = a[:, 2] / 2
+        box = np.array([run_box(folder)])
+        assert (a[:, 4:7] - d[:, None] > 0).all() and (a[:, 4:7] + d[:, None] < box).all()
+        if folder.parent.name == "muller":
+            # 47 full layers of 32 x 6, then 120 spread over the 48th: 20 in each row of 32
+            levels, per_level = np.unique(np.round(a[:, 5], 9), return_counts=True)
+            assert len(levels) == 48 and set(per_level[:-1].tolist()) == {192} and per_level[-1] == 120
+            top = a[np.round(a[:, 5], 9) == levels[-1]]
+            assert set(np.unique(np.round(top[:, 6], 9), return_counts=True)[1].tolist()) == {20}
+    # Goldschmidt: the first seed of each mass fraction (the others differ by the seed only)
+    for path, r in tier_runs(tier, case="goldschmidt"):
+        if r.seed != 1:
+            continue
+        folder = write_run_folder(tmp_path / r.case / r.run_id, r, path, 1, initial_bed(r))
+        a = _atoms(folder)
+        n1, n2 = GOLDSCHMIDT_COUNTS[r.run_id.rsplit("_seed", 1)[0]]
+        assert (a[:, 1] == 1).sum() == n1 and (a[:, 1] == 2).sum() == n2
+        run = json.loads((folder / "run.json").read_text())
+        assert [t["diameter"] for t in run["particle_types"]] == [pytest.approx(1.52e-3), pytest.approx(2.49e-3)]
+
+
+def run_box(folder: Path) -> tuple[float, float, float]:
+    lines = (folder / "particles.data").read_text().splitlines()[:10]
+    return tuple(float(next(l for l in lines if l.endswith(f"{ax}lo {ax}hi")).split()[1]) for ax in "xyz")  # type: ignore[return-value]
+
+
 # --- bad input through the command line -------------------------------------------------
 
 
@@ -139,6 +227,7 @@ def _mutated_cases(tmp_path: Path, case: str, path: list[object], value: object)
     ("li_janssen", ["contact", "pairs", 0, "restitution"], 1.5, "contact.pairs[0].restitution"),
     ("link", ["monitors", 1, "elevation"], "2 m", "monitors[1]"),                     # outside
     ("patil", ["initial_bed", "height"], "400 mm", "initial_bed.height"),             # bed too tall
+    ("muller", ["initial_bed", "count"], 9409, "initial_bed.count"),                  # more than the sites
 ])
 def test_generate_rejects_bad_spec_before_writing(tmp_path: Path, case: str, path: list[object],
                                                    value: object, key: str) -> None:

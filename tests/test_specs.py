@@ -68,6 +68,9 @@ BAD: dict[str, tuple[Callable[[dict[str, Any]], None], str, str]] = {
     "restitution zero": (_set(["contact", "pairs", 1, "restitution"], 0), "contact.pairs[1].restitution", "greater than 0"),
     "monitor outside": (_set(["monitors", 0, "elevation"], "200 mm"), "monitors[0]", "outside the domain"),
     "bed does not fit": (_set(["initial_bed", "height"], "300 mm"), "initial_bed.height", "does not fit"),
+    "count above the sites": (_set(["initial_bed", "count"], 9409), "initial_bed.count", "do not fit the 9408 lattice sites"),
+    "count lower bed": (_set(["initial_bed", "height"], "60 mm"), "initial_bed.count", "do not fit"),
+    "count not whole": (_set(["initial_bed", "count"], 9143.5), "initial_bed.count", "integer"),
     "missing pair": (_delete(["contact", "pairs", 1]), "contact.pairs", "missing"),
     "averaging too long": (_set(["tiers", "smoke", "end_time"], "0.03 s"), "tiers.smoke", "end_time"),
 }

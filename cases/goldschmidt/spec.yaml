@@ -16,7 +16,7 @@ gas:
   viscosity: 1.8e-5 Pa s
 
 particles:   # type 1 small, type 2 large; one density 2525 kg/m3 as in the report's model
-  - {name: small_glass, diameter: 1.51 mm, density: 2525 kg/m3}
+  - {name: small_glass, diameter: 1.52 mm, density: 2525 kg/m3}   # the report's model (notes)
   - {name: large_glass, diameter: 2.49 mm, density: 2525 kg/m3}
 
 contact:
@@ -74,8 +74,8 @@ notes:
   - "Exact test section height 700 mm (the report extended it to 750 mm to keep cubic cells); cells 3.75 x 3.74 x 3.75 mm."
   - "One density 2525 kg/m3 for both sizes and one friction per contact kind (0.15 particle-particle, 0.1 particle-wall), as in the report's model; the measured values of Table 3 (rho 2523/2526; mu_11 0.15, mu_22 0.10, mu_1w 0.10, mu_2w 0.09) are not used."
   - "Particle-wall restitution is not given; 0.97 (the particle-particle value) is used."
-  - "Particle counts follow eqs. 5-6 with d_1 = 1.51 mm: N_1 = 29953 and 89860, N_2 = 20040 and 6680. The report prints 881000 for X_1 = 0.75, a typo for about 88,200; this spec follows the equation."
-  - "k_n is set so that the small-small pair has tau_coll = 1e-4 s (2247 N/m against the printed 2290.3 N/m); larger pairs collide longer."
+  - "Small particles d_1 = 1.52 mm (Table 3: 1.51 +- 0.04 mm measured): the one value that reproduces all three numbers the report prints for its model. Eq. 5 gives N_1 = 29367 and 88102 (printed 29400 and '881000', i.e. 88,100 with a stray digit: eq. 5 gives 3 N_1(0.25)), eq. 6 N_2 = 20041 and 6680 (printed 20000 and 6700; N_2 does not depend on d_1), and k_n = 2291.4 N/m (printed 2290.3). With 1.51 mm they would be 29955 / 89864 and 2246.5 N/m (-1.9 %)."
+  - "k_n is set so that the small-small pair has tau_coll = 1e-4 s (report eq. 2 with the pair's reduced mass); larger pairs collide longer."
   - "Random placement without overlaps in the whole box, large particles first, reproducible from the replicate seed (harness/seeding.py)."
   - "Nightly samples the mean heights at 10 Hz, smoke at 500 Hz, so that their short runs have samples after the discarded start."
   - "Smoke tier: box 75 x 150 x 15 mm with a 10 mm static bed (counts from eqs. 5-6 on that box), 50 ms: the particles are still falling when it ends."

@@ -65,6 +65,7 @@ initial_bed:
   per_cell: 8
   height: 92 mm                   # 23 dx
   origin: [-8 mm, 0 mm, -0.5 mm]  # the report's 96 x 16 mm mesh centred on the bed
+  count: 10508                    # the report's model (ch. 7, 41.5 g): 43 full layers + 188 of 240
 
 monitors:
   - {name: meanTemperature, type: particleScalarMean, quantity: particle_temperature,
@@ -94,9 +95,9 @@ tiers:
 
 notes:
   - "Exact bed 80 x 250 x 15 mm; cells 4 x 3.97 x 3.75 mm (the report: 4 mm cubes, two full and two cut cells in depth)."
-  - "Initial bed: eight per 4 mm report cell (2 mm lattice, the report's x and z offsets), spheres inside the bed, up to 92 mm: 40 x 46 x 6 = 11040 particles (about 43.6 g; report 10508, 41.5 g; experiment 40 g)."
+  - "Initial bed: the report's 10508 particles (41.51 g; report about 41.5 g; experiment 40 g) on the sites of eight per 4 mm report cell (2 mm lattice, the report's x and z offsets) where the sphere lies inside the bed, up to 92 mm (40 x 46 x 6 = 11040 sites, 43.6 g), filled layer by layer from the bottom: 43 full layers of 240, then 188 spread evenly over the 44th, so the lattice reaches about 88 mm instead of 92 mm (the report does not say which sites its model left empty)."
   - "Inlet CO2 mass fractions are computed from the mole fractions with W_N2 = 0.028013 and W_CO2 = 0.04401 kg/mol (0.282, 0.5116, 0.7021)."
   - "Gas initial temperature is not stated; the inlet temperature 289.15 K is assumed. The end time is not stated; 30 s after the 4 s initial state is assumed for release."
   - "Nightly runs 4.5 s so that the CO2 feed (3.75-4.25 s) is inside it; smoke (50 ms) ends before the feed and checks the thermal pipeline only."
-  - "Smoke tier: a 6 mm bed (3 lattice layers, 720 particles), 50 ms, 500 Hz sampling."
-  - "Nightly tier: a 9 mm bed, 4.5 s (past the end of the CO2 ramp at 4.25 s), so that the whole nightly tier fits 2 hours on 2 cores."
+  - "Smoke tier: a 6 mm bed (3 full lattice layers, 720 particles), 50 ms, 500 Hz sampling."
+  - "Nightly tier: a 9 mm bed (4 full lattice layers, 960 particles), 4.5 s (past the end of the CO2 ramp at 4.25 s), so that the whole nightly tier fits 2 hours on 2 cores."

@@ -47,6 +47,7 @@ initial_bed:
   per_cell: 8
   height: 816 mm                # 68 dx
   origin: [0 mm, 0 mm, -6 mm]   # report mesh flush with x = 0, 96 mm deep centred in z
+  count: 45076                  # the report's model (ch. 4): 128 full layers + 276 of 350
 
 monitors:
   # 14 boxes of 11 x 10 x 12 mm across the width, centred on the jet depth (ch. 4)
@@ -82,7 +83,7 @@ tiers:
 notes:
   - "Exact bed 154 x 1000 x 84 mm instead of the report's 12 mm cubic mesh larger than the bed (its stated 32 x 128 x 8 mesh cannot be 12 mm cells; its bed was 56 mm taller): cells are 13/12 mm in x (5 + 2 + 5, so the jet is exactly two cells), 12 mm in z, 11.9 mm in y."
   - "Jet: 24 x 12 mm (two report cells) instead of the experiment's 22 x 12 mm; U_jet is scaled by 22/24 to keep the volumetric flux (55, 82.5, 59.58 m/s), U_in is not adjusted (0.2 % smaller distributor area), as in the report."
-  - "Initial bed: eight per 12 mm report cell (6 mm lattice) up to 816 mm, spheres inside the exact bed: 25 x 136 x 14 = 47600 particles (report: 45076; experiment: 44800)."
+  - "Initial bed: the report's 45076 particles (experiment: 44800) on the sites of eight per 12 mm report cell (6 mm lattice) up to 816 mm where the sphere lies inside the exact bed (25 x 136 x 14 = 47600 sites), filled layer by layer from the bottom: 128 full layers of 350, then 276 spread evenly over the 129th, so the lattice reaches about 773 mm instead of 816 mm (the report's model was 56 mm taller and does not say which sites it left empty)."
   - "Monitors: particle boxes 11 x 10 x 12 mm at y = 15 and 25 mm, independent of the mesh, as in the report; 200 Hz."
-  - "Smoke tier: bed 36 mm deep in a 300 mm tall box (2100 particles), 50 ms, 500 Hz sampling."
-  - "Nightly tier: a 48 mm shallow bed (8 lattice layers) in a 300 mm tall box, 1.1 s (a twentieth of release), so that the whole nightly tier fits 2 hours on 2 cores."
+  - "Smoke tier: bed 36 mm deep in a 300 mm tall box (every lattice site of it: 2100 particles), 50 ms, 500 Hz sampling."
+  - "Nightly tier: a 48 mm shallow bed (8 full lattice layers, 2800 particles) in a 300 mm tall box, 1.1 s (a twentieth of release), so that the whole nightly tier fits 2 hours on 2 cores."

@@ -41,6 +41,7 @@ initial_bed:
   per_cell: 1
   height: 67.375 mm             # 49 dx
   origin: [0 mm, 0 mm, -0.5 mm] # the report's 11 mm deep mesh centred on the 10 mm bed
+  count: 9144                   # the report's model (ch. 3): 47 full layers + 120 of 192
 
 monitors:
   # 2dx x 2dx boxes spanning the depth, tiling the width, centred on the mesh edge
@@ -79,9 +80,9 @@ tiers:
 
 notes:
   - "Exact bed geometry 44 x 176 x 10 mm: the OpenFOAM mesh is 32 x 128 x 8 cells of 1.375 x 1.375 x 1.25 mm (not cubic), so the bed is not an EB box in a larger cubic mesh as in the report; there are no cut cells."
-  - "Initial bed: one particle per cell of the report's cubic 1.375 mm mesh (with its 0.5 mm offset in z), kept where the sphere lies inside the bed, up to 49 dx = 67.375 mm: 32 x 6 x 49 = 9408 particles (report: 9144; experiment: 9240)."
+  - "Initial bed: the report's 9144 particles (experiment: 9240) on the sites of one particle per cell of its cubic 1.375 mm mesh (with its 0.5 mm offset in z) where the sphere lies inside the bed, up to 49 dx = 67.375 mm (32 x 6 x 49 = 9408 sites), filled layer by layer from the bottom: 47 full layers of 192, then 120 spread evenly over the 48th (20 in each row of 32), so the lattice reaches 47.5 dx instead of 49 dx. The report does not say which sites its model left empty (9144 is not a whole number of layers or rows); the count sets the bed weight, and the loose lattice (solids fraction 0.35) collapses in the first tenths of a second anyway."
   - "Monitor boxes follow the report's rule (2dx x 2dx, full depth, mesh-edge elevations), not the experiment's MRI voxels."
   - "k_n is computed from tau_coll = 1e-4 s and e = 0.95 with the reduced mass m/2 of a particle pair (report eq. 2): about 447 N/m against the printed 440 N/m."
   - "Nightly and smoke tiers do not reach the U = 0.9 m/s plateau of the ramp (it starts at 2 s): they check the pipeline and regressions, not the physics."
-  - "Smoke tier: the bed is a 2.75 mm thin slice (Lz 10 -> 2.75 mm, one lattice layer in depth, 1568 particles), 50 ms long, monitors sampled at 500 Hz so that each of the 3 batches holds samples."
+  - "Smoke tier: the bed is a 2.75 mm thin slice (Lz 10 -> 2.75 mm, one lattice layer in depth, every site of the reduced bed: 1568 particles), 50 ms long, monitors sampled at 500 Hz so that each of the 3 batches holds samples."
   - "Nightly tier: the smoke tier's 2.75 mm thin slice (1568 particles) for 2.75 s, a twentieth of release, so that the whole nightly tier fits 2 hours on 2 cores."

@@ -87,7 +87,7 @@ tiers:
 notes:
   - "Exact bed 80 x 250 x 15 mm (the report's mesh was 256 mm tall and 16 mm deep with 25 % cut edge cells); the z cells are 1.75/2.0/1.75 mm so that the jet patch has mesh edges."
   - "Inactive jet: a zero-velocity inlet patch of 8 dx x 4 dx = 16 x 8 mm (the real jet was a 13 mm circle), as in the report; inlet velocities 1.343, 1.724 and 1.914 m/s from U_bg Lx Lz / A_in."
-  - "Initial bed: eight per 2 mm report cell (1 mm lattice, the report's z offset), spheres strictly inside the bed: 78 x 14 x 53 = 57876 particles (75.76 g) for 54 mm and 78 x 14 x 87 = 95004 (124.36 g) for 88 mm, the report's counts."
+  - "Initial bed: eight per 2 mm report cell (1 mm lattice, the report's z offset), spheres strictly inside the bed: 78 x 14 x 53 = 57876 particles (75.76 g) for 54 mm and 78 x 14 x 87 = 95004 (124.36 g) for 88 mm, the report's counts, so every site is kept (no initial_bed.count)."
   - "The end time of the cooling curves is not given in the report; 30 s is assumed for release."
   - "Gas density is not an input: the ideal-gas density at the outlet pressure and inlet temperature is written to transportProperties as rhoGas for the reference."
   - "Smoke tier: both bed masses cut to 5.6 % of their height (75 g: 3 mm, 2184 particles; 125 g: 4.9 mm), so that the two masses still differ; 50 ms, 500 Hz sampling."
