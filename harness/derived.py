@@ -209,6 +209,7 @@ class ResolvedRun:
     inlet_co2_mass_fraction: float | None
     estimated_cost_s: float
     reductions: list[str]
+    time_origin: float  # simulated time of the reported t = 0 (run.json time_origin)
 
     @property
     def n_particles(self) -> int:
@@ -266,6 +267,18 @@ def lattice_fill_count(bed: LatticeBed, spec: CaseSpec, axes: tuple[np.ndarray, 
         return bed.count
     notes.append(f"reduced bed: every lattice site ({n_sites}), not the full bed's count {bed.count}")
     return n_sites
+
+
+def time_origin(spec: CaseSpec, end_time: float) -> float:
+    """Simulated time of the reported t = 0: Li-Janssen's initial state (report ch. 7,
+    t = 4 s), Goldschmidt's end of settling (ch. 5, "the first 2 s ... disregarded");
+    a run that ends before the settling ends keeps the raw time (origin 0)."""
+    if spec.gas.species is not None:
+        return spec.gas.species.initial_state_time
+    bed = spec.initial_bed
+    if isinstance(bed, RandomBed) and bed.settling_time < end_time:
+        return bed.settling_time
+    return 0.0
 
 
 def resolve_run(spec: CaseSpec, tier_name: str, run_index: int, seed_index: int = 0) -> ResolvedRun:
@@ -374,6 +387,8 @@ def resolve_run(spec: CaseSpec, tier_name: str, run_index: int, seed_index: int 
         if solid / (Lx * Ly * Lz) > 0.3:
             raise SpecError("", "initial_bed", f"random bed fills {solid / (Lx * Ly * Lz):.2f} of the domain; random placement needs < 0.3")
         seed = spec.seeds[seed_index]
+        if 0.0 < bed.settling_time and tier.end_time <= bed.settling_time:
+            notes.append(f"ends before the {bed.settling_time:g} s settling: results on the raw time axis (time_origin 0)")
 
     # monitors, clipped to nothing: a monitor outside the domain is an error
     monitors: list[BoxMonitor] = []
@@ -412,6 +427,7 @@ def resolve_run(spec: CaseSpec, tier_name: str, run_index: int, seed_index: int 
         type_counts=type_counts, bed=bed, bed_height=bed_height, seed=seed, monitors=monitors,
         tier_spec=tier, end_time=tier.end_time, max_delta_t=max_dt, contact=contact,
         inlet_co2_mass_fraction=co2, estimated_cost_s=0.0, reductions=notes,
+        time_origin=time_origin(spec, tier.end_time),
     )
     return _with_cost(resolved)
 

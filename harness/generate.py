@@ -102,7 +102,7 @@ def run_manifest(r: ResolvedRun, spec_file: Path, np_: int) -> dict[str, Any]:
         "conditions": r.conditions,
         "seed": r.seed,
         "replicate_group": r.run_id.rsplit("_seed", 1)[0] if r.seed is not None else None,
-        "time_origin": r.spec.gas.species.initial_state_time if r.spec.gas.species else 0.0,
+        "time_origin": r.time_origin,
         "np": np_,
         "decomposition": list(decomposition(np_, r)),
         "solver": solver,

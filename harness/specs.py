@@ -270,11 +270,16 @@ class LatticeBed(_Model):
 
 class RandomBed(_Model):
     """Random sequential placement in the whole domain, largest type first (Goldschmidt).
-    Counts from report eqs. 5-6 with the run's X_small."""
+    Counts from report eqs. 5-6 with the run's X_small.
+
+    `settling_time`: the particles fall and settle into a packed bed first; results are
+    reported on an axis with t = 0 at this time (Goldschmidt ch. 5: "the first 2 s of
+    simulation time is disregarded"). A tier that ends before it keeps the raw time."""
 
     kind: Literal["random"]
     static_height: PositiveLength  # h in eq. 5
     packing_fraction: Fraction  # phi_0 in eq. 5
+    settling_time: Time = 0.0
 
 
 InitialBed = Annotated[LatticeBed | RandomBed, Field(discriminator="kind")]

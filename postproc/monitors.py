@@ -38,7 +38,8 @@ class Monitor(BaseModel):
     boxes: list[list[list[float]]] | None = None
     x_centres: list[float] | None = None
     field: str | None = None
-    # Li-Janssen: t = 4 s is the experiment's initial state (report chapter 7).
+    # simulated time of the reported t = 0: Li-Janssen 4 s (the initial state, report
+    # chapter 7), Goldschmidt 2 s (end of settling, chapter 5)
     time_origin: float | None = None
     small_type: int | None = None
     large_type: int | None = None

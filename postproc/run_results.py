@@ -150,6 +150,17 @@ def _curve(name: str, quantity: str, t: np.ndarray, mean: np.ndarray, inputs: di
     }
 
 
+def reported_time_axis(manifest: RunManifest, monitor: Monitor, t: np.ndarray) -> tuple[np.ndarray, np.ndarray, float | None]:
+    """(kept samples, their time on the report's axis, origin): with a time origin (the
+    monitor's, else run.json's) the samples before it are dropped and t becomes time -
+    origin (Li-Janssen: t = 0 at 4 s; Goldschmidt: at the end of the 2 s settling)."""
+    origin = monitor.time_origin if monitor.time_origin is not None else manifest.time_origin
+    if origin is None:
+        return np.ones(len(t), dtype=bool), t, None
+    keep = t >= origin - 1e-9
+    return keep, t[keep] - origin, origin
+
+
 def _type_roles(manifest: RunManifest, monitor: Monitor) -> tuple[int, int]:
     """(small, large) particle types: monitor keys, else particle_types roles, else 1 and 2."""
     roles = {p.role: p.type for p in manifest.particle_types if p.role in ("small", "large")}
@@ -159,8 +170,13 @@ def _type_roles(manifest: RunManifest, monitor: Monitor) -> tuple[int, int]:
 
 
 def _type_heights(manifest, monitor, frame, protocol, taken):
+    """Mean height per type and the segregation index s(t) as curves on the report's
+    time axis (reported_time_axis); the time mean of s by NOBM over run.json's
+    averaging window, which is on the simulated time like every protocol."""
     problems: list[str] = []
     t = frame["time"].to_numpy()
+    keep, t_reported, origin = reported_time_axis(manifest, monitor, t)
+    axis = {} if origin is None else {"time_origin": origin}
     types = [int(c.split("_")[1]) for c in indexed_columns(frame, "ymean")]
     heights: dict[int, np.ndarray] = {}
     out = []
@@ -169,8 +185,8 @@ def _type_heights(manifest, monitor, frame, protocol, taken):
         if f"n_{ty}" in frame:
             y[frame[f"n_{ty}"].to_numpy(dtype=float) <= 0] = np.nan
         heights[ty] = y
-        out.append(_curve(f"mean_height_type{ty}", "particle_mean_height", t, y,
-                          _inputs(manifest, monitor, [f"n_{ty}", f"ymean_{ty}"], None), particle_type=ty))
+        out.append(_curve(f"mean_height_type{ty}", "particle_mean_height", t_reported, y[keep],
+                          _inputs(manifest, monitor, [f"n_{ty}", f"ymean_{ty}"], None), particle_type=ty, **axis))
     small, large = _type_roles(manifest, monitor)
     if small not in heights or large not in heights:
         problems.append(f"{monitor.name}: types {small} (small) and {large} (large) not both in {monitor.file}")
@@ -186,8 +202,8 @@ def _type_heights(manifest, monitor, frame, protocol, taken):
     s = segregation_index(heights[small], heights[large], x1)
     inputs = _inputs(manifest, monitor, [f"ymean_{small}", f"ymean_{large}"], None,
                      formula="s = (S-1)/(S_max-1), S = ybar_small/ybar_large, S_max = (2-X_1)/(1-X_1) (report eqs. 3-4)")
-    out.append(_curve("segregation_index", "segregation_index", t, s, inputs,
-                      small_type=small, large_type=large, small_mass_fraction=x1))
+    out.append(_curve("segregation_index", "segregation_index", t_reported, s[keep], inputs,
+                      small_type=small, large_type=large, small_mass_fraction=x1, **axis))
     if protocol is not None:
         est = nobm(t, s, protocol, monitor.interval)
         q = _nobm_quantity("segregation_index_time_mean", "segregation_index", monitor, est,
@@ -207,11 +223,10 @@ def _scalar_mean(manifest, monitor, frame, protocol, taken):
     v = frame[col].to_numpy(dtype=float, copy=True)
     if "n" in frame:
         v[frame["n"].to_numpy(dtype=float) <= 0] = np.nan
-    origin = monitor.time_origin if monitor.time_origin is not None else manifest.time_origin
+    keep, t, origin = reported_time_axis(manifest, monitor, t)
+    v = v[keep]
     extra: dict[str, Any] = {"field": field}
     if origin is not None:
-        keep = t >= origin - 1e-9
-        t, v = t[keep] - origin, v[keep]
         extra["time_origin"] = origin
     quantity = f"particle_{field}"
     name = "mean_particle_" + field if monitor.elevation is None else _name(quantity, monitor, taken)

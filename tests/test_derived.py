@@ -113,6 +113,19 @@ def test_reduced_beds_keep_every_lattice_site(specs: dict[str, CaseSpec], case: 
         assert any("every lattice site" in note for note in r.reductions)
 
 
+def test_goldschmidt_time_origin_is_the_end_of_settling(specs: dict[str, CaseSpec]) -> None:
+    """Report ch. 5: "the first 2 s of simulation time is disregarded"; the 50 ms smoke
+    tier never leaves the settling and keeps the raw time."""
+    spec = specs["goldschmidt"]
+    assert {r.time_origin for r in runs_of_tier(spec, "release")} == {2.0}
+    assert {r.time_origin for r in runs_of_tier(spec, "nightly")} == {2.0}
+    smoke = runs_of_tier(spec, "smoke")
+    assert {r.time_origin for r in smoke} == {0.0}
+    assert all(any("raw time" in note for note in r.reductions) for r in smoke)
+    assert {r.time_origin for r in runs_of_tier(specs["li_janssen"], "smoke")} == {4.0}
+    assert {r.time_origin for r in runs_of_tier(specs["muller"], "release")} == {0.0}
+
+
 def test_link_jet_velocities_preserve_flux(specs: dict[str, CaseSpec]) -> None:
     runs = {r.run_id: r for r in runs_of_tier(specs["link"], "release")}
     for run_id, u in (("B1", 55.0), ("B2", 82.5), ("B3", 59.58)):

@@ -119,6 +119,15 @@ def _atoms(folder: Path) -> np.ndarray:
     return a
 
 
+def test_goldschmidt_smoke_keeps_raw_time(smoke: list[Path]) -> None:
+    """The 50 ms smoke tier ends inside the 2 s settling: time_origin 0, said in tier_reductions."""
+    for folder in smoke:
+        run = json.loads((folder / "run.json").read_text())
+        if run["case"] == "goldschmidt":
+            assert run["time_origin"] == 0.0
+            assert any("raw time" in note for note in run["tier_reductions"])
+
+
 def test_lattice_bed_fills_layers_from_the_bottom() -> None:
     xs, ys, zs = np.arange(5) * 1.0, np.arange(4) * 1.0, np.arange(3) * 1.0
     bed = lattice_bed(xs, ys, zs, 0.5, 1000.0, count=2 * 15 + 7)
@@ -190,6 +199,7 @@ def test_full_bed_run_folders_hold_the_reports_counts(tier: str, tmp_path: Path)
         n1, n2 = GOLDSCHMIDT_COUNTS[r.run_id.rsplit("_seed", 1)[0]]
         assert (a[:, 1] == 1).sum() == n1 and (a[:, 1] == 2).sum() == n2
         run = json.loads((folder / "run.json").read_text())
+        assert run["time_origin"] == 2.0  # report ch. 5: the first 2 s are disregarded
         assert [t["diameter"] for t in run["particle_types"]] == [pytest.approx(1.52e-3), pytest.approx(2.49e-3)]
 
 

@@ -234,6 +234,63 @@ def test_curves_temperature_and_segregation(campaign: Path) -> None:
     assert any("< 10" in w for w in scalar["diagnostics"][0]["warnings"])
 
 
+def settling_goldschmidt_run(root: Path, seed: int, time_origin: float | None = 2.0) -> Path:
+    """A Goldschmidt run as harness generate writes it (time_origin 2 s) whose raw times start
+    at 0: falling particles until 2 s (large ones first, so s is far below 0), then
+    s(t) = 0.4 (1 - exp(-(t - 2))) exactly, with ybar_large fixed at 0.06 m."""
+    x1 = 0.25
+    counts = {1: 2940, 2: 2000}
+    manifest = {
+        "schema": 1, "case": "goldschmidt", "run_id": f"X1_0.25_seed{seed}", "tier": "release",
+        "conditions": {"X_small": x1}, "seed": seed, "end_time": 6.0,
+        "averaging": {"method": "replicates", "discard": 2.0, "batch_length": 1.0, "n_batches": 4},
+        "monitors": [{"name": "typeHeights", "type": "particleTypeHeight", "file": "monitors/typeHeights.csv",
+                      "interval": 0.25}],
+        "particle_types": [{"type": 1, "diameter": 0.0015, "density": 2525.0, "count": counts[1], "role": "small"},
+                           {"type": 2, "diameter": 0.0025, "density": 2525.0, "count": counts[2], "role": "large"}],
+    }
+    if time_origin is not None:
+        manifest["time_origin"] = time_origin
+    run_dir = write_run(root, manifest)
+    t = np.arange(0.0, 6.0 + 1e-9, 0.25)
+    x1_mass = counts[1] * 1.5**3 / (counts[1] * 1.5**3 + counts[2] * 2.5**3)
+    s_max = (2 - x1_mass) / (1 - x1_mass)
+    s = np.where(t < 2.0 - 1e-9, -5.0, 0.4 * (1 - np.exp(-(t - 2.0))))
+    y_large = np.where(t < 2.0 - 1e-9, 0.3 - 0.1 * t, 0.06)
+    y_small = y_large * (1 + s * (s_max - 1))  # report eqs. 3-4 solved for ybar_small
+    write_csv(run_dir / "monitors/typeHeights.csv", ["time", "n_1", "ymean_1", "n_2", "ymean_2"],
+              np.column_stack([t, np.full(t.size, counts[1]), y_small, np.full(t.size, counts[2]), y_large]))
+    return run_dir
+
+
+def test_goldschmidt_segregation_on_the_reports_time_axis(tmp_path: Path) -> None:
+    """Report ch. 5: the first 2 s are disregarded; s(t) starts at t = 0 s = 2 s simulated."""
+    root = tmp_path / "release"
+    for seed in (1, 2):
+        settling_goldschmidt_run(root, seed)
+    result = postproc.run_results(root / "goldschmidt" / "X1_0.25_seed1")
+    s = quantity(result, "segregation_index")
+    t = np.arange(0.0, 4.0 + 1e-9, 0.25)
+    assert s["time_origin"] == 2.0 and s["t"] == pytest.approx(t.tolist(), abs=1e-12)
+    assert s["mean"] == pytest.approx((0.4 * (1 - np.exp(-t))).tolist(), abs=1e-9)  # no settling sample
+    for ty in (1, 2):
+        h = quantity(result, f"mean_height_type{ty}")
+        assert h["time_origin"] == 2.0 and h["t"] == s["t"]
+    assert quantity(result, "mean_height_type2")["mean"] == pytest.approx([0.06] * len(t))
+    # the time mean uses run.json's averaging window (simulated time, 2-6 s): settling excluded too
+    scalar = quantity(result, "segregation_index_time_mean")
+    window = np.arange(2.0, 6.0 - 1e-9, 0.25)
+    assert scalar["mean"] == pytest.approx(np.mean(0.4 * (1 - np.exp(-(window - 2.0)))), rel=1e-9)
+    campaign = postproc.campaign_results(root, progress=False)
+    (group,) = campaign["replicate_groups"]
+    seg = next(q for q in group["quantities"] if q["name"] == "segregation_index")
+    assert seg["n_replicates"] == 2 and seg["t"][0] == 0.0 and seg["t"][-1] == pytest.approx(4.0)
+    # without a time origin (older run folders) the raw axis and the settling stay
+    raw = postproc.run_results(settling_goldschmidt_run(tmp_path / "old", 1, time_origin=None))
+    s_raw = quantity(raw, "segregation_index")
+    assert "time_origin" not in s_raw and s_raw["t"][-1] == 6.0 and s_raw["mean"][0] == pytest.approx(-5.0)
+
+
 def test_user_added_data_file_appears_without_code_change(campaign: Path, tmp_path: Path) -> None:
     data = tmp_path / "data"
     (data / "patil").mkdir(parents=True)

@@ -41,6 +41,7 @@ initial_bed:
   kind: random
   static_height: 150 mm
   packing_fraction: 0.64
+  settling_time: 2 s           # "the first 2 s ... disregarded" (ch. 5): reported t = 0
 
 monitors:
   - {name: typeHeights, type: particleTypeHeight, quantity: mean_height, interval: 1 s}
@@ -77,6 +78,7 @@ notes:
   - "Small particles d_1 = 1.52 mm (Table 3: 1.51 +- 0.04 mm measured): the one value that reproduces all three numbers the report prints for its model. Eq. 5 gives N_1 = 29367 and 88102 (printed 29400 and '881000', i.e. 88,100 with a stray digit: eq. 5 gives 3 N_1(0.25)), eq. 6 N_2 = 20041 and 6680 (printed 20000 and 6700; N_2 does not depend on d_1), and k_n = 2291.4 N/m (printed 2290.3). With 1.51 mm they would be 29955 / 89864 and 2246.5 N/m (-1.9 %)."
   - "k_n is set so that the small-small pair has tau_coll = 1e-4 s (report eq. 2 with the pair's reduced mass); larger pairs collide longer."
   - "Random placement without overlaps in the whole box, large particles first, reproducible from the replicate seed (harness/seeding.py)."
+  - "Time axis: the first 2 s (1.8 s settling at 0.8 m/s, then the ramp to 1.15 m/s) are disregarded, as in the report: initial_bed.settling_time = 2 s is run.json's time_origin, so the mean heights and s(t) start at t = 0 s = 2 s simulated (release: 0-60 s; nightly: 0-1.1 s). The 50 ms smoke tier ends inside the settling: its time_origin is 0 and its curves show the falling particles on the raw time (a pipeline check)."
   - "Nightly samples the mean heights at 10 Hz, smoke at 500 Hz, so that their short runs have samples after the discarded start."
   - "Smoke tier: box 75 x 150 x 15 mm with a 10 mm static bed (counts from eqs. 5-6 on that box), 50 ms: the particles are still falling when it ends."
-  - "Nightly tier: box 75 x 150 x 15 mm with a 12 mm static bed, 2 s settling + 1.1 s, so that the whole nightly tier fits 2 hours on 2 cores."
+  - "Nightly tier: box 75 x 150 x 15 mm with a 12 mm static bed, 2 s settling + 1.1 s (reported as 0-1.1 s), so that the whole nightly tier fits 2 hours on 2 cores."
