@@ -251,7 +251,13 @@ class Inlet(_Model):
 
 class LatticeBed(_Model):
     """Particles on sub-cell centres of the report's cubic mesh (per_cell = 1 or 8),
-    kept where the sphere lies strictly inside the bed and its centre below `height`."""
+    sites where the sphere lies strictly inside the bed and below `height`.
+
+    With `count` (the report's model count) the sites are filled layer by layer from
+    the bottom and the filling stops at `count`: full layers, then one partly filled
+    layer whose sites are spread evenly over it (harness/seeding.py). Without it every
+    site is kept. A tier that reduces the bed (width, depth or height) keeps every
+    site of its reduced bed."""
 
     kind: Literal["lattice"]
     per_cell: Literal[1, 8]
@@ -259,15 +265,21 @@ class LatticeBed(_Model):
     # where the report's mesh started relative to the bed (its cut-cell layout)
     origin: tuple[Length, Length, Length] = (0.0, 0.0, 0.0)
     type: int = 1
+    count: Annotated[int, Field(ge=1)] | None = None
 
 
 class RandomBed(_Model):
     """Random sequential placement in the whole domain, largest type first (Goldschmidt).
-    Counts from report eqs. 5-6 with the run's X_small."""
+    Counts from report eqs. 5-6 with the run's X_small.
+
+    `settling_time`: the particles fall and settle into a packed bed first; results are
+    reported on an axis with t = 0 at this time (Goldschmidt ch. 5: "the first 2 s of
+    simulation time is disregarded"). A tier that ends before it keeps the raw time."""
 
     kind: Literal["random"]
     static_height: PositiveLength  # h in eq. 5
     packing_fraction: Fraction  # phi_0 in eq. 5
+    settling_time: Time = 0.0
 
 
 InitialBed = Annotated[LatticeBed | RandomBed, Field(discriminator="kind")]
