@@ -63,9 +63,8 @@ class ContactTable:
     """Per type pair (types 1..T, wall = T+1) matrices, LIGGGHTS peratomtypepair order."""
 
     k_n: np.ndarray
-    k_t: np.ndarray
-    eta_n: np.ndarray
-    eta_t: np.ndarray
+    eta_n: np.ndarray  # N s/m, per pair from its e and m_eff
+    gamma_n: np.ndarray  # eta_n / m_eff (1/s): LIGGGHTS's relative `gamman`
     friction: np.ndarray
     restitution: np.ndarray
     dem_timestep: float
@@ -85,6 +84,7 @@ def contact_table(spec: CaseSpec) -> ContactTable:
     a, b = (t - 1 for t in c.reference_pair)
     k_n = normal_stiffness(reduced_mass(masses[a], masses[b]), e[a, b], c.collision_time)
     eta = np.zeros((n, n))
+    gamma = np.zeros((n, n))
     for i in range(n):
         for j in range(n):
             if i == wall and j == wall:
@@ -95,12 +95,12 @@ def contact_table(spec: CaseSpec) -> ContactTable:
             mj = masses[j] if j != wall else None
             m_eff = reduced_mass(mi, mj) if mi is not None else reduced_mass(mj, None)  # type: ignore[arg-type]
             eta[i, j] = normal_damping(m_eff, k_n, e[i, j])
+            gamma[i, j] = eta[i, j] / m_eff
     kn = np.full((n, n), k_n)
     return ContactTable(
         k_n=kn,
-        k_t=c.tangential_stiffness_ratio * kn,
         eta_n=eta,
-        eta_t=c.tangential_damping_ratio * eta,
+        gamma_n=gamma,
         friction=mu,
         restitution=e,
         dem_timestep=c.collision_time / c.dem_substeps,

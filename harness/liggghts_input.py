@@ -2,13 +2,8 @@
 
 from __future__ import annotations
 
-import numpy as np
-
+from harness import contact_lines
 from harness.derived import ResolvedRun
-
-
-def _matrix(values: np.ndarray) -> str:
-    return " ".join(f"{v:.10g}" for v in values.ravel())
 
 
 def neighbor_skin(r: ResolvedRun) -> float:
@@ -22,12 +17,11 @@ def liggghts_script(r: ResolvedRun) -> str:
     wall = n
     walls = [("x0", "xplane", 0.0), ("x1", "xplane", r.Lx), ("y0", "yplane", 0.0),
              ("z0", "zplane", 0.0), ("z1", "zplane", r.Lz)]
-    model = "model hooke/stiffness tangential no_history"
-    keys = "absolute_damping on limitForce on"
     lines = [
         f"# {r.case} {r.run_id} ({r.tier}): written by harness generate; no run command",
         "# (the coupled solver drives the DEM steps). Contact parameters from report eq. 2,",
-        f"# k_n = {c.k_n[0, 0]:.6g} N/m for all pairs, eta_n per pair from e and its reduced mass.",
+        f"# k_n = {c.k_n[0, 0]:.6g} N/m for all pairs, gamman = eta_n/m_eff per pair from e;",
+        "# Coulomb sliding friction: gammat = (2/7)/dt_DEM, kt unused (coupling/README.md).",
         "atom_style      granular",
         "atom_modify     map array",
         "boundary        f f f",
@@ -39,16 +33,10 @@ def liggghts_script(r: ResolvedRun) -> str:
         f"neighbor        {neighbor_skin(r):.6g} bin",
         "neigh_modify    delay 0",
         f"# materials: particle types 1..{n - 1}, wall type {wall}",
-        f"fix m_kn  all property/global kn peratomtypepair {n} {_matrix(c.k_n)}",
-        f"fix m_kt  all property/global kt peratomtypepair {n} {_matrix(c.k_t)}",
-        f"fix m_gn  all property/global gamman_abs peratomtypepair {n} {_matrix(c.eta_n)}",
-        f"fix m_gt  all property/global gammat_abs peratomtypepair {n} {_matrix(c.eta_t)}",
-        f"fix m_cof all property/global coefficientFriction peratomtypepair {n} {_matrix(c.friction)}",
-        f"pair_style gran {model} {keys}",
-        "pair_coeff * *",
+        *contact_lines.property_lines(c.k_n, c.gamma_n, c.dem_timestep, c.friction),
     ]
     for name, plane, value in walls:
-        lines.append(f"fix wall_{name} all wall/gran {model} primitive type {wall} {plane} {value!r} {keys}")
+        lines.append(contact_lines.wall_fix(f"wall_{name}", wall, f"{plane} {value!r}"))
     lines += [
         f"timestep        {c.dem_timestep:.10g}",
         "fix gravity all gravity 9.81 vector 0 -1 0",

@@ -35,16 +35,63 @@ def test_verification_check(check, tmp_path: Path) -> None:
     assert not failed, "\n".join(failed)
 
 
+@pytest.mark.timeout(120)
 def test_collision_measurement_detects_wrong_restitution(tmp_path: Path) -> None:
     """The collision measurement is not blind: a contact set for e = 0.8 is
     measured as 0.8 (within 1 %), far from 0.95."""
     from dataclasses import replace
 
-    from harness.verification.collision import MULLER, measure
+    from harness.verification.collision import Impact, case_from_spec, measure
 
-    m = measure(replace(MULLER, restitution=0.8), wall=False, workdir=tmp_path / "e08")
+    muller = case_from_spec("muller")
+    m = measure(replace(muller, restitution_pp=0.8), Impact(wall=False, v_n=1.0), workdir=tmp_path / "e08")
     assert m.restitution == pytest.approx(0.8, rel=0.01)
     assert abs(m.restitution - 0.95) > 0.1
+
+
+def test_collision_duration_reference_is_the_spec_input() -> None:
+    """The pair's reference duration is the spec's collision_time itself (not
+    recomputed from k_n); the wall's is eq. 2 rescaled to m_eff = m_p: sqrt(2) tau
+    for e_pw = e_pp."""
+    import math
+
+    from harness.specs import load_spec, spec_path
+    from harness.verification.collision import case_from_spec, reference_duration
+
+    muller = case_from_spec("muller")
+    assert reference_duration(muller, wall=False) == load_spec(spec_path("muller")).contact.collision_time
+    assert reference_duration(muller, wall=True) == pytest.approx(math.sqrt(2.0) * 1e-4, rel=1e-12)
+
+
+@pytest.mark.timeout(120)
+def test_oblique_measurement_detects_halved_friction(tmp_path: Path) -> None:
+    """The oblique check is not blind: a wall contact with mu halved (0.05) gives half
+    the Coulomb impulse (within 2 %) and fails the check against Muller's mu = 0.1."""
+    from dataclasses import replace
+
+    from harness.verification.collision import (
+        OBLIQUE_TOL, Impact, case_from_spec, measure, reference_spin, reference_tangential_change,
+    )
+
+    muller = case_from_spec("muller")
+    halved = replace(muller, friction_pw=0.5 * muller.friction_pw)
+    impact = Impact(wall=True, v_n=0.5, v_t=2.5)
+    m = measure(halved, impact, workdir=tmp_path / "mu005")
+    assert m.tangential_change == pytest.approx(reference_tangential_change(halved, impact), rel=OBLIQUE_TOL)
+    assert m.spin == pytest.approx(reference_spin(halved, impact)[0], rel=OBLIQUE_TOL)
+    assert abs(m.tangential_change / reference_tangential_change(muller, impact) - 1) > 0.4
+
+
+def test_oblique_reference_refuses_a_sticking_impact() -> None:
+    """Below v_t = (7/2) mu (1+e) v_n the slip stops inside the contact: the Coulomb
+    impulse mu (1+e) v_n is not the answer, and the reference says so."""
+    from harness.verification.collision import Impact, case_from_spec, reference_tangential_change, sliding_margin
+
+    muller = case_from_spec("muller")
+    sticking = Impact(wall=True, v_n=0.5, v_t=0.3)  # margin 0.3 / 0.34 < 1
+    assert sliding_margin(muller, sticking) < 1.0
+    with pytest.raises(ValueError, match="not gross sliding"):
+        reference_tangential_change(muller, sticking)
 
 
 @pytest.mark.parametrize("module", ["settling", "fluidized_bed", "conservation", "decomposition", "packed_bed"])

@@ -1,6 +1,7 @@
 """Running the Debian `liggghts` binary on an input script, and the contact
-property block of RUN_FOLDER.md (hooke/stiffness, no_history, absolute damping,
-limitForce) that both the DEM-only checks and the run-folder writer use."""
+property block of RUN_FOLDER.md (harness.contact_lines: hooke/stiffness with
+relative damping, Coulomb sliding through `tangential no_history`) that both the
+DEM-only checks and the verification run-folder writer use."""
 
 from __future__ import annotations
 
@@ -9,10 +10,11 @@ import subprocess
 from dataclasses import dataclass
 from pathlib import Path
 
+import numpy as np
+
+from harness import contact_lines
 from harness.foam import foam_environment
 from harness.verification import references as ref
-
-CONTACT_MODEL = "hooke/stiffness tangential no_history absolute_damping on limitForce on"
 
 
 class LiggghtsError(RuntimeError):
@@ -32,7 +34,7 @@ class ParticleType:
 @dataclass(frozen=True)
 class ContactSpec:
     """One k_n for all pairs (from the reference pair's tau_coll and e); eta_n per
-    pair from its own effective mass; k_t/k_n = eta_t/eta_n = 0.9 (report ch. 2)."""
+    pair from its own effective mass; Coulomb friction mu (harness.contact_lines)."""
 
     k_n: float
     restitution_pp: float
@@ -53,13 +55,8 @@ class ContactSpec:
 
 
 def wall_fix(fix_id: str, wall_type: int, primitive: str) -> str:
-    """A granular wall plane. LIGGGHTS 3.8 reads the model keywords
-    (absolute_damping, limitForce) only AFTER the primitive: in the order of
-    RUN_FOLDER.md's sketch it stops with "Unknown argument ... 'primitive'"."""
-    return (
-        f"fix {fix_id} all wall/gran model hooke/stiffness tangential no_history "
-        f"primitive type {wall_type} {primitive} absolute_damping on limitForce on"
-    )
+    """A granular wall plane (harness.contact_lines.wall_fix)."""
+    return contact_lines.wall_fix(fix_id, wall_type, primitive)
 
 
 def liggghts_binary() -> str:
@@ -69,43 +66,25 @@ def liggghts_binary() -> str:
     return path
 
 
-def material_block(types: list[ParticleType], contact: ContactSpec) -> str:
+def material_block(types: list[ParticleType], contact: ContactSpec, dem_timestep: float) -> str:
     """fix property/global lines for T particle types plus wall type T+1."""
     n = len(types) + 1
-    kn, kt, gn, gt, cof = [], [], [], [], []
+    kn = np.full((n, n), contact.k_n)
+    gamma_n = np.zeros((n, n))
+    cof = np.zeros((n, n))
     for i in range(n):
         for j in range(n):
             wall = i == len(types) or j == len(types)
             if i == len(types) and j == len(types):
-                m_eff = types[0].mass  # wall-wall never happens; any finite value
-            elif wall:
+                continue  # wall-wall never happens
+            if wall:
                 m_eff = types[min(i, j)].mass
             else:
                 m_eff = ref.effective_mass(types[i].mass, types[j].mass)
             e = contact.restitution_pw if wall else contact.restitution_pp
-            eta = ref.normal_damping(m_eff, contact.k_n, e)
-            kn.append(contact.k_n)
-            kt.append(0.9 * contact.k_n)
-            gn.append(eta)
-            gt.append(0.9 * eta)
-            cof.append(contact.friction_pw if wall else contact.friction_pp)
-
-    def line(fix_id: str, prop: str, values: list[float]) -> str:
-        return f"fix {fix_id} all property/global {prop} peratomtypepair {n} " + " ".join(
-            f"{v:.10g}" for v in values
-        )
-
-    return "\n".join(
-        [
-            line("m_kn", "kn", kn),
-            line("m_kt", "kt", kt),
-            line("m_gn", "gamman_abs", gn),
-            line("m_gt", "gammat_abs", gt),
-            line("m_cof", "coefficientFriction", cof),
-            f"pair_style gran model {CONTACT_MODEL}",
-            "pair_coeff * *",
-        ]
-    )
+            gamma_n[i, j] = ref.normal_damping(m_eff, contact.k_n, e) / m_eff
+            cof[i, j] = contact.friction_pw if wall else contact.friction_pp
+    return "\n".join(contact_lines.property_lines(kn, gamma_n, dem_timestep, cof))
 
 
 def run_liggghts(script: Path, cwd: Path, timeout_s: float = 600.0, np: int = 1) -> str:

@@ -10,7 +10,7 @@ from collections.abc import Callable
 from dataclasses import dataclass
 from pathlib import Path
 
-from harness.verification.collision import check_collisions
+from harness.verification.collision import check_collisions, check_oblique_impacts
 from harness.verification.result import CheckResult
 
 
@@ -42,6 +42,8 @@ def _solver_checks() -> list[Check]:
 def all_checks() -> list[Check]:
     return [
         Check("collision", "binary collisions (LIGGGHTS alone): restitution and contact duration", False, check_collisions),
+        Check("oblique_collision", "oblique impacts (LIGGGHTS alone): Coulomb impulse and spin, v_t/v_n = 1, 2, 5",
+              False, check_oblique_impacts),
         *_solver_checks(),
     ]
 

@@ -124,7 +124,7 @@ processors      ${{px}} ${{py}} ${{pz}}
 if "${{restarted}} == 1" then "read_restart ${{restart}}" else "read_data particles.data"
 neighbor        {skin:.10g} bin
 neigh_modify    delay 0
-{material_block(case.types, case.contact)}
+{material_block(case.types, case.contact, case.dem_time_step)}
 {walls}
 timestep        {case.dem_time_step:.10g}
 fix gravity all gravity 9.81 vector 0 -1 0
