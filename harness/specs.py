@@ -224,6 +224,8 @@ class Contact(_Model):
 
     collision_time: PositiveTime
     reference_pair: tuple[int, int]  # k_n is set so this pair has collision_time (eq. 2)
+    # the report's k_t / k_n and eta_t / eta_n: kept for the record, unused by the
+    # Coulomb sliding law (harness/contact_lines.py) and not written to in.liggghts
     tangential_stiffness_ratio: Annotated[float, Field(gt=0)]  # k_t / k_n
     tangential_damping_ratio: Annotated[float, Field(ge=0)]  # eta_t / eta_n
     dem_substeps: Annotated[int, Field(gt=0)]  # dt_DEM = collision_time / dem_substeps

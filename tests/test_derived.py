@@ -42,8 +42,9 @@ def test_contact_pairs_recover_collision_time_and_restitution(specs: dict[str, C
         e = math.exp(-zeta * math.pi / math.sqrt(1 - zeta**2))
         assert e == pytest.approx(c.restitution[i, wall], rel=1e-9)
         assert w0 > 0
-    assert (c.k_t == pytest.approx(0.9 * c.k_n))
-    assert (c.eta_t == pytest.approx(0.9 * c.eta_n))
+    # LIGGGHTS's relative damping: gamman = eta_n / m_eff per pair
+    assert c.gamma_n[0, 0] == pytest.approx(c.eta_n[0, 0] / reduced_mass(masses[0], masses[0]), rel=1e-12)
+    assert c.gamma_n[0, wall] == pytest.approx(c.eta_n[0, wall] / masses[0], rel=1e-12)
     assert c.dem_timestep == pytest.approx(spec.contact.collision_time / 32)
     assert (c.k_n == c.k_n[0, 0]).all()  # one k_n for all pairs
 

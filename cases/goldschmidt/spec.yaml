@@ -72,6 +72,7 @@ tiers:
     reduce: {Lx: 75 mm, Ly: 150 mm, static_height: 10 mm}
 
 notes:
+  - "Tangential contact: Coulomb sliding friction F_t = -mu |F_n| t (report ch. 2, history term neglected), LIGGGHTS tangential no_history with gammat = (2/7)/dt_DEM (coupling/README.md, Contacts). tangential_stiffness_ratio and tangential_damping_ratio are the report's k_t/k_n and eta_t/eta_n, kept for the record: this law does not use them and they are not written to in.liggghts."
   - "Exact test section height 700 mm (the report extended it to 750 mm to keep cubic cells); cells 3.75 x 3.74 x 3.75 mm."
   - "One density 2525 kg/m3 for both sizes and one friction per contact kind (0.15 particle-particle, 0.1 particle-wall), as in the report's model; the measured values of Table 3 (rho 2523/2526; mu_11 0.15, mu_22 0.10, mu_1w 0.10, mu_2w 0.09) are not used."
   - "Particle-wall restitution is not given; 0.97 (the particle-particle value) is used."

@@ -94,6 +94,7 @@ tiers:
     reduce: {bed_height: 6 mm}
 
 notes:
+  - "Tangential contact: Coulomb sliding friction F_t = -mu |F_n| t (report ch. 2, history term neglected), LIGGGHTS tangential no_history with gammat = (2/7)/dt_DEM (coupling/README.md, Contacts). tangential_stiffness_ratio and tangential_damping_ratio are the report's k_t/k_n and eta_t/eta_n, kept for the record: this law does not use them and they are not written to in.liggghts."
   - "Exact bed 80 x 250 x 15 mm; cells 4 x 3.97 x 3.75 mm (the report: 4 mm cubes, two full and two cut cells in depth)."
   - "Initial bed: the report's 10508 particles (41.51 g; report about 41.5 g; experiment 40 g) on the sites of eight per 4 mm report cell (2 mm lattice, the report's x and z offsets) where the sphere lies inside the bed, up to 92 mm (40 x 46 x 6 = 11040 sites, 43.6 g), filled layer by layer from the bottom: 43 full layers of 240, then 188 spread evenly over the 44th, so the lattice reaches about 88 mm instead of 92 mm (the report does not say which sites its model left empty)."
   - "Inlet CO2 mass fractions are computed from the mole fractions with W_N2 = 0.028013 and W_CO2 = 0.04401 kg/mol (0.282, 0.5116, 0.7021)."

@@ -81,6 +81,7 @@ tiers:
     reduce: {Ly: 300 mm, bed_height: 36 mm}
 
 notes:
+  - "Tangential contact: Coulomb sliding friction F_t = -mu |F_n| t (report ch. 2, history term neglected), LIGGGHTS tangential no_history with gammat = (2/7)/dt_DEM (coupling/README.md, Contacts). tangential_stiffness_ratio and tangential_damping_ratio are the report's k_t/k_n and eta_t/eta_n, kept for the record: this law does not use them and they are not written to in.liggghts."
   - "Exact bed 154 x 1000 x 84 mm instead of the report's 12 mm cubic mesh larger than the bed (its stated 32 x 128 x 8 mesh cannot be 12 mm cells; its bed was 56 mm taller): cells are 13/12 mm in x (5 + 2 + 5, so the jet is exactly two cells), 12 mm in z, 11.9 mm in y."
   - "Jet: 24 x 12 mm (two report cells) instead of the experiment's 22 x 12 mm; U_jet is scaled by 22/24 to keep the volumetric flux (55, 82.5, 59.58 m/s), U_in is not adjusted (0.2 % smaller distributor area), as in the report."
   - "Initial bed: the report's 45076 particles (experiment: 44800) on the sites of eight per 12 mm report cell (6 mm lattice) up to 816 mm where the sphere lies inside the exact bed (25 x 136 x 14 = 47600 sites), filled layer by layer from the bottom: 128 full layers of 350, then 276 spread evenly over the 129th, so the lattice reaches about 773 mm instead of 816 mm (the report's model was 56 mm taller and does not say which sites it left empty)."

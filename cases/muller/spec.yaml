@@ -79,6 +79,7 @@ tiers:
     reduce: {Lz: 2.75 mm}
 
 notes:
+  - "Tangential contact: Coulomb sliding friction F_t = -mu |F_n| t (report ch. 2, history term neglected), LIGGGHTS tangential no_history with gammat = (2/7)/dt_DEM (coupling/README.md, Contacts). tangential_stiffness_ratio and tangential_damping_ratio are the report's k_t/k_n and eta_t/eta_n, kept for the record: this law does not use them and they are not written to in.liggghts."
   - "Exact bed geometry 44 x 176 x 10 mm: the OpenFOAM mesh is 32 x 128 x 8 cells of 1.375 x 1.375 x 1.25 mm (not cubic), so the bed is not an EB box in a larger cubic mesh as in the report; there are no cut cells."
   - "Initial bed: the report's 9144 particles (experiment: 9240) on the sites of one particle per cell of its cubic 1.375 mm mesh (with its 0.5 mm offset in z) where the sphere lies inside the bed, up to 49 dx = 67.375 mm (32 x 6 x 49 = 9408 sites), filled layer by layer from the bottom: 47 full layers of 192, then 120 spread evenly over the 48th (20 in each row of 32), so the lattice reaches 47.5 dx instead of 49 dx. The report does not say which sites its model left empty (9144 is not a whole number of layers or rows); the count sets the bed weight, and the loose lattice (solids fraction 0.35) collapses in the first tenths of a second anyway."
   - "Monitor boxes follow the report's rule (2dx x 2dx, full depth, mesh-edge elevations), not the experiment's MRI voxels."

@@ -85,6 +85,7 @@ tiers:
     reduce: {bed_height_scale: 0.056}
 
 notes:
+  - "Tangential contact: Coulomb sliding friction F_t = -mu |F_n| t (report ch. 2, history term neglected), LIGGGHTS tangential no_history with gammat = (2/7)/dt_DEM (coupling/README.md, Contacts). tangential_stiffness_ratio and tangential_damping_ratio are the report's k_t/k_n and eta_t/eta_n, kept for the record: this law does not use them and they are not written to in.liggghts."
   - "Exact bed 80 x 250 x 15 mm (the report's mesh was 256 mm tall and 16 mm deep with 25 % cut edge cells); the z cells are 1.75/2.0/1.75 mm so that the jet patch has mesh edges."
   - "Inactive jet: a zero-velocity inlet patch of 8 dx x 4 dx = 16 x 8 mm (the real jet was a 13 mm circle), as in the report; inlet velocities 1.343, 1.724 and 1.914 m/s from U_bg Lx Lz / A_in."
   - "Initial bed: eight per 2 mm report cell (1 mm lattice, the report's z offset), spheres strictly inside the bed: 78 x 14 x 53 = 57876 particles (75.76 g) for 54 mm and 78 x 14 x 87 = 95004 (124.36 g) for 88 mm, the report's counts, so every site is kept (no initial_bed.count)."

@@ -15,7 +15,7 @@ from pathlib import Path
 import numpy as np
 
 from harness.foam import REPO_ROOT
-from harness.verification.liggghts import ContactSpec, ParticleType, run_liggghts
+from harness.verification.liggghts import ContactSpec, ParticleType, material_block, run_liggghts
 from harness.verification.runfolder import Box, VerificationCase, write_run_folder
 
 BOX = Box(0.044, 0.176, 0.010, 32, 128, 8)
@@ -61,8 +61,10 @@ def bench_case(positions: np.ndarray, end_time: float, decomposition: tuple[int,
 
 
 def _cache_key() -> str:
+    # the contact lines themselves: a change of the contact law resettles the bed
     inputs = {"lattice": lattice().round(12).tolist(), "contact": CONTACT.__dict__, "settle": SETTLE_TIME, "damping": SETTLE_DAMPING,
-              "particle": PARTICLE.__dict__, "box": BOX.__dict__, "tau": TAU_COLL}
+              "particle": PARTICLE.__dict__, "box": BOX.__dict__, "tau": TAU_COLL,
+              "contact_lines": material_block([PARTICLE], CONTACT, TAU_COLL / 32)}
     return hashlib.sha256(json.dumps(inputs, sort_keys=True).encode()).hexdigest()[:16]
 
 
