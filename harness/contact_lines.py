@@ -5,7 +5,7 @@ drift apart (law and limits: coupling/README.md, "Contacts"; form: harness/RUN_F
 Normal: linear spring-dashpot (report eq. 2), `hooke/stiffness` with relative
 damping: LIGGGHTS multiplies `gamman` by the pair's m_eff (a wall: m_eff = m_i),
 which is constant per type pair, so the per-pair eta_n = m_eff gamman is the same
-as with `absolute_damping on` without its per-contact cost. No `limitForce`: the
+as with `absolute_damping on` (the former form). No `limitForce`: the
 attractive end of the dashpot is kept, as in MFIX-Exa and in the restitution
 formula of eq. 2.
 
