@@ -432,6 +432,13 @@ def resolve_run(spec: CaseSpec, tier_name: str, run_index: int, seed_index: int 
     return _with_cost(resolved)
 
 
+def cost_model_text() -> str:
+    """The constants behind estimated_cost_s, for the reader of a cost figure."""
+    return (f"cost model (harness/derived.py): C_DEM_S_PER_PARTICLE_STEP = {C_DEM_S_PER_PARTICLE_STEP:g} core-s "
+            f"per particle per DEM step, C_GAS_S_PER_CELL_STEP = {C_GAS_S_PER_CELL_STEP:g} core-s per cell per "
+            "CFD step (planning figures from `harness bench`, not a calibration)")
+
+
 def estimated_cfd_steps(r: ResolvedRun) -> int:
     """Courant-limited step with the interstitial velocity at packing (eps ~ 0.4) or the jet."""
     u = max(u for _, u in r.inlet_schedule) / 0.4
@@ -471,13 +478,16 @@ def runs_of_tier(spec: CaseSpec, tier_name: str) -> list[ResolvedRun]:
 
 def check_case(spec: CaseSpec) -> None:
     """Resolve every run of every tier: raises SpecError on a bed or monitor that does not fit."""
-    for tier_name in ("smoke", "nightly", "release"):
+    from harness.specs import TIERS
+
+    for tier_name in TIERS:
         runs_of_tier(spec, tier_name)
 
 
 def run_summary(r: ResolvedRun) -> dict[str, Any]:
     return {
         "case": r.case, "run_id": r.run_id, "tier": r.tier,
+        "comparable_with_experiment": r.tier_spec.comparable_with_experiment,
         "conditions": {k: round(v, 6) for k, v in r.conditions.items()},
         "particles": r.n_particles, "end_time": r.end_time,
         "estimated_cost_s": round(r.estimated_cost_s, 1),

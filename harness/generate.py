@@ -98,6 +98,7 @@ def run_manifest(r: ResolvedRun, spec_file: Path, np_: int) -> dict[str, Any]:
     return {
         "schema": RUN_SCHEMA,
         "case": r.case, "run_id": r.run_id, "tier": r.tier,
+        "comparable_with_experiment": r.tier_spec.comparable_with_experiment,
         "spec_file": _relative(spec_file), "spec_hash": spec_hash(spec_file),
         "conditions": r.conditions,
         "seed": r.seed,

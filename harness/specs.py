@@ -23,7 +23,7 @@ from pydantic import BaseModel, BeforeValidator, ConfigDict, Field, ValidationEr
 REPO_ROOT = Path(__file__).resolve().parent.parent
 CASES_DIR = REPO_ROOT / "cases"
 CASE_NAMES: tuple[str, ...] = ("muller", "link", "goldschmidt", "patil", "li_janssen")
-TIERS: tuple[str, ...] = ("smoke", "nightly", "release")
+TIERS: tuple[str, ...] = ("smoke", "nightly", "validation", "release")
 
 
 class SpecError(Exception):
@@ -355,6 +355,10 @@ class Reduction(_Model):
 
 
 class Tier(_Model):
+    # Whether runs of this tier are the experiment (full bed, mesh, inventory and
+    # conditions, start-up excluded, enough batches): only then are agreement metrics
+    # with the experimental data computed and reported (postproc/RESULTS.md).
+    comparable_with_experiment: bool
     end_time: PositiveTime
     averaging: Averaging
     sample_interval: PositiveTime | None = None  # overrides every monitor's interval
@@ -378,6 +382,7 @@ class Tier(_Model):
 class Tiers(_Model):
     smoke: Tier
     nightly: Tier
+    validation: Tier
     release: Tier
 
 

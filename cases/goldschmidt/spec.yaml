@@ -54,17 +54,26 @@ seeds: [1, 2, 3, 4, 5]
 
 tiers:
   release:   # 2 s settling + 60 s, five seeds per mass fraction, 1 Hz mean heights
+    comparable_with_experiment: true
     end_time: 62 s
     replicates: 5
     averaging: {method: replicates, discard: 2 s, batch_length: 6 s, n_batches: 10}
     write_interval: 1 s
+  validation:   # the release model, shorter: 3 s (1 s past the 2 s ramp end), then ten 1 s batches at 1 Hz, five seeds
+    comparable_with_experiment: true
+    end_time: 13 s
+    replicates: 5
+    averaging: {method: replicates, discard: 3 s, batch_length: 1 s, n_batches: 10}
+    write_interval: 1 s
   nightly:   # settling + 1.1 s in a 75 x 150 x 15 mm box with a 12 mm static bed (2 h budget)
+    comparable_with_experiment: false
     end_time: 3.1 s
     averaging: {method: replicates, discard: 2 s, batch_length: 0.2 s, n_batches: 5}
     sample_interval: 0.1 s
     write_interval: 0.5 s
     reduce: {Lx: 75 mm, Ly: 150 mm, static_height: 12 mm}
   smoke:     # a 75 x 150 x 15 mm box with a 10 mm static bed, 50 ms
+    comparable_with_experiment: false
     end_time: 0.05 s
     averaging: {method: replicates, discard: 0.02 s, batch_length: 0.01 s, n_batches: 3}
     sample_interval: 0.002 s
@@ -83,3 +92,5 @@ notes:
   - "Nightly samples the mean heights at 10 Hz, smoke at 500 Hz, so that their short runs have samples after the discarded start."
   - "Smoke tier: box 75 x 150 x 15 mm with a 10 mm static bed (counts from eqs. 5-6 on that box), 50 ms: the particles are still falling when it ends."
   - "Nightly tier: box 75 x 150 x 15 mm with a 12 mm static bed, 2 s settling + 1.1 s (reported as 0-1.1 s), so that the whole nightly tier fits 2 hours on 2 cores."
+  - "Validation tier: the release model (exact box, eqs. 5-6 counts, both mass fractions, five seeds each, 1 Hz mean heights) with the span shortened in length only: 3 s (1 s past the ramp end at 2 s), then ten 1 s batches at the report's 1 Hz sampling, 13 s. Sizing (cost model of harness/derived.py, C_DEM_S_PER_PARTICLE_STEP = 6e-7 core-s per particle and DEM step, not calibrated): 34.9 core-h per X_1 = 0.25 run and 67.2 per X_1 = 0.75 run, each a night on one 16-core node (4.2 h at ideal scaling); the ten replicates together are 510 core-h, 32 h of one node, so the case needs three nodes for one night (one Slurm task per run)."
+  - "Tiers and the experiment: only the validation and release tiers (comparable_with_experiment: true) are the experiment; smoke and nightly runs are pipeline checks, and no agreement metric is computed or reported for them."

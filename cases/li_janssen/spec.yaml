@@ -78,15 +78,23 @@ runs:
 
 tiers:
   release:
+    comparable_with_experiment: true
+    end_time: 34 s
+    averaging: {method: curve, discard: 4 s, batch_length: 3 s, n_batches: 10}
+    write_interval: 0.5 s
+  validation:   # the release protocol itself: it already fits a night on one 16-core node
+    comparable_with_experiment: true
     end_time: 34 s
     averaging: {method: curve, discard: 4 s, batch_length: 3 s, n_batches: 10}
     write_interval: 0.5 s
   nightly:   # must pass the CO2 feed (3.75-4.25 s), so longer than a twentieth; a 9 mm bed (2 h budget)
+    comparable_with_experiment: false
     end_time: 4.5 s
     averaging: {method: curve, discard: 0 s, batch_length: 0.9 s, n_batches: 5}
     write_interval: 0.5 s
     reduce: {bed_height: 9 mm}
   smoke:     # three lattice layers (6 mm bed), 50 ms, before the CO2 feed
+    comparable_with_experiment: false
     end_time: 0.05 s
     averaging: {method: curve, discard: 0.02 s, batch_length: 0.01 s, n_batches: 3}
     sample_interval: 0.002 s
@@ -102,3 +110,5 @@ notes:
   - "Nightly runs 4.5 s so that the CO2 feed (3.75-4.25 s) is inside it; smoke (50 ms) ends before the feed and checks the thermal pipeline only."
   - "Smoke tier: a 6 mm bed (3 full lattice layers, 720 particles), 50 ms, 500 Hz sampling."
   - "Nightly tier: a 9 mm bed (4 full lattice layers, 960 particles), 4.5 s (past the end of the CO2 ramp at 4.25 s), so that the whole nightly tier fits 2 hours on 2 cores."
+  - "Validation tier: the release protocol itself (exact bed, 11040 particles, all three feeds, from the 4 s initial state ten 3 s batches, 34 s), because it already fits: by the cost model of harness/derived.py (C_DEM_S_PER_PARTICLE_STEP = 6e-7 core-s per particle and DEM step, not calibrated) 20.1 core-h per run, 60.3 core-h for the three runs, 3.8 h on one 16-core node at ideal scaling."
+  - "Tiers and the experiment: only the validation and release tiers (comparable_with_experiment: true) are the experiment; smoke and nightly runs are pipeline checks, and no agreement metric is computed or reported for them."

@@ -65,15 +65,23 @@ runs:
 
 tiers:
   release:   # 2 s start-up, ten 2 s batches, 200 Hz
+    comparable_with_experiment: true
     end_time: 22 s
     averaging: {discard: 2 s, batch_length: 2 s, n_batches: 10}
     write_interval: 0.5 s
+  validation:   # the release model, shorter: the report's 2 s start-up, ten 1 s batches, 200 Hz
+    comparable_with_experiment: true
+    end_time: 12 s
+    averaging: {discard: 2 s, batch_length: 1 s, n_batches: 10}
+    write_interval: 0.5 s
   nightly:   # a twentieth of release; a 48 mm shallow bed (8 lattice layers) in a 300 mm box (2 h budget)
+    comparable_with_experiment: false
     end_time: 1.1 s
     averaging: {discard: 0.1 s, batch_length: 0.2 s, n_batches: 5}
     write_interval: 0.1 s
     reduce: {Ly: 300 mm, bed_height: 48 mm}
   smoke:     # a 36 mm shallow bed (6 lattice layers) in a 300 mm tall box, 50 ms
+    comparable_with_experiment: false
     end_time: 0.05 s
     averaging: {discard: 0.02 s, batch_length: 0.01 s, n_batches: 3}
     sample_interval: 0.002 s
@@ -88,3 +96,5 @@ notes:
   - "Monitors: particle boxes 11 x 10 x 12 mm at y = 15 and 25 mm, independent of the mesh, as in the report; 200 Hz."
   - "Smoke tier: bed 36 mm deep in a 300 mm tall box (every lattice site of it: 2100 particles), 50 ms, 500 Hz sampling."
   - "Nightly tier: a 48 mm shallow bed (8 full lattice layers, 2800 particles) in a 300 mm tall box, 1.1 s (a twentieth of release), so that the whole nightly tier fits 2 hours on 2 cores."
+  - "Validation tier: the release model (exact bed, 47600 particles, all three jets, 200 Hz) with the averaging shortened in length only: the report's 2 s start-up (no inlet ramp: more than 1 s after t = 0), then ten 1 s batches, 12 s. Sizing (cost model of harness/derived.py, C_DEM_S_PER_PARTICLE_STEP = 6e-7 core-s per particle and DEM step, not calibrated): 30.8 core-h per run, 92.3 core-h for the three runs, 5.8 h on one 16-core node at ideal scaling."
+  - "Tiers and the experiment: only the validation and release tiers (comparable_with_experiment: true) are the experiment; smoke and nightly runs are pipeline checks, and no agreement metric is computed or reported for them."

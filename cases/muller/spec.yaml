@@ -63,15 +63,23 @@ runs:
 
 tiers:
   release:   # the report's protocol: 55 s, 5 s discarded, ten 5 s batches, 100 Hz
+    comparable_with_experiment: true
     end_time: 55 s
     averaging: {discard: 5 s, batch_length: 5 s, n_batches: 10}
     write_interval: 0.5 s
+  validation:   # the release model, shorter: 3 s start-up (1 s past the 2 s ramp end), ten 0.5 s batches, 100 Hz
+    comparable_with_experiment: true
+    end_time: 8 s
+    averaging: {discard: 3 s, batch_length: 0.5 s, n_batches: 10}
+    write_interval: 0.5 s
   nightly:   # a twentieth of release, on the smoke tier's thin slice (2 h budget)
+    comparable_with_experiment: false
     end_time: 2.75 s
     averaging: {discard: 0.25 s, batch_length: 0.5 s, n_batches: 5}
     write_interval: 0.25 s
     reduce: {Lz: 2.75 mm}
   smoke:     # pipeline check only: a 2.75 mm thin slice, 50 ms
+    comparable_with_experiment: false
     end_time: 0.05 s
     averaging: {discard: 0.02 s, batch_length: 0.01 s, n_batches: 3}
     sample_interval: 0.002 s
@@ -87,3 +95,5 @@ notes:
   - "Nightly and smoke tiers do not reach the U = 0.9 m/s plateau of the ramp (it starts at 2 s): they check the pipeline and regressions, not the physics."
   - "Smoke tier: the bed is a 2.75 mm thin slice (Lz 10 -> 2.75 mm, one lattice layer in depth, every site of the reduced bed: 1568 particles), 50 ms long, monitors sampled at 500 Hz so that each of the 3 batches holds samples."
   - "Nightly tier: the smoke tier's 2.75 mm thin slice (1568 particles) for 2.75 s, a twentieth of release, so that the whole nightly tier fits 2 hours on 2 cores."
+  - "Validation tier: the release model (exact 44 x 176 x 10 mm bed, 32 x 128 x 8 mesh, 9408 particles, both inlet velocities, 100 Hz) with the averaging shortened in length only: 3 s start-up (1 s past the last ramp point at 2 s), then ten 0.5 s batches, 8 s. Sizing, from the cost model of harness/derived.py (C_DEM_S_PER_PARTICLE_STEP = 6e-7 core-s per particle and DEM step, the bench planning figure, not a calibration): 4.2 core-h for U0.6 and 4.3 for U0.9, 8.5 core-h for the tier, 4.3 h on this machine's 2 cores at ideal scaling, so it still fits a 10-12 h night at 40 % parallel efficiency."
+  - "Tiers and the experiment: only the validation and release tiers (comparable_with_experiment: true) are the experiment; smoke and nightly runs are pipeline checks, and no agreement metric is computed or reported for them."

@@ -69,15 +69,23 @@ runs:
 
 tiers:
   release:
+    comparable_with_experiment: true
     end_time: 30 s
     averaging: {method: curve, discard: 0 s, batch_length: 3 s, n_batches: 10}
     write_interval: 0.5 s
+  validation:   # the release model, shorter: the first 8 s of the cooling curve (ten 0.8 s batches)
+    comparable_with_experiment: true
+    end_time: 8 s
+    averaging: {method: curve, discard: 0 s, batch_length: 0.8 s, n_batches: 10}
+    write_interval: 0.5 s
   nightly:   # the first 0.75 s of cooling, beds cut to 7.5 % of their height (2 h budget)
+    comparable_with_experiment: false
     end_time: 0.75 s
     averaging: {method: curve, discard: 0 s, batch_length: 0.15 s, n_batches: 5}
     write_interval: 0.25 s
     reduce: {bed_height_scale: 0.075}
   smoke:     # beds cut to 5.6 % of their height (3 and 4.9 mm), 50 ms
+    comparable_with_experiment: false
     end_time: 0.05 s
     averaging: {method: curve, discard: 0.02 s, batch_length: 0.01 s, n_batches: 3}
     sample_interval: 0.002 s
@@ -93,3 +101,5 @@ notes:
   - "Gas density is not an input: the ideal-gas density at the outlet pressure and inlet temperature is written to transportProperties as rhoGas for the reference."
   - "Smoke tier: both bed masses cut to 5.6 % of their height (75 g: 3 mm, 2184 particles; 125 g: 4.9 mm), so that the two masses still differ; 50 ms, 500 Hz sampling."
   - "Nightly tier: both bed masses cut to 7.5 % of their height (the 75/125 g ratio kept), the first 0.75 s of cooling, so that the whole nightly tier fits 2 hours on 2 cores."
+  - "Validation tier: the release model (exact bed, 57876 / 95004 particles, all five conditions, 20 Hz temperature) with the cooling curve shortened in length only: the first 8 s (ten 0.8 s batches; the curve starts at the hot bed's t = 0, there is no inlet ramp to exclude). Sizing (cost model of harness/derived.py, C_DEM_S_PER_PARTICLE_STEP = 6e-7 core-s per particle and DEM step, not calibrated): 25.1 core-h per 75 g run, 41.0 per 125 g run, 157 core-h for the five runs, 9.8 h on one 16-core node at ideal scaling."
+  - "Tiers and the experiment: only the validation and release tiers (comparable_with_experiment: true) are the experiment; smoke and nightly runs are pipeline checks, and no agreement metric is computed or reported for them."

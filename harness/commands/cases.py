@@ -6,7 +6,7 @@ import argparse
 import json
 import sys
 
-from harness.derived import run_summary
+from harness.derived import cost_model_text, run_summary
 from harness.generate import tier_runs
 from harness.specs import TIERS, SpecError
 
@@ -38,4 +38,10 @@ def run(args: argparse.Namespace) -> int:
               f"{row['estimated_cost_s']:>10.0f}  {_conditions(row['conditions'])}")
     total = sum(r["estimated_cost_s"] for r in rows)
     print(f"{len(rows)} runs, estimated {total:.0f} core-seconds ({total / 3600:.1f} core-hours)")
+    comparable = {r["comparable_with_experiment"] for r in rows}
+    if comparable == {True}:
+        print(f"tier {args.tier}: comparable with the experiment (full beds, meshes, inventories and conditions)")
+    elif comparable == {False}:
+        print(f"tier {args.tier}: pipeline check: not comparable with the experiment")
+    print(cost_model_text())
     return 0

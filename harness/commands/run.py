@@ -15,12 +15,13 @@ from harness.execution.discover import (
 )
 from harness.execution.local import LocalRunner, TierMismatch, prepare_manifest
 from harness.execution.runfolder import RunFolderError
+from harness.specs import TIERS
 
 HELP = "run a campaign locally with mpirun (resumes an interrupted one)"
 
 
 def add_arguments(parser: argparse.ArgumentParser) -> None:
-    parser.add_argument("--tier", default="smoke", choices=["smoke", "nightly", "release"])
+    parser.add_argument("--tier", default="smoke", choices=list(TIERS))
     parser.add_argument("--case", help="only this case")
     parser.add_argument("--np", type=int, default=1,
                         help="MPI ranks per run (used when the campaign is generated)")

@@ -22,12 +22,13 @@ from harness.execution.slurm import (
     scheduler_states,
     submit_runs,
 )
+from harness.specs import TIERS
 
 HELP = "submit a campaign to a scheduler as a job array"
 
 
 def add_arguments(parser: argparse.ArgumentParser) -> None:
-    parser.add_argument("--tier", default="smoke", choices=["smoke", "nightly", "release"])
+    parser.add_argument("--tier", default="smoke", choices=list(TIERS))
     parser.add_argument("--case", help="only this case")
     parser.add_argument("--scheduler", default="slurm", choices=["slurm"])
     parser.add_argument("--partition")

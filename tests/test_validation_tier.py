@@ -1,0 +1,148 @@
+"""The validation tier: the report's full model with the averaging shortened in length
+only (cases/README.md), the tiers' comparable_with_experiment flag, and (integration)
+blockMesh + checkMesh and a LIGGGHTS dry run of the Muller validation run folders."""
+
+from __future__ import annotations
+
+import json
+import re
+import shutil
+import subprocess
+from pathlib import Path
+
+import pytest
+
+from harness.derived import ResolvedRun, runs_of_tier
+from harness.foam import foam_environment
+from harness.generate import generate_campaign
+from harness.specs import CASE_NAMES, CaseSpec, SpecError, load_all_specs, parse_spec
+
+COMPARABLE = {"smoke": False, "nightly": False, "validation": True, "release": True}
+NIGHT_S = 10 * 3600  # a night: 10 h of wall time
+MIN_BATCHES = 10
+SETTLE_AFTER_RAMP_S = 1.0
+
+
+@pytest.fixture(scope="module")
+def specs() -> dict[str, CaseSpec]:
+    return load_all_specs()
+
+
+def _last_ramp_time(spec: CaseSpec) -> float:
+    return max((t for t, _ in spec.inlet.ramp), default=0.0)
+
+
+@pytest.mark.parametrize("case", CASE_NAMES)
+def test_every_tier_states_whether_it_is_comparable(specs: dict[str, CaseSpec], case: str) -> None:
+    for tier, comparable in COMPARABLE.items():
+        assert getattr(specs[case].tiers, tier).comparable_with_experiment is comparable, (case, tier)
+
+
+def test_a_tier_without_the_flag_is_a_spec_error(specs: dict[str, CaseSpec]) -> None:
+    import yaml
+
+    from harness.specs import spec_path
+
+    data = yaml.safe_load(spec_path("muller").read_text())
+    del data["tiers"]["validation"]["comparable_with_experiment"]
+    with pytest.raises(SpecError) as err:
+        parse_spec(data, "muller/spec.yaml")
+    assert err.value.key == "tiers.validation.comparable_with_experiment"
+
+
+def _model(r: ResolvedRun) -> tuple[object, ...]:
+    """What makes a run the experiment: box, mesh, inventory, conditions, inlet, monitors."""
+    return (r.Lx, r.Ly, r.Lz, r.x_segments, r.y_cells, r.z_segments, tuple(r.type_counts), r.bed_height,
+            r.seed, tuple(sorted(r.conditions.items())), tuple(r.inlet_schedule), r.jet_schedule,
+            tuple((m.name, m.interval, tuple(m.boxes)) for m in r.monitors))
+
+
+@pytest.mark.parametrize("case", CASE_NAMES)
+@pytest.mark.parametrize("tier", ["validation", "release"])
+def test_comparable_tiers_are_the_report_model(specs: dict[str, CaseSpec], case: str, tier: str) -> None:
+    """Nothing reduced: the same runs, beds, meshes, inventories, conditions and sampling as
+    the release tier (the report's), replicates kept."""
+    spec = specs[case]
+    t = getattr(spec.tiers, tier)
+    assert t.reduce is None and t.sample_interval is None and t.replicates == spec.tiers.release.replicates
+    runs, release = runs_of_tier(spec, tier), runs_of_tier(spec, "release")
+    assert [r.run_id for r in runs] == [r.run_id for r in release]
+    for r, ref in zip(runs, release):
+        assert _model(r) == _model(ref), r.run_id
+        assert r.reductions == []
+
+
+@pytest.mark.parametrize("case", CASE_NAMES)
+def test_validation_averaging_is_release_shortened_in_length_only(specs: dict[str, CaseSpec], case: str) -> None:
+    spec = specs[case]
+    val, rel = spec.tiers.validation, spec.tiers.release
+    a = val.averaging
+    assert a.method == rel.averaging.method
+    assert val.end_time <= rel.end_time
+    assert a.n_batches >= MIN_BATCHES
+    assert a.discard + a.n_batches * a.batch_length <= val.end_time + 1e-9
+    if a.method == "curve":
+        # a transient (cooling, adsorption) is compared from the report's time origin
+        assert a.discard == rel.averaging.discard
+    else:
+        # time averages start at least 1 s after the last inlet-ramp point
+        assert a.discard >= _last_ramp_time(spec) + SETTLE_AFTER_RAMP_S - 1e-9
+    if case == "muller":
+        assert a.batch_length >= 0.5
+    if case == "goldschmidt":
+        (heights,) = [m for m in spec.monitors if m.type == "particleTypeHeight"]
+        assert heights.interval == 1.0  # the report's 1 Hz sampling
+        assert a.batch_length >= heights.interval and val.replicates == 5
+
+
+def test_validation_tier_fits_a_night(specs: dict[str, CaseSpec]) -> None:
+    """By the cost model of harness/derived.py at ideal scaling: the Muller tier on this
+    machine's 2 cores, every other run on one 16-core node."""
+    muller = sum(r.estimated_cost_s for r in runs_of_tier(specs["muller"], "validation"))
+    assert muller / 2 < NIGHT_S
+    for case in CASE_NAMES[1:]:
+        for r in runs_of_tier(specs[case], "validation"):
+            assert r.estimated_cost_s / 16 < NIGHT_S, r.run_id
+
+
+@pytest.fixture(scope="module")
+def muller_validation(tmp_path_factory: pytest.TempPathFactory) -> list[Path]:
+    return generate_campaign("validation", tmp_path_factory.mktemp("campaign") / "validation", case="muller")
+
+
+def test_muller_validation_run_folders(muller_validation: list[Path], specs: dict[str, CaseSpec]) -> None:
+    assert [p.name for p in muller_validation] == ["U0.6", "U0.9"]
+    for folder in muller_validation:
+        run = json.loads((folder / "run.json").read_text())
+        assert run["tier"] == "validation" and run["comparable_with_experiment"] is True
+        assert run["n_particles"] == runs_of_tier(specs["muller"], "release")[0].n_particles
+        assert run["end_time"] == 8.0 and run["tier_reductions"] == []
+        assert run["averaging"] == {"method": "nobm", "discard": 3.0, "batch_length": 0.5, "n_batches": 10}
+        assert re.search(r"^endTime\s+8(\.0)?;", (folder / "system/controlDict").read_text(), re.M)
+
+
+@pytest.mark.integration
+@pytest.mark.timeout(1200)
+def test_muller_validation_mesh_and_liggghts_accepted(muller_validation: list[Path], tmp_path: Path) -> None:
+    env = foam_environment()
+    for folder in muller_validation:
+        run = json.loads((folder / "run.json").read_text())
+        for cmd in (["blockMesh"], ["checkMesh"]):
+            proc = subprocess.run(cmd, cwd=folder, env=env, capture_output=True, text=True, timeout=600)
+            assert proc.returncode == 0, f"{folder}: {cmd[0]} failed\n{(proc.stdout + proc.stderr)[-2000:]}"
+        assert "Mesh OK." in proc.stdout
+        cells = int(re.search(r"cells:\s+(\d+)", proc.stdout).group(1))  # type: ignore[union-attr]
+        assert cells == run["n_cells"] == 32 * 128 * 8
+        work = tmp_path / folder.name
+        work.mkdir()
+        shutil.copy(folder / "particles.data", work)
+        (work / "in.liggghts").write_text((folder / "in.liggghts").read_text() + "run 0\n")
+        proc = subprocess.run(
+            ["liggghts", "-in", "in.liggghts", "-var", "px", "1", "-var", "py", "1", "-var", "pz", "1",
+             "-var", "restart", "none", "-var", "restarted", "0", "-echo", "none", "-log", "none"],
+            cwd=work, env=env, capture_output=True, text=True, timeout=600,
+        )
+        out = proc.stdout + proc.stderr
+        assert proc.returncode == 0 and "ERROR" not in out, out[-2000:]
+        atoms = re.search(r"^\s+(\d+) atoms", out, re.M)
+        assert atoms and int(atoms.group(1)) == run["n_particles"], out[-2000:]
