@@ -399,6 +399,7 @@ class CaseSpec(_Model):
     inlet: Inlet
     initial_bed: InitialBed
     monitors: list[Monitor]
+    headline_quantities: list[str] = []  # what the report's summary shows first (results quantity names)
     runs: list[Run]
     seeds: list[int] = [0]  # replicate seeds (random beds); the tier takes the first n
     tiers: Tiers

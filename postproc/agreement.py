@@ -72,6 +72,12 @@ class ExperimentData:
     value: FloatArray
     x_column: str
     value_column: str
+    # the experimental interval per point, when the file gives one (an uncertainty
+    # column: value -/+ u; or a lower/upper envelope, e.g. of replicate experiments)
+    lower: FloatArray | None = None
+    upper: FloatArray | None = None
+    interval: str | None = None  # "uncertainty" | "envelope" | None
+    interval_columns: tuple[str, ...] = ()
 
 
 def data_dir() -> Path | None:
@@ -83,8 +89,20 @@ def data_dir() -> Path | None:
     return default if default.is_dir() else None
 
 
+def _role(column: str) -> str | None:
+    """'uncertainty', 'lower' or 'upper' for an interval column (``u``, ``uncertainty``,
+    ``<value>_uncertainty``, ``lower``, ``<value>_lower``, ...), else None."""
+    name = column.lower()
+    for role, words in (("uncertainty", ("uncertainty", "u")), ("lower", ("lower", "lo")), ("upper", ("upper", "hi"))):
+        if name in words or any(name.endswith("_" + w) for w in words if len(w) > 2):
+            return role
+    return None
+
+
 def read_experiment_csv(path: Path, root: Path | None = None) -> ExperimentData:
-    """Read a data CSV: header line, abscissa column (x_*/t_*, unit from its suffix), value column."""
+    """Read a data CSV: header line, abscissa column (x_*/t_*, unit from its suffix), value
+    column, and optionally an uncertainty column or a lower and an upper envelope column
+    (postproc/RESULTS.md). An envelope without a value column has its mid-point as value."""
     with open(path, newline="") as fh:
         rows = [r for r in csv.reader(fh) if r and not r[0].lstrip().startswith("#")]
     if len(rows) < 2:
@@ -93,21 +111,49 @@ def read_experiment_csv(path: Path, root: Path | None = None) -> ExperimentData:
     x_col = next((i for i, h in enumerate(header) if re.match(r"^[xt](_|$)", h)), None)
     if x_col is None:
         raise ValueError(f"{path}: no abscissa column (x_m, x_mm, t_s, ...) in header {header}")
-    v_col = next((i for i in range(len(header)) if i != x_col), None)
-    if v_col is None:
+    roles = {i: _role(h) for i, h in enumerate(header) if i != x_col}
+    by_role = {role: i for i, role in roles.items() if role is not None}
+    v_col = next((i for i, role in roles.items() if role is None), None)
+    if "uncertainty" in by_role and ("lower" in by_role or "upper" in by_role):
+        raise ValueError(f"{path}: give an uncertainty column or a lower/upper envelope, not both ({header})")
+    if ("lower" in by_role) != ("upper" in by_role):
+        raise ValueError(f"{path}: an envelope needs both a lower and an upper column ({header})")
+    if v_col is None and "lower" not in by_role:
         raise ValueError(f"{path}: no value column in header {header}")
     unit = header[x_col].partition("_")[2] or ("m" if header[x_col].startswith("x") else "s")
     if unit not in _ABSCISSA_UNITS:
         raise ValueError(f"{path}: unknown unit {unit!r} of column {header[x_col]!r}")
-    data = np.array([[float(r[x_col]), float(r[v_col])] for r in rows[1:]], dtype=float)
+    used = [x_col] + ([v_col] if v_col is not None else []) + sorted(by_role.values())
+    try:
+        data = np.array([[float(r[i]) for i in used] for r in rows[1:]], dtype=float)
+    except (ValueError, IndexError) as err:
+        raise ValueError(f"{path}: not a number table with the columns {header}: {err}") from None
     order = np.argsort(data[:, 0], kind="stable")
+    data = data[order]
+    col = {i: k for k, i in enumerate(used)}
+    lower = upper = None
+    interval = None
+    if "uncertainty" in by_role:
+        u = np.abs(data[:, col[by_role["uncertainty"]]])
+        value = data[:, col[v_col]]  # type: ignore[index]
+        lower, upper, interval = value - u, value + u, "uncertainty"
+    elif "lower" in by_role:
+        lower, upper = data[:, col[by_role["lower"]]], data[:, col[by_role["upper"]]]
+        if np.any(lower > upper):
+            raise ValueError(f"{path}: lower envelope above the upper one")
+        value = data[:, col[v_col]] if v_col is not None else 0.5 * (lower + upper)
+        interval = "envelope"
+    else:
+        value = data[:, col[v_col]]  # type: ignore[index]
     name = str(path.relative_to(root)) if root is not None else str(path)
     return ExperimentData(
         file=name,
-        x=data[order, 0] * _ABSCISSA_UNITS[unit],
-        value=data[order, 1],
+        x=data[:, 0] * _ABSCISSA_UNITS[unit],
+        value=value,
         x_column=header[x_col],
-        value_column=header[v_col],
+        value_column=header[v_col] if v_col is not None else "mid-point of the envelope",
+        lower=lower, upper=upper, interval=interval,
+        interval_columns=tuple(header[i] for i in sorted(by_role.values())),
     )
 
 
@@ -155,14 +201,21 @@ def find_experiment(
 
 
 def agreement_metrics(
-    sim_x: ArrayLike, sim_mean: ArrayLike, sim_ci95: ArrayLike | None, exp_x: ArrayLike, exp_value: ArrayLike
+    sim_x: ArrayLike, sim_mean: ArrayLike, sim_ci95: ArrayLike | None, exp_x: ArrayLike, exp_value: ArrayLike,
+    exp_lower: ArrayLike | None = None, exp_upper: ArrayLike | None = None,
 ) -> dict[str, Any]:
-    """RMS difference, mean bias (sim - exp) and share of experimental points inside the CI band.
+    """RMS difference, mean bias (sim - exp) and share of experimental points that agree.
 
     The simulated mean and CI half-width are interpolated linearly to the experimental
     abscissae; experimental points outside the simulated abscissa range are not
     extrapolated to but counted in n_outside_range. Simulated points with nan mean are
     left out of the interpolation.
+
+    A point agrees when the simulated 95 % CI [m - c, m + c] and the experimental interval
+    [lower, upper] overlap; without an experimental interval that is |m - value| <= c.
+    fraction_inside_ci is the share of agreeing points; it is None when neither side has an
+    interval (a single-run curve against bare points). A curve without CI against an
+    experimental interval counts the points where the simulated mean lies inside it.
     """
     sx = np.asarray(sim_x, dtype=float)
     sm = np.asarray(sim_mean, dtype=float)
@@ -173,6 +226,9 @@ def agreement_metrics(
     sx, sm = sx[order], sm[order]
     ex = np.asarray(exp_x, dtype=float)
     ev = np.asarray(exp_value, dtype=float)
+    has_interval = exp_lower is not None and exp_upper is not None
+    lo = np.asarray(exp_lower, dtype=float) if has_interval else ev
+    hi = np.asarray(exp_upper, dtype=float) if has_interval else ev
     inside_range = (ex >= sx.min()) & (ex <= sx.max()) if sx.size else np.zeros(ex.shape, bool)
     n = int(inside_range.sum())
     result: dict[str, Any] = {
@@ -190,20 +246,42 @@ def agreement_metrics(
     result["rms_difference"] = float(np.sqrt(np.mean(diff**2)))
     result["mean_bias"] = float(np.mean(diff))
     result["simulated_at_x"] = [float(v) if inside else None for v, inside in zip(sim_at, inside_range)]
+    ci_at = None
     if sc is not None and not np.isnan(sc[order]).all():
         sc = sc[order]
         valid_ci = ~np.isnan(sc)
         ci_at = np.interp(ex, sx[valid_ci], sc[valid_ci])[inside_range]
-        result["fraction_inside_ci"] = float(np.mean(np.abs(diff) <= ci_at))
+    elif has_interval:
+        ci_at = np.zeros(n)
+    if ci_at is not None:
+        m = sim_at[inside_range]
+        overlap = (m - ci_at <= hi[inside_range]) & (m + ci_at >= lo[inside_range])
+        result["fraction_inside_ci"] = float(np.mean(overlap))
     return result
 
 
-def experiment_block(exp: ExperimentData, sim_x: ArrayLike, sim_mean: ArrayLike, sim_ci95: ArrayLike | None) -> dict[str, Any]:
-    """The results.json "experiment" block of a quantity."""
-    return {
+def experiment_block(exp: ExperimentData, sim_x: ArrayLike, sim_mean: ArrayLike, sim_ci95: ArrayLike | None,
+                     comparable: bool = True) -> dict[str, Any]:
+    """The results.json "experiment" block of a quantity.
+
+    The agreement metrics are there only for a run of a tier comparable with the
+    experiment; a pipeline-check run (smoke, nightly) names the data file and its points
+    but carries no rms_difference, mean_bias, fraction_inside_ci or simulated_at_x.
+    """
+    block: dict[str, Any] = {
         "file": exp.file,
-        "columns": [exp.x_column, exp.value_column],
+        "columns": [exp.x_column, exp.value_column, *exp.interval_columns],
         "x": exp.x.tolist(),
         "value": exp.value.tolist(),
-        **agreement_metrics(sim_x, sim_mean, sim_ci95, exp.x, exp.value),
     }
+    if exp.interval is not None and exp.lower is not None and exp.upper is not None:
+        block.update(interval=exp.interval, lower=exp.lower.tolist(), upper=exp.upper.tolist())
+    block["comparable_with_experiment"] = comparable
+    if comparable:
+        block.update(agreement_metrics(sim_x, sim_mean, sim_ci95, exp.x, exp.value, exp.lower, exp.upper))
+    else:
+        block["n_points"] = int(exp.x.size)
+    return block
+
+
+AGREEMENT_METRICS: tuple[str, ...] = ("rms_difference", "mean_bias", "fraction_inside_ci", "simulated_at_x")

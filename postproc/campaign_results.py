@@ -92,9 +92,12 @@ def replicate_groups(runs: list[dict[str, Any]], data_root: Path | None = None) 
             }
             if len(series) < 2:
                 gq["warnings"] = ["fewer than 2 replicates: no confidence interval"]
-            attach_experiment(gq, case, label, members[0].get("conditions") or {}, (label,), data_root)
+            comparable = all(r.get("comparable_with_experiment") is True for r in members)
+            attach_experiment(gq, case, label, members[0].get("conditions") or {}, (label,), data_root, comparable)
             quantities.append(gq)
-        out.append({"case": case, "group": label, "runs": [r["run_id"] for r in members], "quantities": quantities})
+        out.append({"case": case, "group": label, "runs": [r["run_id"] for r in members],
+                    "comparable_with_experiment": all(r.get("comparable_with_experiment") is True for r in members),
+                    "quantities": quantities})
     return out
 
 

@@ -62,6 +62,9 @@ class RunManifest(BaseModel):
     case: str
     run_id: str
     tier: str | None = None
+    # harness generate copies the tier's flag (cases/README.md); a run.json that does not
+    # say so is a pipeline check: no agreement metrics
+    comparable_with_experiment: bool = False
     spec_file: str | None = None
     spec_hash: str | None = None
     conditions: dict[str, Any] = Field(default_factory=dict)

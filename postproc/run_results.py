@@ -36,9 +36,11 @@ METHODS = {
     "missing_samples": "nan samples (no particle in the region; n_k == 0) are excluded and counted in n_excluded_empty",
     "warnings": f"fewer than {MIN_BATCHES} batches with data; batches without data; batches with under half the "
                 f"nominal samples; batch means that look correlated: {CORRELATION_CRITERION}",
-    "agreement": "simulated mean and CI linearly interpolated to the experimental abscissae inside the simulated range; "
-                 "rms_difference and mean_bias of (simulation - experiment); fraction_inside_ci = share of points "
-                 "with |simulation - experiment| <= ci95",
+    "agreement": "only for runs of a tier comparable with the experiment (run.json comparable_with_experiment); "
+                 "simulated mean and CI linearly interpolated to the experimental abscissae inside the simulated range; "
+                 "rms_difference and mean_bias of (simulation - experiment value); fraction_inside_ci = share of points "
+                 "whose simulated 95 % CI overlaps the experimental interval (uncertainty or envelope; the bare value "
+                 "when the file gives none)",
     "segregation_index": "s = (S-1)/(S_max-1), S = ybar_small/ybar_large, S_max = (2-X_1)/(1-X_1) (report eqs. 3-4), "
                          "X_1 from particle counts, diameters and densities in run.json",
 }
@@ -245,9 +247,13 @@ BUILDERS: dict[str, Callable[..., tuple[list[dict[str, Any]], list[str]]]] = {
 }
 
 
+PIPELINE_CHECK = "pipeline check: not comparable with the experiment"
+
+
 def attach_experiment(q: dict[str, Any], case: str, run_id: str, conditions: dict[str, Any],
-                      extra_tags: tuple[str, ...] = (), root: Path | None = None) -> None:
-    """Add the "experiment" block when a data file for this quantity exists."""
+                      extra_tags: tuple[str, ...] = (), root: Path | None = None, comparable: bool = False) -> None:
+    """Add the "experiment" block when a data file for this quantity exists (agreement
+    metrics only when the run's tier is comparable with the experiment)."""
     if q["kind"] == "scalar":
         return
     exp = agreement.find_experiment(case, q["quantity"], run_id, conditions, q.get("elevation"), extra_tags, root)
@@ -256,7 +262,7 @@ def attach_experiment(q: dict[str, Any], case: str, run_id: str, conditions: dic
     abscissa = q["x"] if q["kind"] == "profile" else q["t"]
     mean = [np.nan if v is None else v for v in q["mean"]]
     ci = None if q.get("ci95") is None else [np.nan if v is None else v for v in q["ci95"]]
-    q["experiment"] = agreement.experiment_block(exp, abscissa, mean, ci)
+    q["experiment"] = agreement.experiment_block(exp, abscissa, mean, ci, comparable)
 
 
 def wall_time(run_dir: Path) -> float | None:
@@ -333,13 +339,16 @@ def compute_run_results(run_dir: Path, data_root: Path | None = None) -> dict[st
         quantities += qs
         problems += probs
     for q in quantities:
-        attach_experiment(q, manifest.case, manifest.run_id, manifest.conditions, root=data_root)
+        attach_experiment(q, manifest.case, manifest.run_id, manifest.conditions, root=data_root,
+                          comparable=manifest.comparable_with_experiment)
     root = data_root if data_root is not None else agreement.data_dir()
     return to_json_safe({
         "schema": SCHEMA,
         "case": manifest.case,
         "run_id": manifest.run_id,
         "tier": manifest.tier,
+        "comparable_with_experiment": manifest.comparable_with_experiment,
+        "agreement": "computed" if manifest.comparable_with_experiment else PIPELINE_CHECK,
         "spec_file": manifest.spec_file,
         "spec_hash": manifest.spec_hash,
         "conditions": manifest.conditions,

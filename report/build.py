@@ -82,6 +82,7 @@ def report_context(campaign: Campaign, out_dir: Path) -> dict[str, Any]:
         "chapters": chapters,
         "problems": problems,
         "summary": tables.summary_table(campaign),
+        "case_summaries": tables.case_summary_tables(campaign),
         "comparison": campaign.comparison,
         "comparison_table": tables.comparison_table(campaign.comparison) if campaign.comparison else None,
         "tolerance_table": tables.tolerance_table(campaign.comparison) if campaign.comparison else None,

@@ -97,6 +97,15 @@ def _grid(n: int) -> tuple[plt.Figure, list[plt.Axes]]:
     return fig, flat[:n]
 
 
+PIPELINE_CHECK = "pipeline check: not comparable with the experiment"
+
+
+def _comparability_note(quantities: list[dict[str, Any]]) -> str:
+    """Experimental points beside a pipeline-check run are context, not a comparison."""
+    flags = [(q.get("experiment") or {}).get("comparable_with_experiment") for q in quantities if q.get("experiment")]
+    return f"; {PIPELINE_CHECK}" if any(f is False for f in flags) else ""
+
+
 def profile_figure(run: Run, quantity: str, profiles: list[dict[str, Any]], out_dir: Path) -> Figure:
     fig, axes = _grid(len(profiles))
     files: list[str] = []
@@ -118,7 +127,7 @@ def profile_figure(run: Run, quantity: str, profiles: list[dict[str, Any]], out_
     fig.suptitle(f"{run.case} {run.run_id}: {_words(quantity)}", fontsize=11)
     fig.tight_layout()
     rel = _save(fig, out_dir, f"{run.case}_{run.run_id}_{quantity}")
-    note = (f"against the experimental points ({', '.join(files)})" if files
+    note = (f"against the experimental points ({', '.join(files)}){_comparability_note(profiles)}" if files
             else "simulation alone (no experimental data for these profiles)")
     return Figure(rel, f"{run.case} {run.run_id}: {_words(quantity)} profiles, mean with 95% CI error bars, {note}.",
                   tuple(files), n_points)
@@ -150,7 +159,8 @@ def curve_figure(case: str, name: str, curves: list[tuple[str, dict[str, Any]]],
     fig.tight_layout()
     rel = _save(fig, out_dir, f"{case}_{what}_{name}")
     band = "shaded: 95% CI over replicates" if any_ci else "one replicate, no CI band"
-    note = f"against the experimental points ({', '.join(files)})" if files else "simulation alone (no experimental data)"
+    note = (f"against the experimental points ({', '.join(files)}){_comparability_note([q for _, q in curves])}" if files
+            else "simulation alone (no experimental data)")
     return Figure(rel, f"{case}: {_words(name)} over time per {what} ({band}), {note}.", tuple(files), n_points)
 
 

@@ -62,8 +62,22 @@ def _finite_list(values: Any) -> list[float]:
     return [float(v) for v in values if v is not None and math.isfinite(float(v))]
 
 
-def agreement_text(q: dict[str, Any]) -> str:
+PIPELINE_CHECK = "pipeline check: not comparable with the experiment"
+
+
+def run_comparable(run: Run) -> bool:
+    """Whether the run's tier is comparable with the experiment (results.json, else run.json)."""
+    flag = (run.results or {}).get("comparable_with_experiment", run.manifest.get("comparable_with_experiment"))
+    return flag is True
+
+
+def agreement_text(q: dict[str, Any], comparable: bool) -> str:
+    """The agreement cell: metrics only for a comparable run, whatever results.json holds."""
     exp = q.get("experiment")
+    if not comparable:
+        if q.get("kind") == "scalar":
+            return f"{_scalar_value(q)} ({PIPELINE_CHECK})".replace("  ", " ")
+        return PIPELINE_CHECK
     if exp:
         parts = [
             f"RMS {fmt(exp.get('rms_difference'), 3)}",
@@ -71,14 +85,66 @@ def agreement_text(q: dict[str, Any]) -> str:
         ]
         inside = exp.get("fraction_inside_ci")
         if isinstance(inside, (int, float)) and math.isfinite(inside):
-            parts.append(f"{100 * inside:.0f}% of points in CI")
+            parts.append(f"{100 * inside:.0f}% of points agree")
+        if exp.get("n_points") is not None:
+            parts.append(f"{exp.get('n_points')} points")
         return ", ".join(parts)
     if q.get("kind") == "scalar":
-        mean, ci = _finite_list(q.get("mean")), _finite_list(q.get("ci95"))
-        value = f"{fmt(mean[0])} ± {fmt(ci[0], 2)}" if mean and ci else fmt(mean[0] if mean else None)
-        unit = q.get("unit") if q.get("unit") not in (None, "-", "") else ""
-        return f"{value} {unit} (no experimental data)".replace("  ", " ")
+        return f"{_scalar_value(q)} (no experimental data)".replace("  ", " ")
     return "no experimental data"
+
+
+def _scalar_value(q: dict[str, Any]) -> str:
+    mean, ci = _finite_list(q.get("mean")), _finite_list(q.get("ci95"))
+    value = f"{fmt(mean[0])} ± {fmt(ci[0], 2)}" if mean and ci else fmt(mean[0] if mean else None)
+    unit = q.get("unit") if q.get("unit") not in (None, "-", "") else ""
+    return f"{value} {unit}".strip()
+
+
+def _headline(spec: Spec | None, quantities: list[dict[str, Any]]) -> list[dict[str, Any]]:
+    """The case's headline quantities (spec key headline_quantities, canonical quantity
+    names); without that key, those with experimental data, else the first one."""
+    wanted = (spec.data or {}).get("headline_quantities") if spec is not None else None
+    if isinstance(wanted, list) and wanted:
+        return [q for q in quantities if q.get("quantity") in wanted and q.get("kind") != "scalar"]
+    with_data = [q for q in quantities if q.get("experiment")]
+    return with_data or quantities[:1]
+
+
+def case_summary_tables(campaign: Campaign) -> list[Table]:
+    """One compact table per case: headline quantity, tier, comparable or not, agreement."""
+    verdicts = verdict_lookup(campaign.comparison)
+    unmatched = "not in baseline" if campaign.comparison else DASH
+    out = []
+    for case in campaign.cases():
+        spec = campaign.specs.get(case)
+        title = spec.title if spec and spec.title else case
+        table = Table(["run", "headline quantity", "tier", "comparable with experiment", "agreement", "regression"],
+                      caption=title)
+        groups = campaign.replicate_groups(case)
+        grouped = {r for g in groups for r in g.get("runs") or []}
+        entries: list[tuple[str, str, str, bool, list[dict[str, Any]]]] = []
+        for run in campaign.runs_of(case):
+            if run.run_id in grouped:
+                continue
+            tier = str((run.results or {}).get("tier") or run.manifest.get("tier") or campaign.tier)
+            entries.append((run.run_id, run.run_id, tier, run_comparable(run), run.quantities))
+            if not run.quantities:
+                table.add([run.run_id, DASH, tier, fmt(run_comparable(run)), f"no results ({run_state(run)})", DASH], "fail")
+        for g in groups:
+            members = [r for r in campaign.runs_of(case) if r.run_id in (g.get("runs") or [])]
+            tier = str(next(((r.results or {}).get("tier") for r in members if r.results), None) or campaign.tier)
+            n = len(g.get("runs") or [])
+            entries.append((f"{g.get('group')} ({n} replicate{'' if n == 1 else 's'})", f"group {g.get('group')}",
+                            tier, g.get("comparable_with_experiment") is True, list(g.get("quantities") or [])))
+        for label, key, tier, comparable, quantities in entries:
+            for q in _headline(spec, quantities):
+                verdict = verdicts.get((case, key, str(q.get("name"))), unmatched)
+                table.add([label, str(q.get("name")), tier, "yes" if comparable else "no",
+                           agreement_text(q, comparable),
+                           verdict], verdict if verdict in ("pass", "fail") else "")
+        out.append(table)
+    return out
 
 
 def summary_table(campaign: Campaign) -> Table:
@@ -92,15 +158,18 @@ def summary_table(campaign: Campaign) -> Table:
             for q in run.quantities:
                 verdict = verdicts.get((case, run.run_id, str(q.get("name"))), unmatched)
                 table.add(
-                    [case, run.run_id, str(q.get("name")), agreement_text(q), verdict, fmt_seconds(run.wall_time_s)],
+                    [case, run.run_id, str(q.get("name")), agreement_text(q, run_comparable(run)), verdict,
+                     fmt_seconds(run.wall_time_s)],
                     verdict if verdict in ("pass", "fail") else "",
                 )
         for group in campaign.replicate_groups(case):
+            comparable = group.get("comparable_with_experiment") is True
             for q in group.get("quantities", []):
                 run_id = f"group {group.get('group')}"
                 verdict = verdicts.get((case, run_id, str(q.get("name"))), unmatched)
                 n = q.get("n_replicates") or len(group.get("runs") or [])
-                table.add([case, f"{group.get('group')} ({n} replicate{'' if n == 1 else 's'})", str(q.get("name")), agreement_text(q), verdict, DASH],
+                table.add([case, f"{group.get('group')} ({n} replicate{'' if n == 1 else 's'})", str(q.get("name")),
+                           agreement_text(q, comparable), verdict, DASH],
                           verdict if verdict in ("pass", "fail") else "")
     return table
 
@@ -175,8 +244,8 @@ def conditions_table(runs: list[Run]) -> Table:
 
 def metrics_table(runs: list[Run], groups: list[dict[str, Any]]) -> Table:
     table = Table(["run", "quantity", "mean ± 95% CI", "batches", "warnings", "agreement with experiment"])
-    for label, quantities in [(r.run_id, r.quantities) for r in runs] + [
-        (f"group {g.get('group')}", g.get("quantities", [])) for g in groups
+    for label, quantities, comparable in [(r.run_id, r.quantities, run_comparable(r)) for r in runs] + [
+        (f"group {g.get('group')}", g.get("quantities", []), g.get("comparable_with_experiment") is True) for g in groups
     ]:
         for q in quantities:
             mean, ci = _finite_list(q.get("mean")), _finite_list(q.get("ci95"))
@@ -197,7 +266,7 @@ def metrics_table(runs: list[Run], groups: list[dict[str, Any]]) -> Table:
             table.add(
                 [label, f"{q.get('name')} [{unit}]" if unit else str(q.get("name")), value,
                  ", ".join(str(b) for b in batches) or (f"{q.get('n_replicates')} replicate(s)" if q.get("n_replicates") else DASH),
-                 "; ".join(warnings) or "none", agreement_text(q)],
+                 "; ".join(warnings) or "none", agreement_text(q, comparable)],
                 "warn" if warnings else "",
             )
     return table

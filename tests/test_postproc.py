@@ -12,7 +12,7 @@ import numpy as np
 import pytest
 
 import postproc
-from postproc.agreement import agreement_metrics, data_dir, find_experiment, read_experiment_csv
+from postproc.agreement import AGREEMENT_METRICS, agreement_metrics, data_dir, find_experiment, read_experiment_csv
 
 REPO = Path(__file__).resolve().parents[1]
 MULLER_WIDTH, MULLER_DX = 0.044, 0.001375  # 32 cells of 1.375 mm (report chapter 3)
@@ -190,10 +190,18 @@ def test_run_results_structure_and_values(campaign: Path) -> None:
     assert vf["inputs"] == {"monitor": "monitors/voidfraction_y16.5.csv", "columns": [f"eps_{k}" for k in range(16)],
                             "interval": 0.01, "discard": 0.2, "batch_length": 0.2, "n_batches": 10,
                             "monitor_quantity": "void_fraction"}
+    assert result["comparable_with_experiment"] is False
+    assert result["agreement"] == "pipeline check: not comparable with the experiment"
     if data_dir() is not None:
+        # a smoke run names the data but carries no agreement metric
         exp = vf["experiment"]
-        assert exp["file"] == "muller/U0.9_voidfraction_y16.4mm.csv"
+        assert exp["file"] == "muller/U0.9_voidfraction_y16.4mm.csv" and exp["comparable_with_experiment"] is False
         assert len(exp["x"]) == len(exp["value"]) == 22
+        assert not set(exp) & set(AGREEMENT_METRICS)
+        # the same run as a comparable tier's: metrics against the data
+        manifest = json.loads((run_dir / "run.json").read_text())
+        (run_dir / "run.json").write_text(json.dumps({**manifest, "tier": "validation", "comparable_with_experiment": True}))
+        exp = quantity(postproc.run_results(run_dir), "void_fraction_y16.5")["experiment"]
         assert exp["n_points"] + exp["n_outside_range"] == 22 and exp["n_outside_range"] >= 1  # x < first box centre
         for key in ("rms_difference", "mean_bias", "fraction_inside_ci"):
             assert isinstance(exp[key], float)
@@ -291,10 +299,19 @@ def test_goldschmidt_segregation_on_the_reports_time_axis(tmp_path: Path) -> Non
     assert "time_origin" not in s_raw and s_raw["t"][-1] == 6.0 and s_raw["mean"][0] == pytest.approx(-5.0)
 
 
+def make_comparable(run_dir: Path) -> None:
+    manifest = json.loads((run_dir / "run.json").read_text())
+    (run_dir / "run.json").write_text(json.dumps({**manifest, "tier": "validation", "comparable_with_experiment": True}))
+
+
 def test_user_added_data_file_appears_without_code_change(campaign: Path, tmp_path: Path) -> None:
     data = tmp_path / "data"
     (data / "patil").mkdir(parents=True)
     (data / "patil" / "M75_U1.20_temperature.csv").write_text("t_s,temperature_K\n0.5,340\n1.0,330\n")
+    smoke = postproc.run_results(campaign / "patil" / "M75_U1.20", data_root=data)
+    exp = quantity(smoke, "mean_particle_temperature")["experiment"]
+    assert exp["file"] == "patil/M75_U1.20_temperature.csv" and not set(exp) & set(AGREEMENT_METRICS)
+    make_comparable(campaign / "patil" / "M75_U1.20")
     result = postproc.run_results(campaign / "patil" / "M75_U1.20", data_root=data)
     exp = quantity(result, "mean_particle_temperature")["experiment"]
     assert exp["file"] == "patil/M75_U1.20_temperature.csv" and exp["n_points"] == 2

@@ -70,9 +70,10 @@ def test_chapters_carry_spec_parameters_notes_and_metrics(built: tuple[Path, Pat
     assert "synthetic muller spec for tests" in muller  # the spec's notes
     root = data_dir()
     if root is not None and (root / "muller").is_dir():
-        assert "RMS" in muller and "% of points in CI" in muller  # agreement metrics
+        # a smoke run is a pipeline check: no agreement metric, whatever data there is
+        assert "pipeline check: not comparable with the experiment" in muller and "RMS" not in muller
     else:  # no data directory beside this checkout: the chapter must say so
-        assert "no experimental data" in muller
+        assert "No experimental data for this case" in muller
     for case in ("link", "goldschmidt", "patil", "li_janssen"):
         assert "No experimental data for this case" in chapters[case], case
 
@@ -141,3 +142,44 @@ def test_pdf_pages_render(built: tuple[Path, Path, subprocess.CompletedProcess[s
     text = subprocess.run(["pdftotext", str(out / "report.pdf"), "-"], capture_output=True, text=True, check=True).stdout
     for title in ("Müller", "Link", "Goldschmidt", "Patil", "Li-Janssen", "Verification", "Performance", "Provenance"):
         assert title in text, title
+
+
+def _summary(html: str) -> str:
+    return html.split('<section id="summary">')[1].split("</section>")[0]
+
+
+def _comparable_campaign(root: Path, tier: str) -> Path:
+    campaign = write_campaign(root / tier, tier=tier)
+    for run_json in campaign.glob("*/*/run.json"):
+        manifest = json.loads(run_json.read_text())
+        run_json.write_text(json.dumps({**manifest, "comparable_with_experiment": tier in ("validation", "release")}))
+    return campaign
+
+
+def _muller_data(root: Path) -> Path:
+    data = root / "data"
+    (data / "muller").mkdir(parents=True)
+    for u in ("0.6", "0.9"):
+        (data / "muller" / f"U{u}_voidfraction_y16.4mm.csv").write_text(
+            "x_m,void_fraction,uncertainty\n0.01,0.5,0.02\n0.02,0.55,0.02\n0.03,0.5,0.02\n")
+    return data
+
+
+@pytest.mark.parametrize("tier", ["smoke", "validation"])
+def test_summary_opens_with_one_compact_table_per_case(tmp_path: Path, monkeypatch: pytest.MonkeyPatch, tier: str) -> None:
+    monkeypatch.setenv("HARNESS_DATA_DIR", str(_muller_data(tmp_path)))
+    campaign = _comparable_campaign(tmp_path, tier)
+    summary = _summary(build_report(campaign, tmp_path / "out", pdf=False).html.read_text())
+    captions = re.findall(r"<caption>([^<]+)</caption>", summary)
+    assert len(captions) == 5 and summary.index("<caption>") < summary.index("Every quantity")
+    compact = summary.split("Every quantity")[0]
+    rows = re.findall(r"<tr[^>]*>(.*?)</tr>", compact, re.S)
+    body = [r for r in rows if "<td" in r]
+    assert 0 < len(body) <= 30  # headline quantities only, not every monitor
+    if tier == "smoke":
+        assert compact.count("pipeline check: not comparable with the experiment") == len(body)
+        assert "RMS" not in summary
+    else:
+        muller = compact.split("</table>")[0]
+        assert muller.count("RMS") == 2 and "points agree" in muller  # U0.6, U0.9 at 16.5 mm have data
+        assert "pipeline check" not in compact

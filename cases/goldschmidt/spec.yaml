@@ -43,6 +43,9 @@ initial_bed:
   packing_fraction: 0.64
   settling_time: 2 s           # "the first 2 s ... disregarded" (ch. 5): reported t = 0
 
+# quantities the report summary opens with (canonical names, postproc/RESULTS.md)
+headline_quantities: [segregation_index]
+
 monitors:
   - {name: typeHeights, type: particleTypeHeight, quantity: mean_height, interval: 1 s}
 

@@ -67,6 +67,9 @@ initial_bed:
   origin: [-8 mm, 0 mm, -0.5 mm]  # the report's 96 x 16 mm mesh centred on the bed
   count: 10508                    # the report's model (ch. 7, 41.5 g): 43 full layers + 188 of 240
 
+# quantities the report summary opens with (canonical names, postproc/RESULTS.md)
+headline_quantities: [particle_temperature]
+
 monitors:
   - {name: meanTemperature, type: particleScalarMean, quantity: particle_temperature,
      field: temperature, interval: 0.05 s}

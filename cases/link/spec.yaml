@@ -49,6 +49,9 @@ initial_bed:
   origin: [0 mm, 0 mm, -6 mm]   # report mesh flush with x = 0, 96 mm deep centred in z
   count: 45076                  # the report's model (ch. 4): 128 full layers + 276 of 350
 
+# quantities the report summary opens with (canonical names, postproc/RESULTS.md)
+headline_quantities: [particle_vertical_velocity, particle_vertical_velocity_std]
+
 monitors:
   # 14 boxes of 11 x 10 x 12 mm across the width, centred on the jet depth (ch. 4)
   - {name: velocity_y15, type: particleVelocity, quantity: particle_velocity,

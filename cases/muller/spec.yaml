@@ -43,6 +43,9 @@ initial_bed:
   origin: [0 mm, 0 mm, -0.5 mm] # the report's 11 mm deep mesh centred on the 10 mm bed
   count: 9144                   # the report's model (ch. 3): 47 full layers + 120 of 192
 
+# quantities the report summary opens with (canonical names, postproc/RESULTS.md)
+headline_quantities: [void_fraction]
+
 monitors:
   # 2dx x 2dx boxes spanning the depth, tiling the width, centred on the mesh edge
   # nearest the experiment's elevation (report ch. 3)

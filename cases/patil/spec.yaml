@@ -56,6 +56,9 @@ initial_bed:
   height: 54 mm                  # 27 dx (75 g); the 125 g runs set 88 mm
   origin: [0 mm, 0 mm, -0.5 mm]  # the report's 16 mm deep mesh centred on the bed
 
+# quantities the report summary opens with (canonical names, postproc/RESULTS.md)
+headline_quantities: [particle_temperature]
+
 monitors:
   - {name: meanTemperature, type: particleScalarMean, quantity: particle_temperature,
      field: temperature, interval: 0.05 s}
