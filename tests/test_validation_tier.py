@@ -146,3 +146,11 @@ def test_muller_validation_mesh_and_liggghts_accepted(muller_validation: list[Pa
         assert proc.returncode == 0 and "ERROR" not in out, out[-2000:]
         atoms = re.search(r"^\s+(\d+) atoms", out, re.M)
         assert atoms and int(atoms.group(1)) == run["n_particles"], out[-2000:]
+
+
+def test_headline_quantities_are_results_quantities(specs: dict[str, CaseSpec]) -> None:
+    """The report's summary opens with them: canonical quantity names postproc writes."""
+    from postproc.run_results import UNITS
+
+    for case, spec in specs.items():
+        assert spec.headline_quantities and set(spec.headline_quantities) <= set(UNITS), case
