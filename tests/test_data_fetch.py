@@ -18,11 +18,12 @@ from typing import Iterator
 
 import pytest
 
-from harness.data import DataError, fetch, load_registry, status, two_column_csv
+from harness.data import DataError, load_registry, status, two_column_csv
 
 REPO = Path(__file__).resolve().parents[1]
 SHARED = REPO.parent / "shared" / "validation-data"
-for candidate in (Path(os.environ.get("HARNESS_DATA_DIR", "")), Path("/work/shared/validation-data"), SHARED):
+# the upstream copy beside the data ($HARNESS_DATA_DIR, else ../shared/validation-data)
+for candidate in (Path(os.environ.get("HARNESS_DATA_DIR", "")), SHARED):
     if (candidate / "upstream" / "sediFoam").is_dir():
         UPSTREAM = candidate / "upstream"
         break
@@ -93,8 +94,9 @@ def test_fetch_then_status(mirror: tuple[str, Path], tmp_path: Path) -> None:
         written = data / "muller" / entry.file
         assert hashlib.sha256(written.read_bytes()).hexdigest() == entry.sha256
         assert written.read_text().splitlines()[0] == ",".join(entry.columns)
-        if (SHARED / "muller" / entry.file).is_file():  # byte for byte the CSVs the project was given
-            assert written.read_bytes() == (SHARED / "muller" / entry.file).read_bytes()
+        given = UPSTREAM.parent / "muller" / entry.file  # type: ignore[union-attr]
+        if given.is_file():  # byte for byte the CSVs the project was given
+            assert written.read_bytes() == given.read_bytes()
     assert sorted(p.name for p in (data / "muller").iterdir()) == sorted([e.file for e in registry.files] + ["provenance.json"])
     # a second fetch downloads nothing
     again = _harness("data", "fetch", "--base-url", base_url, data_dir=data)

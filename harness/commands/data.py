@@ -3,6 +3,7 @@
 from __future__ import annotations
 
 import argparse
+import os
 import sys
 
 from harness.data import BASE_URL_ENV, DATA_DIR_ENV, DataError, data_root, fetch, status
@@ -27,7 +28,7 @@ def run(args: argparse.Namespace) -> int:
         except DataError as err:
             print(f"harness data status: error: {err}", file=sys.stderr)
             return 2
-        print(f"data directory: {root} ({'$' + DATA_DIR_ENV if DATA_DIR_ENV in __import__('os').environ else 'default'})"
+        print(f"data directory: {root} ({'$' + DATA_DIR_ENV if DATA_DIR_ENV in os.environ else 'default'})"
               + ("" if root.is_dir() else " - does not exist yet: run `harness data fetch`"))
         print(f"{'case':<12} {'file':<32} {'state':<26} source")
         for r in rows:
