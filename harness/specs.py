@@ -187,7 +187,9 @@ class Gas(_Model):
     density: Density | None = None  # incompressible cases; ideal gas: from p, W, T
     viscosity: Viscosity
     model: Literal["incompressible", "idealGas"]
-    drag_model: Literal["Gidaspow"]
+    # GidaspowBlended: MFIX-Exa's continuous Ergun/Wen-Yu blend (the report's law);
+    # GidaspowSharp: the textbook switch at eps = 0.8 (coupling/README.md, "Drag")
+    drag_model: Literal["GidaspowBlended", "GidaspowSharp"]
     thermal: Thermal | None = None
     species: Species | None = None
 

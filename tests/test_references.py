@@ -45,7 +45,7 @@ def test_ergun_textbook_case() -> None:
 def test_ergun_equals_gidaspow_ergun_branch_with_model_a() -> None:
     # Model A, fixed bed: eps dp/dx = beta (U/eps)  ->  dp/dx = beta U / eps^2.
     eps, u, d = 0.45, 0.2, 5e-4
-    beta = ref.gidaspow_beta(eps, u / eps, d, RHO_G, MU)
+    beta = ref.gidaspow_beta(eps, u / eps, d, RHO_G, MU, blended=False)
     assert beta * u / eps**2 == pytest.approx(ref.ergun_pressure_gradient(u, eps, d, RHO_G, MU), rel=1e-12)
 
 
@@ -53,7 +53,7 @@ def test_wen_yu_terminal_velocity_in_stokes_limit() -> None:
     # Re << 1: beta -> 18 mu (1-eps) eps^-2.65 / d^2, so w = w_Stokes eps^2.65
     # (to within the 0.15 Re^0.687 correction, here ~0.1 %).
     d, rho_p, eps = 1e-5, 1000.0, 0.9
-    w = ref.terminal_velocity(eps, d, rho_p, RHO_G, MU)
+    w = ref.terminal_velocity(eps, d, rho_p, RHO_G, MU, blended=False)
     expected = ref.stokes_terminal_velocity(d, rho_p, RHO_G, MU) * eps**2.65
     assert w == pytest.approx(expected, rel=2e-3)
     re = ref.reynolds(eps, RHO_G, w, d, MU)
@@ -68,13 +68,25 @@ def test_terminal_velocity_balances_net_weight() -> None:
     assert 3.0 < w < 6.0  # Re ~ 350: well below Stokes' 43 m/s
 
 
-def test_gidaspow_switch_is_at_eps_0_8() -> None:
-    below = ref.gidaspow_beta(0.7999999, 0.5, 1e-3, RHO_G, MU)
-    at = ref.gidaspow_beta(0.8, 0.5, 1e-3, RHO_G, MU)
-    # Gidaspow's law is discontinuous at the switch; the Wen-Yu side must be used at 0.8.
+def test_gidaspow_sharp_switch_is_at_eps_0_8() -> None:
+    below = ref.gidaspow_beta(0.7999999, 0.5, 1e-3, RHO_G, MU, blended=False)
+    at = ref.gidaspow_beta(0.8, 0.5, 1e-3, RHO_G, MU, blended=False)
+    # The textbook law is discontinuous at the switch; the Wen-Yu side must be used at 0.8.
     wen_yu = 0.75 * ref.wen_yu_drag_coefficient(0.8 * RHO_G * 0.5 * 1e-3 / MU) * 0.8 * 0.2 * RHO_G * 0.5 * 0.8**-2.65 / 1e-3
     assert at == pytest.approx(wen_yu, rel=1e-12)
     assert below != pytest.approx(at, rel=1e-3)
+
+
+def test_gidaspow_blend_is_the_mean_at_eps_0_8_and_continuous() -> None:
+    slip, d = 0.5, 1e-3
+    ergun = ref.ergun_beta(0.8, slip, d, RHO_G, MU)
+    wen_yu = ref.wen_yu_beta(0.8, slip, d, RHO_G, MU)
+    assert ref.gidaspow_beta(0.8, slip, d, RHO_G, MU) == pytest.approx(0.5 * (ergun + wen_yu), rel=1e-12)
+    below = ref.gidaspow_beta(0.8 - 1e-9, slip, d, RHO_G, MU)
+    above = ref.gidaspow_beta(0.8 + 1e-9, slip, d, RHO_G, MU)
+    assert above == pytest.approx(below, rel=1e-6)
+    # phi = arctan(262.5 (eps - 0.8)) / pi + 0.5: 0.0121 of Wen-Yu at eps = 0.7
+    assert ref.wen_yu_weight(0.7) == pytest.approx(0.0121202, abs=1e-7)
 
 
 def test_drag_coefficient_above_re_1000() -> None:

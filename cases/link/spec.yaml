@@ -13,7 +13,7 @@ mesh:
 
 gas:
   model: incompressible
-  drag_model: Gidaspow
+  drag_model: GidaspowBlended
   density: 1.2 kg/m3
   viscosity: 1.8e-5 Pa s
 

@@ -13,7 +13,7 @@ mesh:
 
 gas:
   model: idealGas
-  drag_model: Gidaspow
+  drag_model: GidaspowBlended
   viscosity: 1.75e-5 Pa s
   thermal:
     gas_molar_mass: 0.028013 kg/mol

@@ -4,8 +4,9 @@ Equations:
 - contact stiffness and damping: report eq. (2) (small-scale validation report,
   chapter 2) with the effective mass m_eff = m_i m_j / (m_i + m_j), and the
   linear spring-dashpot restitution e = exp(-pi eta / (2 m_eff omega_d)).
-- Gidaspow drag (DESIGN.md section 4; Gidaspow 1994): Ergun below eps = 0.8,
-  Wen-Yu with eps^-2.65 at and above.
+- Gidaspow drag (Gidaspow 1994; coupling/README.md, "Drag"): Ergun (1952) and
+  Wen & Yu (1966), blended continuously as MFIX-Exa does (the cases' law) or
+  switched sharply at eps = 0.8.
 - Ergun (1952) pressure drop per unit bed length.
 """
 
@@ -17,6 +18,7 @@ from scipy.optimize import brentq
 
 GRAVITY = 9.81
 GIDASPOW_SWITCH = 0.8
+GIDASPOW_BLEND_SLOPE = 262.5  # 150 x 1.75
 
 
 def sphere_volume(diameter: float) -> float:
@@ -73,15 +75,15 @@ def wen_yu_drag_coefficient(re: float) -> float:
     return 24.0 / re * (1.0 + 0.15 * re**0.687)
 
 
-def gidaspow_beta(
-    void_fraction: float, slip: float, diameter: float, rho_gas: float, mu_gas: float
-) -> float:
-    """Interphase momentum coefficient beta (kg m^-3 s^-1, per unit mixture volume)."""
+def ergun_beta(void_fraction: float, slip: float, diameter: float, rho_gas: float, mu_gas: float) -> float:
+    """Ergun (1952) beta = 150 (1-eps)^2 mu / (eps d^2) + 1.75 (1-eps) rho |u-v| / d."""
     eps = void_fraction
-    if eps < GIDASPOW_SWITCH:
-        return 150.0 * (1.0 - eps) ** 2 * mu_gas / (eps * diameter**2) + 1.75 * (
-            1.0 - eps
-        ) * rho_gas * slip / diameter
+    return 150.0 * (1.0 - eps) ** 2 * mu_gas / (eps * diameter**2) + 1.75 * (1.0 - eps) * rho_gas * slip / diameter
+
+
+def wen_yu_beta(void_fraction: float, slip: float, diameter: float, rho_gas: float, mu_gas: float) -> float:
+    """Wen & Yu (1966) beta = 0.75 Cd eps (1-eps) rho |u-v| eps^-2.65 / d."""
+    eps = void_fraction
     if slip <= 0.0:
         # Limit slip -> 0 of the Stokes branch: 0.75 * 24 mu (1-eps) eps^-2.65 / d^2.
         return 18.0 * mu_gas * (1.0 - eps) * eps**-2.65 / diameter**2
@@ -89,11 +91,33 @@ def gidaspow_beta(
     return 0.75 * cd * eps * (1.0 - eps) * rho_gas * slip * eps**-2.65 / diameter
 
 
-def particle_drag_force(
-    void_fraction: float, slip: float, diameter: float, rho_gas: float, mu_gas: float
+def wen_yu_weight(void_fraction: float, blended: bool = True) -> float:
+    """Weight phi of Wen-Yu in Gidaspow's beta = (1 - phi) beta_Ergun + phi beta_WenYu:
+    MFIX-Exa's blend phi = arctan(262.5 (eps - 0.8)) / pi + 0.5 (`GidaspowBlended`, the
+    cases' law), or the textbook step at eps = 0.8 (`GidaspowSharp`, Wen-Yu at 0.8)."""
+    if blended:
+        return math.atan(GIDASPOW_BLEND_SLOPE * (void_fraction - GIDASPOW_SWITCH)) / math.pi + 0.5
+    return 0.0 if void_fraction < GIDASPOW_SWITCH else 1.0
+
+
+def gidaspow_beta(
+    void_fraction: float, slip: float, diameter: float, rho_gas: float, mu_gas: float, blended: bool = True
 ) -> float:
-    """Drag on one particle, F = beta V_p / (1 - eps) |u - v| (DESIGN.md section 4)."""
-    beta = gidaspow_beta(void_fraction, slip, diameter, rho_gas, mu_gas)
+    """Interphase momentum coefficient beta (kg m^-3 s^-1, per unit mixture volume)."""
+    phi = wen_yu_weight(void_fraction, blended)
+    beta = 0.0
+    if phi < 1.0:
+        beta += (1.0 - phi) * ergun_beta(void_fraction, slip, diameter, rho_gas, mu_gas)
+    if phi > 0.0:
+        beta += phi * wen_yu_beta(void_fraction, slip, diameter, rho_gas, mu_gas)
+    return beta
+
+
+def particle_drag_force(
+    void_fraction: float, slip: float, diameter: float, rho_gas: float, mu_gas: float, blended: bool = True
+) -> float:
+    """Drag on one particle, F = beta V_p / (1 - eps) |u - v| (coupling/README.md, "Drag")."""
+    beta = gidaspow_beta(void_fraction, slip, diameter, rho_gas, mu_gas, blended)
     return beta * sphere_volume(diameter) / (1.0 - void_fraction) * slip
 
 
@@ -104,13 +128,14 @@ def terminal_velocity(
     rho_gas: float,
     mu_gas: float,
     gravity: float = GRAVITY,
+    blended: bool = True,
 ) -> float:
     """Settling speed where drag balances weight minus the pressure-gradient
     (buoyancy) force V_p rho_gas g of hydrostatic gas: solved with brentq."""
     net_weight = (rho_particle - rho_gas) * sphere_volume(diameter) * gravity
 
     def residual(slip: float) -> float:
-        return particle_drag_force(void_fraction, slip, diameter, rho_gas, mu_gas) - net_weight
+        return particle_drag_force(void_fraction, slip, diameter, rho_gas, mu_gas, blended) - net_weight
 
     upper = 1.0
     while residual(upper) < 0.0:

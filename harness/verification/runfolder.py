@@ -65,6 +65,8 @@ class VerificationCase:
     # differ by round-off rather than by solver tolerance.
     solver_tolerance: float = 1e-8
     p_rel_tol: float = 0.01
+    # The cases' drag law; a check of one branch (Ergun) selects GidaspowSharp
+    drag_model: str = "GidaspowBlended"
 
     @property
     def dem_time_step(self) -> float:
@@ -249,7 +251,7 @@ muGas  [1 -1 -1 0 0 0 0] {case.mu_gas:.10g};
     _foam(folder / "constant/couplingProperties", "dictionary", "couplingProperties", f"""
 demScript           in.liggghts;
 demTimeStep         {case.dem_time_step:.10g};
-dragModel           Gidaspow;
+dragModel           {case.drag_model};
 voidFractionModel   divided;
 couplingInterval    1;
 conservationLog     {'yes' if case.conservation_log else 'no'};

@@ -1,31 +1,50 @@
 #include "Gidaspow.H"
-#include "addToRunTimeSelectionTable.H"
 #include "mathematicalConstants.H"
 
-namespace Foam
-{
-namespace cfdDem
-{
-    defineTypeNameAndDebug(Gidaspow, 0);
-    addToRunTimeSelectionTable(dragModel, Gidaspow, dictionary);
-}
-}
-
-Foam::cfdDem::Gidaspow::Gidaspow
+void Foam::cfdDem::Gidaspow::rejectCoeffs
 (
     const dictionary& couplingDict,
-    scalar rhoGas,
-    scalar muGas
+    const word& name
 )
-:
-    dragModel(rhoGas, muGas)
 {
-    if (couplingDict.found(typeName + "Coeffs"))
+    if (couplingDict.found(name + "Coeffs"))
     {
         FatalIOErrorInFunction(couplingDict)
-            << "Gidaspow has no coefficients: remove " << typeName << "Coeffs"
+            << name << " has no coefficients: remove " << name << "Coeffs"
             << exit(FatalIOError);
     }
+}
+
+
+Foam::scalar Foam::cfdDem::Gidaspow::ergunKbyV
+(
+    scalar eps,
+    scalar slip,
+    scalar d,
+    scalar rho
+) const
+{
+    // Ergun (1952), beta/(1-eps)
+    return 150.0*(1.0 - eps)*muGas_/(eps*d*d) + 1.75*rho*slip/d;
+}
+
+
+Foam::scalar Foam::cfdDem::Gidaspow::wenYuKbyV
+(
+    scalar eps,
+    scalar slip,
+    scalar d,
+    scalar rho
+) const
+{
+    // Wen & Yu (1966), beta/(1-eps)
+    const scalar Re = eps*rho*slip*d/muGas_;
+    const scalar f = std::pow(eps, -2.65);
+    if (Re < 1000.0)
+    {
+        return 18.0*muGas_*(1.0 + 0.15*std::pow(Re, 0.687))*f/(d*d);
+    }
+    return 0.75*0.44*eps*rho*slip*f/d;
 }
 
 
@@ -39,30 +58,18 @@ Foam::scalar Foam::cfdDem::Gidaspow::K
 ) const
 {
     using constant::mathematical::pi;
-    const scalar lo = epsMin;
-    eps = min(max(eps, lo), 1.0);
-    const scalar Vp = pi*d*d*d/6.0;
-    scalar KbyV;
-    if (eps < epsSwitch)
+    eps = min(max(eps, epsMin), 1.0);
+    const scalar phi = wenYuWeight(eps);
+    scalar KbyV = 0;
+    if (phi < 1)
     {
-        // Ergun (1952), beta/(1-eps)
-        KbyV = 150.0*(1.0 - eps)*muGas_/(eps*d*d) + 1.75*rho*slip/d;
+        KbyV += (1.0 - phi)*ergunKbyV(eps, slip, d, rho);
     }
-    else
+    if (phi > 0)
     {
-        // Wen & Yu (1966), beta/(1-eps)
-        const scalar Re = eps*rho*slip*d/muGas_;
-        const scalar f = std::pow(eps, -2.65);
-        if (Re < 1000.0)
-        {
-            KbyV = 18.0*muGas_*(1.0 + 0.15*std::pow(Re, 0.687))*f/(d*d);
-        }
-        else
-        {
-            KbyV = 0.75*0.44*eps*rho*slip*f/d;
-        }
+        KbyV += phi*wenYuKbyV(eps, slip, d, rho);
     }
-    return KbyV*Vp;
+    return KbyV*pi*d*d*d/6.0;
 }
 
 // ************************************************************************* //
