@@ -53,7 +53,8 @@ def _case() -> SolverCase:
     pos = np.array([(x, y, z) for y in ys for z in zs for x in xs])
     return SolverCase(cells=CELLS, dx=DX, positions=pos, diameter=D_P, u_superficial=U_SUP, end_time=END,
                       write_interval=END, max_delta_t=5e-4, frozen=True, gas_slip_walls=True,
-                      function_objects=patch_average("inletPressure", "p", "inlet"))
+                      function_objects=patch_average("inletPressure", "p", "inlet"),
+                      drag_model="GidaspowSharp")  # Wen-Yu exactly at eps 0.887
 
 
 @pytest.fixture(scope="module")
@@ -87,9 +88,13 @@ def _layer_flux(folder: Path) -> np.ndarray:
 
 
 def test_inlet_half_cell_carries_its_pressure_drop(frozen_bed: tuple[Path, SolverCase]) -> None:
-    """The half cell next to the inlet falls like the bed interior: about half the drop
-    of the first interior face (before the fix: zero). Measured 1.2x half of it; the
-    whole bed is within 10 % of Wen-Yu (bed-top cell included)."""
+    """The half cell next to the inlet falls like the bed interior: half the drop of
+    the first interior face, which is Wen-Yu's (measured: 0.9998 and 1.0002). Before:
+    zero (HbyA_b = U_b), then 1.12x with the first face 1.13x, an excess of
+    0.15 rho U_sup^2 (measured at U_sup 0.15, 0.3, 0.6 m/s, independent of dt): the
+    momentum matrix saw the superficial U_sup at the inlet instead of U_sup/eps
+    (coupling/README.md, "Inlet"). The bed drop (inlet face to the first empty cell
+    centre) is 3 cells of Wen-Yu less the momentum the gas loses at the bed surface."""
     folder, case = frozen_bed
     eps = _layers(folder, "voidfraction")
     assert eps[:3] == pytest.approx(1 - math.pi / 6 * D_P**3 / DX**3, rel=1e-9), eps[:4]
@@ -97,10 +102,12 @@ def test_inlet_half_cell_carries_its_pressure_drop(frozen_bed: tuple[Path, Solve
     dynamic = _layers(folder, "p") + RHO_G * G * DX * (np.arange(CELLS[1]) + 0.5)
     inlet_half = _inlet_pressure(folder) - dynamic[0]
     first_face = dynamic[0] - dynamic[1]
-    assert inlet_half == pytest.approx(0.5 * first_face, rel=0.3), (inlet_half, first_face)
+    per_cell = wen_yu_gradient(U_SUP, eps[0]) * DX
+    assert inlet_half == pytest.approx(0.5 * first_face, rel=5e-3), (inlet_half, first_face)
+    assert first_face == pytest.approx(per_cell, rel=5e-3), (first_face, per_cell)
     bed = _inlet_pressure(folder) - dynamic[4]
-    expected = wen_yu_gradient(U_SUP, eps[0]) * 3 * DX
-    assert bed == pytest.approx(expected, rel=0.1), f"bed drop {bed:.4f} Pa, Wen-Yu {expected:.4f} Pa"
+    expected = 3 * per_cell - RHO_G * U_SUP * (U_SUP / eps[0] - U_SUP)
+    assert bed == pytest.approx(expected, rel=1e-2), f"bed drop {bed:.4f} Pa, Wen-Yu less momentum {expected:.4f} Pa"
 
 
 def test_first_layer_gas_velocity_carries_the_inflow(frozen_bed: tuple[Path, SolverCase]) -> None:
@@ -111,14 +118,25 @@ def test_first_layer_gas_velocity_carries_the_inflow(frozen_bed: tuple[Path, Sol
 
 
 def test_domain_momentum_balance(frozen_bed: tuple[Path, SolverCase]) -> None:
+    """A (p_in - rho_g g L_y) = F_y - B - rho_g U_sup A (u_in - u_out): the gas enters
+    the bed at u_in = U_sup/eps and leaves above it at U_sup, so it loses momentum
+    (0.0137 Pa here, 7 % of the bed drop). Measured 1.3 %: the fluid force misses
+    part of the top bed layer's pressure-gradient force, whose cell gradient is the
+    mean of its face gradients across the bed surface (coupling/README.md, "Known
+    limits"); the pressure drop itself is 3 cells of Wen-Yu less the momentum to
+    0.01 %. Before the inlet U_b fix the balance without the momentum term held to
+    1.1 % only because an inlet excess of 0.15 rho U_sup^2 nearly cancelled it."""
     folder, case = frozen_bed
     header, rows = read_csv(folder / "monitors/conservation.csv")
     fy = rows[-1][header.index("fluid_force_y")]
     area = case.box[0] * case.box[2]
     buoyancy = RHO_G * G * case.particle_volume()
+    eps_in = _layers(folder, "voidfraction")[0]
+    momentum = RHO_G * U_SUP * area * (U_SUP / eps_in - U_SUP)
     lhs = area * (_inlet_pressure(folder) - RHO_G * G * case.box[1])
     assert fy > 0
-    assert lhs == pytest.approx(fy - buoyancy, rel=1.5e-2), f"A dp {lhs:.6g} N vs F_y - B {fy - buoyancy:.6g} N"
+    assert lhs == pytest.approx(fy - buoyancy - momentum, rel=1.5e-2), (
+        f"A dp {lhs:.6g} N vs F_y - B - mdot du {fy - buoyancy - momentum:.6g} N")
 
 
 # --- a packed bed with a sharp surface (issue 3: cell velocity where eps varies) -----------
@@ -149,7 +167,8 @@ def _sharp_case() -> SolverCase:
                     for x in q for y in q for z in q])
     return SolverCase(cells=SHARP_CELLS, dx=DX, positions=pos, diameter=SHARP_D, u_superficial=SHARP_U,
                       end_time=SHARP_END, write_interval=SHARP_END, max_delta_t=5e-4, frozen=True,
-                      gas_slip_walls=True, function_objects=patch_average("inletPressure", "p", "inlet"))
+                      gas_slip_walls=True, function_objects=patch_average("inletPressure", "p", "inlet"),
+                      drag_model="GidaspowSharp")  # Ergun exactly at eps 0.618
 
 
 @pytest.fixture(scope="module")
@@ -185,8 +204,11 @@ def test_plug_flow_cell_velocity_where_eps_jumps(sharp_bed: Path) -> None:
 
 
 def test_sharp_bed_surface_carries_ergun(sharp_bed: Path) -> None:
-    """Bed drop (inlet face to the first empty layer, hydrostatic part removed) and the
-    fluid force on the bed within 5 % of Ergun at the bed's eps."""
+    """Bed drop (inlet face to the first empty layer, hydrostatic part removed) within
+    1 % of Ergun at the bed's eps (measured 0.997: the gas decelerating at the surface
+    regains 0.7 %), and the fluid force on the bed within 5 % (measured 0.976: the top
+    layer's pressure-gradient force, coupling/README.md "Known limits"). Before the
+    series face flux: 0.982 and 0.975, the surface face 23 % under a half cell."""
     eps = _sharp_layers(sharp_bed, "voidfraction")[0]
     dynamic = _sharp_layers(sharp_bed, "p") + RHO_G * G * DX * (np.arange(SHARP_CELLS[1]) + 0.5)
     height = SHARP_LAYERS * DX
@@ -196,7 +218,7 @@ def test_sharp_bed_surface_carries_ergun(sharp_bed: Path) -> None:
     header, rows = read_csv(sharp_bed / "monitors/conservation.csv")
     case = _sharp_case()
     drag = rows[-1][header.index("fluid_force_y")] - RHO_G * G * case.particle_volume()
-    assert bed == pytest.approx(expected, rel=0.05), f"bed drop {bed:.4f} Pa, Ergun {expected:.4f} Pa"
+    assert bed == pytest.approx(expected, rel=0.01), f"bed drop {bed:.4f} Pa, Ergun {expected:.4f} Pa"
     assert drag / area == pytest.approx(expected, rel=0.05), f"F/A {drag / area:.4f} Pa, Ergun {expected:.4f} Pa"
 
 
@@ -238,15 +260,16 @@ def test_ideal_gas_plug_flow_cell_velocity(ideal_gas_column: tuple[Path, float])
 
 
 def test_ideal_gas_inlet_half_cell_carries_its_pressure_drop(ideal_gas_column: tuple[Path, float]) -> None:
-    """Uniform bed from the inlet up: the inlet half cell falls by about half an interior
-    cell's drop (with HbyA_b = U_b the inlet face gradient is only rho g). Measured 0.65
-    of an interior face drop, and the first interior face 1.15x the others: an excess of
-    about 3 % of the column's drop next to the inlet, not explained yet."""
+    """Uniform bed from the inlet up: the inlet half cell falls by half an interior
+    cell's drop (with HbyA_b = U_b the inlet face gradient is only rho g) and every
+    face as the interior ones. Before the inlet U_b fix (coupling/README.md, "Inlet")
+    the half cell fell 0.65 of a face drop and the first interior face 1.15x the
+    others: the momentum matrix saw U_sup instead of U_sup/eps at the inlet."""
     folder, _ = ideal_gas_column
     p = np.array(read_internal_scalar_field(folder / f"{RHO_END:g}" / "p"))
     rho = 101325.0 * 0.028013 / (8.314462618 * 293.15)
     dynamic = p + rho * G * 2e-3 * (np.arange(10) + 0.5)
     faces = dynamic[:-1] - dynamic[1:]
     inlet_half = _inlet_pressure(folder) - dynamic[0]
-    assert faces[2:8] == pytest.approx(faces[2], rel=0.02), faces
-    assert 0.4 * faces[2] < inlet_half < 0.7 * faces[2], (inlet_half, faces[:3])
+    assert faces[0:8] == pytest.approx(faces[2], rel=0.02), faces
+    assert inlet_half == pytest.approx(0.5 * faces[2], rel=0.02), (inlet_half, faces[:3])

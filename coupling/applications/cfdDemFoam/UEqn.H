@@ -3,14 +3,15 @@
 //     = -eps grad(p)/rho + eps g - (Ksl/rho)(u - KslUp/Ksl)
 // The drag is semi-implicit (Sp on u); pressure and gravity enter through
 // face fluxes (phiForces, Dp) as in the pressure equation.
+// eps is the gas volume fraction bounded below (epsGas, cfdDem::gasVoidFraction).
 surfaceScalarField epsPhi("epsPhi", epsf*phi);
 
 fvVectorMatrix UEqn
 (
-    fvm::ddt(eps, U) + fvm::div(epsPhi, U)
-  - fvm::Sp(fvc::ddt(eps) + fvc::div(epsPhi), U)
+    fvm::ddt(epsGas, U) + fvm::div(epsPhi, U)
+  - fvm::Sp(fvc::ddt(epsGas) + fvc::div(epsPhi), U)
   - fvm::laplacian(epsf*nuGas, U)
-  - fvc::div((eps*nuGas)*dev2(T(fvc::grad(U))))
+  - fvc::div((epsGas*nuGas)*dev2(T(fvc::grad(U))))
   + fvm::Sp(Ksl/rhoGas, U)
  ==
     KslUp/rhoGas
@@ -24,7 +25,7 @@ volScalarField rAU(1.0/UEqn.A());
 // the pressure drop of its last packed half cell
 surfaceScalarField rAUf
 (
-    "rAUf", cfdDem::seriesInterpolate(sqr(eps)*rAU)/sqr(epsf)
+    "rAUf", cfdDem::seriesInterpolate(sqr(epsGas)*rAU)/sqr(epsf)
 );
 
 // Flux coefficient of snGrad(p): the face velocity sees -eps grad(p)/rho
@@ -44,5 +45,5 @@ if (pimple.momentumPredictor())
             (phiForces - Dp*fvc::snGrad(p)*mesh.magSf())/rAUf
         )
     );
-    inletVelocity.correct(U, eps);
+    inletVelocity.correct(U, epsGas);
 }

@@ -41,6 +41,7 @@ Usage
 #include "superficialInletVelocity.H"
 #include "inletHbyA.H"
 #include "seriesInterpolate.H"
+#include "gasVoidFraction.H"
 #include "gasStepControl.H"
 
 // * * * * * * * * * * * * * * * * * * * * * * * * * * * * * * * * * * * * * //
@@ -72,10 +73,11 @@ int main(int argc, char *argv[])
     {
         auto s = timer.scope(cfdDem::couplingTimer::coupling);
         exchange.depositVolume(eps);
-        eps.oldTime();
-        epsf = fvc::interpolate(eps);
+        gasEps.update(eps);
+        epsGas.oldTime();
+        epsf = fvc::interpolate(epsGas);
         inletVelocity.update();
-        inletVelocity.correct(U, eps);
+        inletVelocity.correct(U, epsGas);
         if (!phiWasRead)
         {
             phi = fvc::flux(U);
@@ -142,9 +144,10 @@ int main(int argc, char *argv[])
         {
             auto s = timer.scope(cfdDem::couplingTimer::coupling);
             exchange.depositVolume(eps);
-            epsf = fvc::interpolate(eps);
+            gasEps.update(eps);
+            epsf = fvc::interpolate(epsGas);
             inletVelocity.update();
-            inletVelocity.correct(U, eps);
+            inletVelocity.correct(U, epsGas);
             exchange.updateDrag(U, eps, Ksl, KslUp);
         }
 

@@ -68,7 +68,11 @@ volScalarField eps
     dimensionedScalar("one", dimless, 1.0),
     zeroGradientFvPatchScalarField::typeName
 );
-surfaceScalarField epsf("epsf", fvc::interpolate(eps));
+// The gas equations use the deposited eps bounded below by the random close
+// packing (cfdDem::gasVoidFraction); particles, drag and monitors use eps
+cfdDem::gasVoidFraction gasEps(eps);
+const volScalarField& epsGas = gasEps.field();
+surfaceScalarField epsf("epsf", fvc::interpolate(epsGas));
 
 #include "createPhi.H"
 const bool phiWasRead = phi.headerOk();

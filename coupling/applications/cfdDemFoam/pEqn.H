@@ -6,10 +6,22 @@
     // Inlets and jets: HbyA of the adjacent cell (coupling/README.md, "Inlet")
     cfdDem::extrapolateInletHbyA(HbyA, U);
 
+    // Pressure-free face flux of two half cells in series, consistent with
+    // the face conductance eps_f^2 rAU_f (cfdDem::seriesFlux; coupling/
+    // README.md): superficial eps_f phiHbyA = k_f reverseLinear(H/eps) . S_f,
+    // its time term corrected with the old face flux (cfdDem::seriesDdtCorr)
     surfaceScalarField phiHbyA
     (
         "phiHbyA",
-        fvc::flux(HbyA) + epsf*rAUf*fvc::ddtCorr(U, phi)
+        (
+            cfdDem::seriesFlux(epsGas*HbyA, sqr(epsGas)*rAU, sqr(epsf)*rAUf)
+          + cfdDem::seriesDdtCorr
+            (
+                epsGas.oldTime()*U.oldTime(),
+                fvc::interpolate(epsGas.oldTime())*phi.oldTime(),
+                epsGas, sqr(epsf)*rAUf
+            )
+        )/epsf
     );
     phiHbyA += phiForces;
 
@@ -22,7 +34,7 @@
         (
             fvm::laplacian(epsf*Dp, p)
          ==
-            fvc::ddt(eps) + fvc::div(epsf*phiHbyA)
+            fvc::ddt(epsGas) + fvc::div(epsf*phiHbyA)
         );
 
         pEqn.setReference(pRefCell, pRefValue);
@@ -41,9 +53,9 @@
             // packed cell's velocity 25-50 % low in a uniform plug flow
             U.primitiveFieldRef() =
                 fvc::reconstruct(epsf*phi)().primitiveField()
-               /eps.primitiveField();
+               /epsGas.primitiveField();
             U.correctBoundaryConditions();
-            inletVelocity.correct(U, eps);
+            inletVelocity.correct(U, epsGas);
         }
     }
 }

@@ -15,7 +15,7 @@ if (solveEnergy)
 
     fvScalarMatrix EEqn
     (
-        fvm::ddt(eps, rho, he)
+        fvm::ddt(epsGas, rho, he)
       + fvm::div(epsPhi, he, "div(epsPhi,h)")
       - fvm::laplacian(epsf*fvc::interpolate(thermo.alpha()), he)
      ==

@@ -4,16 +4,17 @@
 //     = -eps grad p + eps rho g - Ksl (u - KslUp/Ksl)
 // The bracket equals the adsorption mass source Sm by continuity, so mass
 // leaves the gas with the gas velocity. Drag semi-implicit; pressure and
-// gravity enter through face fluxes (pEqn.H).
+// gravity enter through face fluxes (pEqn.H). eps is the gas volume fraction
+// bounded below (epsGas, cfdDem::gasVoidFraction).
 surfaceScalarField epsPhi("epsPhi", epsf*phi);
 const volScalarField mu(thermo.mu());
 
 fvVectorMatrix UEqn
 (
-    fvm::ddt(eps, rho, U) + fvm::div(epsPhi, U)
-  - fvm::Sp(fvc::ddt(eps, rho) + fvc::div(epsPhi), U)
+    fvm::ddt(epsGas, rho, U) + fvm::div(epsPhi, U)
+  - fvm::Sp(fvc::ddt(epsGas, rho) + fvc::div(epsPhi), U)
   - fvm::laplacian(epsf*fvc::interpolate(mu), U)
-  - fvc::div((eps*mu)*dev2(T(fvc::grad(U))))
+  - fvc::div((epsGas*mu)*dev2(T(fvc::grad(U))))
   + fvm::Sp(Ksl, U)
  ==
     KslUp
@@ -26,7 +27,7 @@ volScalarField rAU(1.0/UEqn.A());
 // of the two half cells in series (cfdDem::seriesInterpolate, as cfdDemFoam)
 surfaceScalarField rhorAUf
 (
-    "rhorAUf", cfdDem::seriesInterpolate(sqr(eps)*rho*rAU)/sqr(epsf)
+    "rhorAUf", cfdDem::seriesInterpolate(sqr(epsGas)*rho*rAU)/sqr(epsf)
 );
 surfaceScalarField rhof("rhof", fvc::interpolate(rho));
 
@@ -44,5 +45,5 @@ if (pimple.momentumPredictor())
      ==
         fvc::reconstruct((phig - Dp*fvc::snGrad(p)*mesh.magSf())/rhorAUf)
     );
-    inletVelocity.correct(U, eps);
+    inletVelocity.correct(U, epsGas);
 }

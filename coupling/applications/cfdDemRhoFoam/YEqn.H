@@ -10,7 +10,7 @@ if (solveSpecies)
         volScalarField& Yi = Y[i];
         fvScalarMatrix YiEqn
         (
-            fvm::ddt(eps, rho, Yi)
+            fvm::ddt(epsGas, rho, Yi)
           + fvm::div(epsPhi, Yi, "div(epsPhi,Yi)")
           - fvm::laplacian(epsRhoD, Yi)
         );

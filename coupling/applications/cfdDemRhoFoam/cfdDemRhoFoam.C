@@ -45,6 +45,7 @@ Usage
 #include "superficialInletVelocity.H"
 #include "inletHbyA.H"
 #include "seriesInterpolate.H"
+#include "gasVoidFraction.H"
 #include "gasStepControl.H"
 #include "heatTransferModel.H"
 #include "adsorptionModel.H"
@@ -101,7 +102,7 @@ int main(int argc, char *argv[])
             thermalLogIndex = index;
         }
         const scalarField& V = mesh.V().field();
-        const scalarField epsRhoV(eps.primitiveField()*rho.primitiveField()*V);
+        const scalarField epsRhoV(epsGas.primitiveField()*rho.primitiveField()*V);
         const scalar gasEnthalpy = gSum(epsRhoV*thermo.he().primitiveField());
         const scalar gasMass = gSum(epsRhoV);
         const scalar feedMass =
@@ -135,10 +136,11 @@ int main(int argc, char *argv[])
     {
         auto s = timer.scope(cfdDem::couplingTimer::coupling);
         exchange.depositVolume(eps);
-        eps.oldTime();
-        epsf = fvc::interpolate(eps);
+        gasEps.update(eps);
+        epsGas.oldTime();
+        epsf = fvc::interpolate(epsGas);
         inletVelocity.update();
-        inletVelocity.correct(U, eps);
+        inletVelocity.correct(U, epsGas);
         if (!phiWasRead)
         {
             phi = fvc::interpolate(rho)*fvc::flux(U);
@@ -216,9 +218,10 @@ int main(int argc, char *argv[])
         {
             auto s = timer.scope(cfdDem::couplingTimer::coupling);
             exchange.depositVolume(eps);
-            epsf = fvc::interpolate(eps);
+            gasEps.update(eps);
+            epsf = fvc::interpolate(epsGas);
             inletVelocity.update();
-            inletVelocity.correct(U, eps);
+            inletVelocity.correct(U, epsGas);
             exchange.updateDrag(U, eps, Ksl, KslUp, &rho);
             thermalExchange.prepare
             (

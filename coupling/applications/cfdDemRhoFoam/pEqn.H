@@ -9,10 +9,22 @@
     // Inlets and jets: HbyA of the adjacent cell (coupling/README.md, "Inlet")
     cfdDem::extrapolateInletHbyA(HbyA, U);
 
+    // Pressure-free face mass flux of two half cells in series, consistent
+    // with the conductance eps_f^2 (rho rAU)_f (cfdDem::seriesFlux, as
+    // cfdDemFoam): superficial eps_f phiHbyA = k_f reverseLinear(H/eps) . S_f,
+    // its time term corrected with the old face flux (cfdDem::seriesDdtCorr)
     surfaceScalarField phiHbyA
     (
         "phiHbyA",
-        rhof*fvc::flux(HbyA) + epsf*rhorAUf*fvc::ddtCorr(rho, U, phi)
+        (
+            cfdDem::seriesFlux(epsGas*rho*HbyA, sqr(epsGas)*rho*rAU, sqr(epsf)*rhorAUf)
+          + cfdDem::seriesDdtCorr
+            (
+                epsGas.oldTime()*rho.oldTime()*U.oldTime(),
+                fvc::interpolate(epsGas.oldTime())*phi.oldTime(),
+                epsGas, sqr(epsf)*rhorAUf
+            )
+        )/epsf
     );
     phiHbyA += phig;
 
@@ -21,7 +33,7 @@
 
     fvScalarMatrix pDDtEqn
     (
-        fvc::ddt(eps, rho) + eps*psi*correction(fvm::ddt(p))
+        fvc::ddt(epsGas, rho) + epsGas*psi*correction(fvm::ddt(p))
       + fvc::div(epsf*phiHbyA)
      ==
         Sm
@@ -49,9 +61,9 @@
     const volScalarField rhoNew(thermo.rho());
     U.primitiveFieldRef() =
         fvc::reconstruct(epsf*phi)().primitiveField()
-       /(eps.primitiveField()*rhoNew.primitiveField());
+       /(epsGas.primitiveField()*rhoNew.primitiveField());
     U.correctBoundaryConditions();
-    inletVelocity.correct(U, eps);
+    inletVelocity.correct(U, epsGas);
 
     // Enthalpy, species and continuity convect with the corrected flux
     epsPhi = epsf*phi;

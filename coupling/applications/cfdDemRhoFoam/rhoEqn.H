@@ -4,7 +4,7 @@
 {
     fvScalarMatrix rhoEqn
     (
-        fvm::ddt(eps, rho) + fvc::div(epsf*phi)
+        fvm::ddt(epsGas, rho) + fvc::div(epsf*phi)
      ==
         Sm
     );
