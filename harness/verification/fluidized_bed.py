@@ -13,11 +13,13 @@ p(0) = 1.5 p_0 - 0.5 p_1 (layer means of probes at cell centres), not read from
 the inlet face: before solver commit 81146d0 the face held the first cell's value
 and missed the bed's half-cell drop (11 % low here).
 
-Measured (solver of 15:14): the momentum-corrected fluid force is 0.93-0.94 x
-the weight in the first 0.2 s (the loose packing falls first), then 0.96-0.98;
-the remaining 2-3.5 % is carried by the floor (about 40 of 1326 particles lie
-on the distributor; frictionless side walls change nothing), so this check
-passes with only ~0.5 % margin. Window [0.4, 1.0] s.
+Measured with the series face flux and the inlet U_b fix (coupling/README.md):
++0.62 % (73.92 vs 73.47 Pa), the fluid force on the particles less dP/dt 0.985 x
+the weight (the rest carried by the floor: particles resting on the
+distributor), 5 gas cells clamped at the eps floor over 2005 gas steps. Before:
+the fluid force 0.96-0.98 x the weight and the pressure 2-3.5 % low (the
+inlet's momentum matrix saw U_sup, not U_sup/eps, and the bed surface faces
+passed flux with too little pressure drop). Window [0.4, 1.0] s.
 """
 
 from __future__ import annotations
@@ -35,7 +37,7 @@ from harness.verification.solver import (
 )
 
 NAME = "fluidized_bed_pressure_drop"
-TOL = 0.03
+TOL = 0.015
 END_TIME = 1.0
 U_IN = 0.9
 FRICTION_PW = 0.1  # 0 gives the same balance (0.965 vs 0.976 x weight): the deficit is the floor, not wall friction
