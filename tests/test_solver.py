@@ -5,6 +5,7 @@ and resumes from its last written time without duplicate monitor samples."""
 from __future__ import annotations
 
 import json
+import math
 import re
 from dataclasses import replace
 from pathlib import Path
@@ -13,7 +14,7 @@ import numpy as np
 import pytest
 
 from fixtures.solver_case import SolverCase, write_case
-from fixtures.solver_run import prepare_and_solve, read_csv
+from fixtures.solver_run import prepare_and_solve, read_csv, read_internal_scalar_field
 
 pytestmark = pytest.mark.integration
 
@@ -173,3 +174,34 @@ def test_gas_step_recovers_after_landing_on_a_write_time(tmp_path: Path) -> None
     for i in landings:
         assert STEP_DEM in steps[i + 1:i + 3], f"DEM steps per gas step {steps}"
     assert steps[:3] == [STEP_DEM] * 3, steps
+
+
+# --- gas volume fraction floor (issue 10) -------------------------------------------------
+
+
+@pytest.mark.timeout(300)
+def test_over_packed_cell_is_clamped_for_the_gas_and_logged(tmp_path: Path) -> None:
+    """Six overlapping 1.2 mm particles near the centre of one 2 mm cell (all
+    satellites inside it): deposited eps = 1 - 6 V_p / V_c = 0.321 < 0.36, so the gas
+    equations use 0.36 there (coupling/README.md, "Gas volume fraction floor"); five in
+    another cell give 0.434, not clamped. The log names the count at start and at each
+    write, the written voidfraction keeps the deposited value and the run stays finite."""
+    d, dx = 1.2e-3, 2e-3
+    offsets = 1e-4 * np.array([(0, 0, 0), (1, 0, 0), (-1, 0, 0), (0, 1, 0), (0, -1, 0), (0, 0, 1)])
+    packed = np.array([dx / 2, dx / 2, dx / 2]) + offsets
+    loose = np.array([dx / 2, 2.5 * dx, dx / 2]) + offsets[:5]
+    case = SolverCase(cells=(2, 4, 2), dx=dx, positions=np.vstack([packed, loose]), diameter=d,
+                      u_superficial=0.05, end_time=0.002, write_interval=0.001, max_delta_t=2.5e-4,
+                      frozen=True, gas_slip_walls=True, conservation_log=False)
+    folder = write_case(tmp_path / "run", case)
+    proc = prepare_and_solve(folder, 1)
+    lines = re.findall(r"Gas voidfraction floor 0\.36: (\d+) cells clamped \(deposited min (\S+)\)", proc.stdout)
+    assert len(lines) == 3, proc.stdout[-2000:]  # start and two write times
+    eps_packed = 1 - 6 * math.pi / 6 * d**3 / dx**3
+    for count, eps_min in lines:
+        assert int(count) == 1
+        assert float(eps_min) == pytest.approx(eps_packed, rel=1e-9)
+    written = np.array(read_internal_scalar_field(folder / "0.002" / "voidfraction"))
+    assert written.min() == pytest.approx(eps_packed, rel=1e-9)
+    assert np.sum(written < 0.36) == 1
+    assert re.search(r"since the last write at most 1 per step, (\d+) cell-steps in \1 gas steps", proc.stdout)
