@@ -64,10 +64,10 @@ class Mutation:
 MUTATIONS: tuple[Mutation, ...] = (
     Mutation(
         "drag_K_x0.9",
-        "Gidaspow interphase coefficient scaled by 0.9",
+        "Gidaspow interphase coefficient K_p scaled by 0.9 (blended and sharp laws share it)",
         (Edit("coupling/src/cfdDemCoupling/dragModels/Gidaspow/Gidaspow.C",
-              "return KbyV*Vp;",
-              "return 0.9*KbyV*Vp;"),),
+              "return KbyV*pi*d*d*d/6.0;",
+              "return 0.9*KbyV*pi*d*d*d/6.0;"),),
         ("tests/test_verification.py", "-k", "packed_bed or settling or fluidized_bed"),
     ),
     Mutation(
