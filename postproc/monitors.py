@@ -2,7 +2,9 @@
 
 from __future__ import annotations
 
+import io
 import json
+from dataclasses import dataclass
 from pathlib import Path
 from typing import Any
 
@@ -86,19 +88,111 @@ def read_manifest(run_dir: Path) -> RunManifest:
         raise ValueError(f"{path}: invalid run manifest: {err}") from err
 
 
-def read_monitor(path: Path) -> pd.DataFrame:
-    """A monitor CSV as a DataFrame sorted by time, one row per sample time.
+# Rows listed one by one in a monitor's problems; further bad rows are counted.
+MAX_LISTED_ROWS = 5
+# pandas' default NA strings include "" and "NA": an empty cell is corruption here.
+NAN_STRINGS = ["nan", "-nan", "NaN", "-NaN"]
 
-    'nan' cells become NaN. Should a resumed run have written a time twice (the solver
-    and harness both promise not to), the last row wins.
+
+@dataclass(frozen=True)
+class MonitorProblem:
+    """Something wrong in a monitor CSV, with the 1-based line it is on (None: the whole file).
+
+    ``excluded`` is True when the monitor is left out of the statistics; False for a
+    cut-off last line, which is dropped and the rest of the file used.
     """
-    frame = pd.read_csv(path, skipinitialspace=True)
-    frame.columns = [c.strip() for c in frame.columns]
-    if not len(frame.columns) or frame.columns[0] != "time":
-        raise ValueError(f"{path}: first column must be 'time', header is {list(frame.columns)}")
-    frame = frame.apply(pd.to_numeric, errors="coerce")
-    frame = frame.drop_duplicates(subset="time", keep="last").sort_values("time", kind="stable")
-    return frame.reset_index(drop=True)
+
+    file: str
+    line: int | None
+    reason: str
+    excluded: bool
+
+    def message(self, monitor: str) -> str:
+        where = f"{self.file} line {self.line}" if self.line is not None else self.file
+        outcome = "monitor excluded from the statistics" if self.excluded else "line dropped"
+        return f"{monitor}: {where}: {self.reason}: {outcome}"
+
+
+@dataclass(frozen=True)
+class MonitorTable:
+    """A monitor CSV as read: the samples (None when the file is excluded) and what was wrong."""
+
+    frame: pd.DataFrame | None
+    problems: list[MonitorProblem]
+
+
+def _bad_field(fields: list[str], columns: list[str]) -> str | None:
+    """Why a row's fields are not all numbers, or None when they are."""
+    for column, cell in zip(columns, fields):
+        try:
+            float(cell)
+        except ValueError:
+            return f"{cell.strip()!r} in column {column} is not a number"
+    return None
+
+
+def _listed(problems: list[MonitorProblem], file: str, what: str) -> list[MonitorProblem]:
+    if len(problems) <= MAX_LISTED_ROWS:
+        return problems
+    extra = len(problems) - MAX_LISTED_ROWS
+    return problems[:MAX_LISTED_ROWS] + [MonitorProblem(file, None, f"{extra} more rows {what}", True)]
+
+
+def read_monitor(path: Path, file: str | None = None) -> MonitorTable:
+    """A monitor CSV (harness/RUN_FOLDER.md) read strictly: one row per sample, time first.
+
+    Every row must have the header's number of fields, every field must be a number
+    ('nan' for a missing value) and the sample times must increase. A last line
+    without its line end is a write cut off by a kill (the solver ends every row with
+    one): it is dropped with a note, as the harness's resume does. Any other defect
+    excludes the monitor (``frame`` None), each problem naming its line and reason.
+    ``file`` is the name used in the problems (default: the path).
+    """
+    label = file if file is not None else str(path)
+    text = Path(path).read_bytes().decode("utf-8", errors="replace")
+    lines = text.splitlines()
+    if not lines or not lines[0].strip():
+        return MonitorTable(None, [MonitorProblem(label, 1 if lines else None, "no header line", True)])
+    columns = [c.strip() for c in lines[0].split(",")]
+    if columns[0] != "time":
+        return MonitorTable(None, [MonitorProblem(
+            label, 1, f"first column must be 'time', header is {columns}", True)])
+    n_fields = len(columns)
+    body = lines[1:]
+    problems: list[MonitorProblem] = []
+    if body and not text.endswith(("\n", "\r")):
+        last = body.pop()
+        fields = last.split(",")
+        if len(fields) < n_fields:
+            why = f"{len(fields)} of {n_fields} fields"
+        elif len(fields) > n_fields:
+            why = f"{len(fields)} fields, the header has {n_fields}"
+        else:
+            why = _bad_field(fields, columns) or "complete fields, but its last number may be cut short"
+        problems.append(MonitorProblem(label, len(body) + 2, f"last line cut off mid-write ({why}, no line end)", False))
+    wrong_width = [MonitorProblem(label, i + 2, f"{line.count(',') + 1} fields, the header has {n_fields}", True)
+                   for i, line in enumerate(body) if line.count(",") != n_fields - 1]
+    if wrong_width:
+        return MonitorTable(None, problems + _listed(wrong_width, label, "with the wrong number of fields"))
+    if not body:
+        return MonitorTable(pd.DataFrame({c: np.empty(0) for c in columns}), problems)
+    try:
+        frame = pd.read_csv(io.StringIO("\n".join(body)), header=None, names=columns, dtype=float,
+                            keep_default_na=False, na_values=NAN_STRINGS, skipinitialspace=True)
+    except ValueError:
+        not_numbers = [MonitorProblem(label, i + 2, why, True) for i, line in enumerate(body)
+                       if (why := _bad_field(line.split(","), columns)) is not None]
+        if not not_numbers:  # pandas refused something float() accepts: report pandas' word
+            raise
+        return MonitorTable(None, problems + _listed(not_numbers, label, "with a value that is not a number"))
+    t = frame["time"].to_numpy()
+    bad_time = [MonitorProblem(label, int(i) + 2, "sample time is not a number", True) for i in np.flatnonzero(np.isnan(t))]
+    bad_time += [MonitorProblem(label, int(i) + 3, f"sample time {t[i + 1]:.10g} does not follow {t[i]:.10g}", True)
+                 for i in np.flatnonzero(~(np.diff(t) > 0)) if not (np.isnan(t[i]) or np.isnan(t[i + 1]))]
+    if bad_time:
+        bad_time.sort(key=lambda p: p.line or 0)
+        return MonitorTable(None, problems + _listed(bad_time, label, "with a sample time out of order"))
+    return MonitorTable(frame, problems)
 
 
 def box_x_centres(monitor: Monitor) -> list[float] | None:

@@ -10,11 +10,11 @@ from pathlib import Path
 from typing import Any, Callable
 
 import numpy as np
-import pandas as pd
 
 from postproc import agreement
 from postproc.monitors import (
     Monitor,
+    MonitorProblem,
     RunManifest,
     box_x_centres,
     indexed_columns,
@@ -310,23 +310,39 @@ def compute_run_results(run_dir: Path, data_root: Path | None = None) -> dict[st
     manifest = read_manifest(run_dir)
     quantities: list[dict[str, Any]] = []
     problems: list[str] = []
+    monitor_problems: list[dict[str, Any]] = []  # structured: monitor, file, line, reason, action
+    excluded: list[str] = []
     taken: set[str] = set()
+
+    def record(monitor: Monitor, problem: MonitorProblem) -> None:
+        problems.append(problem.message(monitor.name))
+        monitor_problems.append({"monitor": monitor.name, "file": problem.file, "line": problem.line,
+                                 "reason": problem.reason,
+                                 "action": "excluded" if problem.excluded else "line_dropped"})
+        if problem.excluded and monitor.name not in excluded:
+            excluded.append(monitor.name)
+
     for monitor in manifest.monitors:
         builder = BUILDERS.get(monitor.type)
         if builder is None:
-            problems.append(f"{monitor.name}: unknown monitor type {monitor.type!r}, skipped")
+            record(monitor, MonitorProblem(monitor.file, None, f"unknown monitor type {monitor.type!r}", True))
             continue
         path = run_dir / monitor.file
         if not path.is_file():
-            problems.append(f"{monitor.name}: monitor file {monitor.file} missing")
+            record(monitor, MonitorProblem(monitor.file, None, "monitor file missing", True))
             continue
         try:
-            frame: pd.DataFrame = read_monitor(path)
-        except (ValueError, pd.errors.ParserError, pd.errors.EmptyDataError) as err:
-            problems.append(f"{monitor.name}: cannot read {monitor.file}: {err}")
+            table = read_monitor(path, monitor.file)
+        except (OSError, ValueError) as err:
+            record(monitor, MonitorProblem(monitor.file, None, f"cannot read it: {err}", True))
+            continue
+        for problem in table.problems:
+            record(monitor, problem)
+        frame = table.frame
+        if frame is None:
             continue
         if frame.empty:
-            problems.append(f"{monitor.name}: {monitor.file} has no samples")
+            record(monitor, MonitorProblem(monitor.file, None, "no samples", True))
             continue
         protocol = protocol_of(manifest, float(frame["time"].iloc[-1]))
         qs, probs = builder(manifest, monitor, frame, protocol, taken)
@@ -352,6 +368,8 @@ def compute_run_results(run_dir: Path, data_root: Path | None = None) -> dict[st
         "methods": METHODS,
         "quantities": quantities,
         "problems": problems,
+        "monitor_problems": monitor_problems,
+        "excluded_monitors": excluded,
     })
 
 
