@@ -39,6 +39,7 @@ class Chapter:
     figures: list[Figure]
     metrics: tables.Table
     has_data: bool
+    problems: list[tables.RunProblems]
 
 
 def _chapter(campaign: Campaign, case: str, number: int, out_dir: Path) -> Chapter:
@@ -54,12 +55,13 @@ def _chapter(campaign: Campaign, case: str, number: int, out_dir: Path) -> Chapt
     else:
         problem = f"Spec file not available: {spec.problem}." if spec.data is None else ""
     return Chapter(
-        number=number, case=case, anchor=f"case-{case}", title=title,
+        number=number, case=case, anchor=tables.chapter_anchor(case), title=title,
         conditions=tables.conditions_table(runs),
         parameters=tables.parameter_table(spec) if spec and spec.data is not None else None,
         spec_path=str(spec.path) if spec else "", spec_problem=problem,
         notes=spec.notes if spec and spec.data is not None else [],
         figures=figures, metrics=tables.metrics_table(runs, groups), has_data=has_data,
+        problems=tables.recorded_problems(campaign, case),
     )
 
 
@@ -82,6 +84,7 @@ def report_context(campaign: Campaign, out_dir: Path) -> dict[str, Any]:
         "chapters": chapters,
         "problems": problems,
         "summary": tables.summary_table(campaign),
+        "problem_counts": tables.problem_counts(campaign),
         "comparison": campaign.comparison,
         "comparison_table": tables.comparison_table(campaign.comparison) if campaign.comparison else None,
         "tolerance_table": tables.tolerance_table(campaign.comparison) if campaign.comparison else None,

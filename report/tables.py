@@ -312,3 +312,49 @@ def tolerance_table(comparison: dict[str, Any]) -> Table:
     for name, tol in (comparison.get("tolerances") or {}).items():
         table.add([name, fmt(tol.get("absolute")), fmt(tol.get("relative")), str(tol.get("why") or "")])
     return table
+
+
+# ------------------------------------------------------------------ recorded problems
+
+
+def chapter_anchor(case: str) -> str:
+    """The HTML id and LaTeX label of a case's chapter."""
+    return f"case-{case}"
+
+
+@dataclass(frozen=True)
+class RunProblems:
+    """What the post-processing recorded as wrong with one run (results.json "problems",
+    or the campaign's "failures" for a run.json it could not read)."""
+
+    run_id: str
+    problems: list[str]
+
+
+def recorded_problems(campaign: Campaign, case: str) -> list[RunProblems]:
+    """Per run of ``case`` with any, its recorded problems, in the order of the runs."""
+    out = [RunProblems(run.run_id, [str(p) for p in (run.results or {}).get("problems") or []])
+           for run in campaign.runs_of(case)]
+    for failure in campaign.results.get("failures") or []:
+        parts = str(failure.get("run_dir", "")).split("/")
+        if len(parts) >= 2 and parts[-2] == case:
+            out.append(RunProblems(parts[-1], [f"not post-processed: {failure.get('error')}"]))
+    return [r for r in out if r.problems]
+
+
+@dataclass(frozen=True)
+class CaseProblemCount:
+    case: str
+    anchor: str  # the case chapter's anchor / LaTeX label
+    n_runs: int  # runs with at least one problem
+    n_problems: int
+
+
+def problem_counts(campaign: Campaign) -> list[CaseProblemCount]:
+    """The summary's "recorded problems" block: one entry per case with any problem."""
+    counts = []
+    for case in campaign.cases():
+        runs = recorded_problems(campaign, case)
+        if runs:
+            counts.append(CaseProblemCount(case, chapter_anchor(case), len(runs), sum(len(r.problems) for r in runs)))
+    return counts
