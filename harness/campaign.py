@@ -27,7 +27,7 @@ from collections.abc import Callable, Iterator
 from pathlib import Path
 from typing import Any
 
-from pydantic import BaseModel, ConfigDict, Field
+from pydantic import BaseModel, ConfigDict, Field, ValidationError
 
 MANIFEST_NAME = "campaign.json"
 LOCK_NAME = "campaign.json.lock"
@@ -181,12 +181,24 @@ def manifest_path(campaign: Path) -> Path:
     return Path(campaign) / MANIFEST_NAME
 
 
+class CampaignStateError(ValueError):
+    """A campaign state file is missing, cut short, not JSON or not what it should hold
+    (the message is one line naming the file)."""
+
+
 def load_manifest(campaign: Path) -> Manifest | None:
     """The campaign's manifest, or None when it has none yet."""
     path = manifest_path(campaign)
     if not path.is_file():
         return None
-    return Manifest.model_validate(json.loads(path.read_text(encoding="utf-8")))
+    try:
+        return Manifest.model_validate(json.loads(path.read_text(encoding="utf-8")))
+    except (json.JSONDecodeError, UnicodeDecodeError) as err:
+        raise CampaignStateError(f"{path}: not valid JSON: {err}") from None
+    except ValidationError as err:
+        first = err.errors()[0]
+        where = ".".join(str(p) for p in first["loc"])
+        raise CampaignStateError(f"{path}: key {where!r}: {first['msg']}") from None
 
 
 @contextlib.contextmanager

@@ -28,11 +28,15 @@ def run(args: argparse.Namespace) -> int:
     from report.campaign import CampaignError
     from report.regression_cli import BaselineError, run_compare
 
+    from harness.execution.integrity import CampaignStateError, check_campaign_state
+
     try:
+        if Path(args.campaign).is_dir():  # before the post-processing writes results.json
+            check_campaign_state(Path(args.campaign), harness_schema=False)
         comparison, written = run_compare(
             Path(args.campaign), Path(args.baseline) if args.baseline else None, args.case
         )
-    except (BaselineError, CampaignError) as err:
+    except (BaselineError, CampaignError, CampaignStateError) as err:
         print(f"harness compare: {err}", file=sys.stderr)
         return EXIT_BAD_INPUT
     print(f"harness compare: wrote {written}")

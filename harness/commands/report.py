@@ -19,9 +19,13 @@ def run(args: argparse.Namespace) -> int:
     from report.build import build_report
     from report.campaign import CampaignError
 
+    from harness.execution.integrity import CampaignStateError, check_campaign_state
+
     try:
+        if Path(args.campaign).is_dir():  # before the post-processing writes results.json
+            check_campaign_state(Path(args.campaign), harness_schema=False)
         result = build_report(Path(args.campaign), Path(args.out) if args.out else None, pdf=not args.no_pdf)
-    except CampaignError as err:
+    except (CampaignError, CampaignStateError) as err:
         print(f"harness report: {err}", file=sys.stderr)
         return 2
     for message in result.messages:

@@ -13,6 +13,7 @@ from harness.execution.discover import (
     campaign_runs,
     default_campaign,
 )
+from harness.execution.integrity import CampaignStateError, check_campaign_state
 from harness.execution.local import LocalRunner, TierMismatch, prepare_manifest
 from harness.execution.runfolder import RunFolderError
 
@@ -33,6 +34,8 @@ def add_arguments(parser: argparse.ArgumentParser) -> None:
 def run(args: argparse.Namespace) -> int:
     campaign: Path = args.campaign or default_campaign(args.tier)
     try:
+        if campaign.is_dir():  # before anything is generated, locked or written
+            check_campaign_state(campaign)
         runs = campaign_runs(campaign, args.tier, args.case, args.np)
         if not runs:
             what = f"case {args.case!r}" if args.case else "any case"
@@ -42,7 +45,7 @@ def run(args: argparse.Namespace) -> int:
     except GenerateUnavailable as err:
         print(f"harness run: {err}", file=sys.stderr)
         return 3
-    except (RunFolderError, TierMismatch, CampaignSpecError) as err:
+    except (RunFolderError, TierMismatch, CampaignSpecError, CampaignStateError) as err:
         print(f"harness run: {err}", file=sys.stderr)
         return 2
 

@@ -8,6 +8,7 @@ import sys
 from collections import Counter
 from pathlib import Path
 
+from harness.execution.integrity import CampaignStateError, check_campaign_state
 from harness.execution.status import campaign_status, format_table
 
 HELP = "show the state of each run of a campaign"
@@ -22,7 +23,12 @@ def run(args: argparse.Namespace) -> int:
     if not args.campaign.is_dir():
         print(f"harness status: {args.campaign}: no such campaign folder", file=sys.stderr)
         return 2
-    rows = campaign_status(args.campaign)
+    try:
+        check_campaign_state(args.campaign)
+        rows = campaign_status(args.campaign)
+    except CampaignStateError as err:
+        print(f"harness status: {err}", file=sys.stderr)
+        return 2
     if not rows:
         print(f"harness status: {args.campaign} has no run folders", file=sys.stderr)
         return 2

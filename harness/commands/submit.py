@@ -13,6 +13,7 @@ from harness.execution.discover import (
     campaign_runs,
     default_campaign,
 )
+from harness.execution.integrity import check_campaign_state
 from harness.execution.local import TierMismatch, prepare_manifest
 from harness.execution.runfolder import RunFolderError, load_run_spec, load_run_state, run_key
 from harness.execution.slurm import (
@@ -43,6 +44,8 @@ def run(args: argparse.Namespace) -> int:
     campaign: Path = (args.campaign or default_campaign(args.tier)).resolve()
     try:
         time_limit = check_time_limit(args.time)
+        if campaign.is_dir():  # before anything is generated, locked, written or submitted
+            check_campaign_state(campaign)
         runs = campaign_runs(campaign, args.tier, args.case, args.np)
         if not runs:
             print(f"harness submit: {campaign} has no run folders", file=sys.stderr)

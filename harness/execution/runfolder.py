@@ -121,7 +121,14 @@ def load_run_state(run_dir: Path) -> RunStateFile:
     path = Path(run_dir) / STATE_FILE
     if not path.is_file():
         return RunStateFile(schema=1)
-    return RunStateFile.model_validate(json.loads(path.read_text(encoding="utf-8")))
+    try:
+        return RunStateFile.model_validate(json.loads(path.read_text(encoding="utf-8")))
+    except (json.JSONDecodeError, UnicodeDecodeError) as err:
+        raise RunFolderError(f"{path}: not valid JSON: {err}") from None
+    except ValidationError as err:
+        first = err.errors()[0]
+        where = ".".join(str(p) for p in first["loc"])
+        raise RunFolderError(f"{path}: key {where!r}: {first['msg']}") from None
 
 
 def save_run_state(run_dir: Path, state: RunStateFile) -> None:
