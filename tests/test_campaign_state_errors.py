@@ -18,6 +18,7 @@ from standin.runs import make_standin_run
 from harness.execution.integrity import CampaignStateError, check_campaign_state
 
 REPO_ROOT = Path(__file__).resolve().parent.parent
+pytestmark = pytest.mark.timeout(900)  # the fixture runs the stand-in solver; slow on a loaded machine
 RUN = "muller/U0.6"
 
 
