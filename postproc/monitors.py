@@ -2,8 +2,10 @@
 
 from __future__ import annotations
 
+import csv
 import io
 import json
+import warnings
 from dataclasses import dataclass
 from pathlib import Path
 from typing import Any
@@ -131,11 +133,56 @@ def _bad_field(fields: list[str], columns: list[str]) -> str | None:
     return None
 
 
+def _fields(n: int) -> str:
+    return f"{n} field" if n == 1 else f"{n} fields"
+
+
 def _listed(problems: list[MonitorProblem], file: str, what: str) -> list[MonitorProblem]:
     if len(problems) <= MAX_LISTED_ROWS:
         return problems
     extra = len(problems) - MAX_LISTED_ROWS
     return problems[:MAX_LISTED_ROWS] + [MonitorProblem(file, None, f"{extra} more rows {what}", True)]
+
+
+def _parse_rows(body: bytes, columns: list[str], n_rows: int, n_commas: int) -> pd.DataFrame | None:
+    """The rows as numbers when every row has every field and every field is a number
+    (the normal path, checked without a Python loop over the rows); None otherwise.
+
+    Every row has the header's width exactly when the commas add up to that, no row
+    is longer (pandas raises on a long row; a long first row, which it would read as
+    an index, warns with index_col=False) and pandas finds as many rows as there are
+    line ends (a blank line, a stray carriage return).
+    """
+    if n_commas != n_rows * (len(columns) - 1):
+        return None
+    with warnings.catch_warnings():
+        warnings.simplefilter("error", pd.errors.ParserWarning)
+        try:
+            # QUOTE_NONE: a stray quote must not join lines; no dtype given, as pandas parses
+            # faster by inference: a column that is not all numbers comes back as object.
+            frame = pd.read_csv(io.BytesIO(body), header=None, names=columns, index_col=False,
+                                keep_default_na=False, na_values=NAN_STRINGS, skipinitialspace=True,
+                                quoting=csv.QUOTE_NONE)
+        except (pd.errors.ParserError, pd.errors.ParserWarning):
+            return None
+    if len(frame) != n_rows or any(d.kind not in "iuf" for d in frame.dtypes):
+        return None
+    return frame
+
+
+def _locate(body: bytes, columns: list[str], label: str) -> list[MonitorProblem]:
+    """The rows of a monitor that _parse_rows refused, with their lines and reasons."""
+    n_fields = len(columns)
+    lines = [line.removesuffix("\r") for line in body.decode("utf-8", errors="replace").split("\n")[:-1]]
+    wrong_width = [MonitorProblem(label, i + 2, f"{_fields(line.count(',') + 1)}, the header has {n_fields}", True)
+                   for i, line in enumerate(lines) if line.count(",") != n_fields - 1]
+    if wrong_width:
+        return _listed(wrong_width, label, "with the wrong number of fields")
+    not_numbers = [MonitorProblem(label, i + 2, why, True) for i, line in enumerate(lines)
+                   if (why := _bad_field(line.split(","), columns)) is not None]
+    if not_numbers:
+        return _listed(not_numbers, label, "with a value that is not a number")
+    return [MonitorProblem(label, None, "not readable as rows of numbers (a stray carriage return?)", True)]
 
 
 def read_monitor(path: Path, file: str | None = None) -> MonitorTable:
@@ -149,42 +196,43 @@ def read_monitor(path: Path, file: str | None = None) -> MonitorTable:
     ``file`` is the name used in the problems (default: the path).
     """
     label = file if file is not None else str(path)
-    text = Path(path).read_bytes().decode("utf-8", errors="replace")
-    lines = text.splitlines()
-    if not lines or not lines[0].strip():
-        return MonitorTable(None, [MonitorProblem(label, 1 if lines else None, "no header line", True)])
-    columns = [c.strip() for c in lines[0].split(",")]
+    raw = Path(path).read_bytes()
+    header_end = raw.find(b"\n")
+    header = (raw if header_end < 0 else raw[:header_end]).decode("utf-8", errors="replace").rstrip("\r")
+    if not header.strip():
+        return MonitorTable(None, [MonitorProblem(label, 1 if raw else None, "no header line", True)])
+    columns = [c.strip() for c in header.split(",")]
     if columns[0] != "time":
         return MonitorTable(None, [MonitorProblem(
             label, 1, f"first column must be 'time', header is {columns}", True)])
     n_fields = len(columns)
-    body = lines[1:]
+    empty = pd.DataFrame({c: np.empty(0) for c in columns})
+    if header_end < 0:
+        return MonitorTable(empty, [])
     problems: list[MonitorProblem] = []
-    if body and not text.endswith(("\n", "\r")):
-        last = body.pop()
-        fields = last.split(",")
+    body = raw[header_end + 1:]
+    if body and not body.endswith(b"\n"):
+        cut = body.rfind(b"\n") + 1
+        fields = body[cut:].decode("utf-8", errors="replace").split(",")
         if len(fields) < n_fields:
             why = f"{len(fields)} of {n_fields} fields"
         elif len(fields) > n_fields:
-            why = f"{len(fields)} fields, the header has {n_fields}"
+            why = f"{_fields(len(fields))}, the header has {n_fields}"
         else:
             why = _bad_field(fields, columns) or "complete fields, but its last number may be cut short"
-        problems.append(MonitorProblem(label, len(body) + 2, f"last line cut off mid-write ({why}, no line end)", False))
-    wrong_width = [MonitorProblem(label, i + 2, f"{line.count(',') + 1} fields, the header has {n_fields}", True)
-                   for i, line in enumerate(body) if line.count(",") != n_fields - 1]
-    if wrong_width:
-        return MonitorTable(None, problems + _listed(wrong_width, label, "with the wrong number of fields"))
-    if not body:
-        return MonitorTable(pd.DataFrame({c: np.empty(0) for c in columns}), problems)
-    try:
-        frame = pd.read_csv(io.StringIO("\n".join(body)), header=None, names=columns, dtype=float,
-                            keep_default_na=False, na_values=NAN_STRINGS, skipinitialspace=True)
-    except ValueError:
-        not_numbers = [MonitorProblem(label, i + 2, why, True) for i, line in enumerate(body)
-                       if (why := _bad_field(line.split(","), columns)) is not None]
-        if not not_numbers:  # pandas refused something float() accepts: report pandas' word
-            raise
-        return MonitorTable(None, problems + _listed(not_numbers, label, "with a value that is not a number"))
+        line = body.count(b"\n", 0, cut) + 2
+        problems.append(MonitorProblem(label, line, f"last line cut off mid-write ({why}, no line end)", False))
+        body = body[:cut]
+    # Fields per row from the byte positions of commas and line ends (vectorised: the
+    # normal path must stay as fast as a plain read_csv).
+    chars = np.frombuffer(body, dtype=np.uint8)  # numpy counts bytes faster than bytes.count
+    n_rows = int(np.count_nonzero(chars == ord("\n")))
+    if not n_rows:
+        return MonitorTable(empty, problems)
+    frame = _parse_rows(body, columns, n_rows, int(np.count_nonzero(chars == ord(","))))
+    if frame is None:
+        return MonitorTable(None, problems + _locate(body, columns, label))
+    frame = frame.astype(float)
     t = frame["time"].to_numpy()
     bad_time = [MonitorProblem(label, int(i) + 2, "sample time is not a number", True) for i in np.flatnonzero(np.isnan(t))]
     bad_time += [MonitorProblem(label, int(i) + 3, f"sample time {t[i + 1]:.10g} does not follow {t[i]:.10g}", True)
