@@ -183,3 +183,21 @@ def test_missing_file_is_recorded_with_its_name(tmp_path: Path) -> None:
     assert result["excluded_monitors"] == ["voidfraction_y16.5"]
     [entry] = result["monitor_problems"]
     assert entry["file"] == VOID and entry["line"] is None and "missing" in entry["reason"]
+
+
+def test_long_first_row_and_short_row_that_balance_are_both_found(tmp_path: Path) -> None:
+    """The comma total is right, and pandas would read a long first row as an index."""
+    run_dir = _run(tmp_path)
+    lines = _lines(run_dir)
+    lines[1] = lines[1] + ",0.5"  # file line 2: one field too many
+    lines[30] = lines[30].rsplit(",", 1)[0]  # file line 31: one field short
+    _write(run_dir, lines)
+    problems = read_monitor(run_dir / VOID, VOID).problems
+    assert [(p.line, p.excluded) for p in problems] == [(2, True), (31, True)]
+
+
+def test_blank_line_inside_the_file(tmp_path: Path) -> None:
+    run_dir = _run(tmp_path)
+    lines = _lines(run_dir)
+    _write(run_dir, lines[:60] + [""] + lines[60:])
+    _assert_excluded(postproc.run_results(run_dir), 61, f"1 field, the header has {N_BOX + 1}")
