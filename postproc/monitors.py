@@ -223,9 +223,9 @@ def read_monitor(path: Path, file: str | None = None) -> MonitorTable:
         line = body.count(b"\n", 0, cut) + 2
         problems.append(MonitorProblem(label, line, f"last line cut off mid-write ({why}, no line end)", False))
         body = body[:cut]
-    # Fields per row from the byte positions of commas and line ends (vectorised: the
-    # normal path must stay as fast as a plain read_csv).
-    chars = np.frombuffer(body, dtype=np.uint8)  # numpy counts bytes faster than bytes.count
+    # Rows and commas counted by numpy (faster than bytes.count): the normal path must
+    # stay as fast as a plain read_csv.
+    chars = np.frombuffer(body, dtype=np.uint8)
     n_rows = int(np.count_nonzero(chars == ord("\n")))
     if not n_rows:
         return MonitorTable(empty, problems)
