@@ -35,6 +35,18 @@ def read_campaign_manifest(campaign_dir: Path) -> dict[str, Any]:
         raise ValueError(f"{path}: not valid JSON: {err}") from err
 
 
+def read_calibration(campaign_dir: Path) -> dict[str, Any] | None:
+    """calibration.json of the campaign (harness/calibration.py), carried into
+    results.json so that a committed baseline keeps the yardstick of its machine."""
+    path = Path(campaign_dir) / "calibration.json"
+    if not path.is_file():
+        return None
+    try:
+        return json.loads(path.read_text())
+    except json.JSONDecodeError as err:
+        raise ValueError(f"{path}: not valid JSON: {err}") from err
+
+
 def _manifest_runs(manifest: dict[str, Any]) -> dict[tuple[str, str], dict[str, Any]]:
     """campaign.json per-run entries keyed by (case, run_id); accepts a list or a mapping."""
     runs = manifest.get("runs", [])
@@ -121,6 +133,8 @@ def campaign_results(campaign_dir: Path, data_root: Path | None = None, progress
                 # the harness writes 0.0 for a run that has not finished: not a measurement
                 if isinstance(entry.get(key), (int, float)) and entry[key] > 0:
                     result["wall_time_s"] = float(entry[key])
+        if entry.get("host"):
+            result["host"] = entry["host"]  # whose calibration divides its wall time
         if "state" in entry:
             result["state"] = entry["state"]
         result["run_dir"] = str(run_dir.relative_to(campaign_dir))
@@ -133,6 +147,7 @@ def campaign_results(campaign_dir: Path, data_root: Path | None = None, progress
         "runs": runs,
         "replicate_groups": replicate_groups(runs, data_root),
         "failures": failures,
+        "calibration": read_calibration(campaign_dir),
     })
     write_json_atomic(campaign_dir / "results.json", results)
     return results

@@ -12,8 +12,27 @@ Quantities are matched by (case, run_id, name) and point index. A point is flagg
   wide to catch a regression), or the point has no CI on either side (a curve
   without replicates).
 
-A run is flagged for performance when its wall time exceeds
-``PERFORMANCE_LIMIT`` times the baseline's wall time.
+Performance is compared in units of each machine's calibration, never in raw
+seconds: every campaign times a fixed workload (Debian's ``liggghts`` and
+``icoFoam`` on constant inputs, ``harness/calibration.py``) on each host that runs
+it, and results.json carries it (``calibration``, and ``host`` per run). A run's
+*calibrated* wall time is ``wall_time_s / calibration_s`` of its host; it is flagged
+when it exceeds ``PERFORMANCE_FACTOR`` times the baseline's calibrated wall time.
+A machine twice as slow (or twice as loaded) doubles both numbers and passes; a
+solver twice as slow on the same machine doubles only the first and fails. When
+either side has no calibration for the run's host (a baseline made before
+calibrations were recorded, or a workload that changed), performance is "not
+compared", with the reason: wall times of two machines are never compared raw.
+
+Why ``PERFORMANCE_FACTOR = 1.5``: the calibration and the runs are not measured at
+the same moment, and on a shared 2-core machine the load moves between them; the
+calibrated ratio of an unchanged tree was seen to wander by some 10-30 % under
+changing load (tests/test_calibration.py measures it with both cores hogged).
+1.5 stays clear of that noise, and still catches the slowdowns worth a look (a
+lost optimisation, an extra pass over the particles per substep, a solver
+iterating to a tighter tolerance typically cost 1.5-3x). It is deliberately not
+DESIGN-level tight (1.2x): a tight limit on a shared machine only trains people
+to ignore the verdict.
 
 Everything here is a pure function of the two results dicts, so it is tested on
 synthetic campaigns without running anything.
@@ -25,7 +44,7 @@ import math
 from dataclasses import dataclass
 from typing import Any
 
-PERFORMANCE_LIMIT = 1.2  # DESIGN.md section 8: "more than 1.2 x slower"
+PERFORMANCE_FACTOR = 1.5  # calibrated wall time / baseline's; why 1.5: module docstring
 
 
 @dataclass(frozen=True)
@@ -168,7 +187,33 @@ def compare_quantity(
     return out
 
 
-def compare_performance(current: dict[str, Any] | None, base: dict[str, Any]) -> dict[str, Any]:
+def run_calibration(results: dict[str, Any], run: dict[str, Any] | None) -> tuple[float | None, str | None, str]:
+    """(calibration_s of the run's host, workload id, reason when there is none).
+
+    A run without a host (results.json of an older campaign) takes the campaign's
+    only calibration when there is exactly one.
+    """
+    calibration = results.get("calibration") or {}
+    hosts = calibration.get("hosts") or {}
+    if not hosts:
+        return None, None, "no calibration recorded"
+    host = (run or {}).get("host")
+    if host is None and len(hosts) == 1:
+        host = next(iter(hosts))
+    entry = hosts.get(host)
+    seconds = (entry or {}).get("calibration_s")
+    if not isinstance(seconds, (int, float)) or seconds <= 0:
+        return None, None, f"no calibration for host {host!r}"
+    return float(seconds), entry.get("workload"), ""
+
+
+def compare_performance(
+    current: dict[str, Any] | None, base: dict[str, Any],
+    calibration: float | None = None, base_calibration: float | None = None,
+    not_compared: str | None = None,
+) -> dict[str, Any]:
+    """Verdict on one run's wall time: ``pass``/``fail`` on the calibrated ratio,
+    ``not measured`` (no wall time) or ``not compared`` (no usable calibration)."""
     wall = (current or {}).get("wall_time_s")
     wall_b = base.get("wall_time_s")
     out: dict[str, Any] = {
@@ -176,15 +221,37 @@ def compare_performance(current: dict[str, Any] | None, base: dict[str, Any]) ->
         "run_id": base.get("run_id"),
         "wall_time_s": wall,
         "baseline_wall_time_s": wall_b,
+        "calibration_s": calibration,
+        "baseline_calibration_s": base_calibration,
         "ratio": None,
-        "limit": PERFORMANCE_LIMIT,
+        "limit": PERFORMANCE_FACTOR,
+        "reason": None,
     }
-    if not isinstance(wall, (int, float)) or not isinstance(wall_b, (int, float)) or wall_b <= 0:
+    if not isinstance(wall, (int, float)) or not isinstance(wall_b, (int, float)) or wall_b <= 0 or wall <= 0:
         out["verdict"] = "not measured"
+        out["reason"] = "no wall time on one side"
         return out
-    out["ratio"] = wall / wall_b
-    out["verdict"] = "fail" if out["ratio"] > PERFORMANCE_LIMIT else "pass"
+    if not_compared or calibration is None or base_calibration is None:
+        out["verdict"] = "not compared"
+        out["reason"] = not_compared or "no calibration"
+        return out
+    out["ratio"] = (wall / calibration) / (wall_b / base_calibration)
+    out["verdict"] = "fail" if out["ratio"] > PERFORMANCE_FACTOR else "pass"
     return out
+
+
+def _performance(current: dict[str, Any], run_now: dict[str, Any] | None,
+                 baseline: dict[str, Any], base_run: dict[str, Any]) -> dict[str, Any]:
+    cal, workload, why = run_calibration(current, run_now)
+    cal_b, workload_b, why_b = run_calibration(baseline, base_run)
+    reason = None
+    if cal_b is None:
+        reason = f"baseline: {why_b} (raw wall times of two machines are not compared)"
+    elif cal is None:
+        reason = f"campaign: {why}"
+    elif workload != workload_b:
+        reason = f"calibration workloads differ ({workload!r} vs baseline {workload_b!r})"
+    return compare_performance(run_now, base_run, cal, cal_b, reason)
 
 
 def compare_results(current: dict[str, Any], baseline: dict[str, Any]) -> dict[str, Any]:
@@ -204,7 +271,7 @@ def compare_results(current: dict[str, Any], baseline: dict[str, Any]) -> dict[s
             if run_now is None:
                 verdict["reasons"] = ["run missing from the campaign"]
             quantities.append({"case": key[0], "run_id": key[1], **verdict})
-        performance.append(compare_performance(run_now, base_run))
+        performance.append(_performance(current, run_now, baseline, base_run))
 
     groups_now = {(g.get("case"), g.get("group")): g for g in current.get("replicate_groups", []) or []}
     for base_g in baseline.get("replicate_groups", []) or []:
@@ -224,7 +291,9 @@ def compare_results(current: dict[str, Any], baseline: dict[str, Any]) -> dict[s
         "campaign": current.get("campaign"),
         "tier": tier,
         "deterministic_tier": deterministic_tier,
-        "performance_limit": PERFORMANCE_LIMIT,
+        "performance_limit": PERFORMANCE_FACTOR,
+        "performance_basis": "wall time / the host's calibration (harness/calibration.py)",
+        "n_performance_not_compared": sum(p["verdict"] == "not compared" for p in performance),
         "tolerances": {k: {"absolute": t.absolute, "relative": t.relative, "why": t.why} for k, t in TOLERANCES.items()}
         | {"default": {"absolute": DEFAULT_TOLERANCE.absolute, "relative": DEFAULT_TOLERANCE.relative, "why": DEFAULT_TOLERANCE.why}},
         "passed": n_fail == 0,

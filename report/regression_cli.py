@@ -51,7 +51,7 @@ def format_table(comparison: dict[str, Any]) -> str:
             (
                 str(p["case"]),
                 str(p["run_id"]),
-                "wall time",
+                "wall time / calibration",
                 "-",
                 "-" if ratio is None else f"x{ratio:.2f} (limit x{p['limit']})",
                 p["verdict"].upper() if p["verdict"] == "fail" else p["verdict"],
@@ -63,6 +63,9 @@ def format_table(comparison: dict[str, Any]) -> str:
     for q in comparison["quantities"]:
         for reason in q["reasons"] if q["verdict"] != "pass" else []:
             lines.append(f"  {q['case']}/{q['run_id']} {q['name']}: {reason}")
+    not_compared = [p for p in comparison["performance"] if p["verdict"] == "not compared"]
+    if not_compared:
+        lines.append(f"  performance of {len(not_compared)} run(s) not compared: {not_compared[0]['reason']}")
     verdict = "PASS" if comparison["passed"] else f"FAIL ({comparison['n_failed']} flagged)"
     lines.append(f"verdict: {verdict}")
     return "\n".join(lines)

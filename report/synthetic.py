@@ -32,6 +32,7 @@ class SyntheticRun:
 MULLER_WIDTH = 0.044
 GOLDSCHMIDT_COUNTS = {0.25: (29400, 20000), 0.75: (88200, 6700)}  # report eqs. 5-6, small then large
 LINK_WIDTH = 0.154
+SYNTHETIC_HOST = "synthetic-host"
 AVERAGING = {"discard": 0.2, "batch_length": 0.2, "n_batches": 4}
 END_TIME = AVERAGING["discard"] + AVERAGING["batch_length"] * AVERAGING["n_batches"]
 
@@ -207,15 +208,21 @@ def write_campaign(root: Path, seeds: int = 1, with_specs: bool = True, tier: st
         (folder / "timing.json").write_text(json.dumps({"dem_s": 6.0 + i, "gas_s": 3.0, "coupling_s": 1.0,
                                                        "io_s": 0.5, "peak_rss_mb": [210.0]}))
         runs_state.append({"case": run.case, "run_id": run.run_id, "state": "finished",
-                           "wall_time_s": 10.5 + i, "exit_status": 0})
+                           "wall_time_s": 10.5 + i, "exit_status": 0, "host": SYNTHETIC_HOST})
     manifest = {
         "tier": tier, "git_commit": "0123456789abcdef", "git_dirty": False,
         "versions": {"openfoam": "1912.200626-2", "liggghts": "3.8.0+repack1-8", "openmpi-bin": "4.1.4-3"},
-        "host": "synthetic-host", "cores": 2,
+        "host": SYNTHETIC_HOST, "cores": 2,
         "start_time": "2024-05-01T10:00:00+00:00", "end_time": "2024-05-01T10:05:00+00:00",
         "runs": runs_state,
     }
     (root / "campaign.json").write_text(json.dumps(manifest, indent=1))
+    # A machine calibration as harness/calibration.py writes it (the number is made up).
+    calibration = {"schema": 1, "hosts": {SYNTHETIC_HOST: {
+        "host": SYNTHETIC_HOST, "workload": "synthetic", "calibration_s": 2.0,
+        "measured": "2024-05-01T09:59:00+00:00", "copies": 2, "repeats": 3,
+        "liggghts_s": [1.0, 1.0, 1.0], "icofoam_s": [1.0, 1.0, 1.0]}}}
+    (root / "calibration.json").write_text(json.dumps(calibration, indent=1))
     return root
 
 

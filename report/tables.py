@@ -307,7 +307,7 @@ def performance_table(campaign: Campaign) -> Table:
             table.add(
                 [case, run.run_id, fmt(run.manifest.get("np")), fmt_seconds(run.wall_time_s),
                  fmt_seconds(run.manifest.get("estimated_cost_s")), fmt_seconds(p.get("baseline_wall_time_s")),
-                 DASH if ratio is None else f"×{ratio:.2f}", _timing_split(run.timing)],
+                 str(p.get("verdict") or DASH) if ratio is None else f"×{ratio:.2f}", _timing_split(run.timing)],
                 str(p.get("verdict")) if p.get("verdict") in ("pass", "fail") else "",
             )
     return table

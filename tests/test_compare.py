@@ -75,26 +75,109 @@ def test_edited_baseline_quantity_fails(campaign: Path, tmp_path: Path) -> None:
     assert "FAIL" in proc.stdout
 
 
-def test_slowdown_of_1_3_fails_performance(campaign: Path, tmp_path: Path) -> None:
+def test_slowdown_beyond_the_factor_fails_performance(campaign: Path, tmp_path: Path) -> None:
     folder, data = _baseline_copy(campaign, tmp_path)
     link = next(r for r in data["runs"] if r["case"] == "link" and r["run_id"] == "B2")
-    link["wall_time_s"] = link["wall_time_s"] / 1.3  # the campaign is now 1.3x slower than this
+    link["wall_time_s"] = link["wall_time_s"] / 1.6  # the campaign is now 1.6x slower than this
     proc = _compare(campaign, _write(folder, data))
     assert proc.returncode == 1, proc.stdout + proc.stderr
     comparison = json.loads((campaign / "comparison.json").read_text())
     perf = {(p["case"], p["run_id"]): p for p in comparison["performance"]}
     assert perf[("link", "B2")]["verdict"] == "fail"
-    assert perf[("link", "B2")]["ratio"] == pytest.approx(1.3)
+    assert perf[("link", "B2")]["ratio"] == pytest.approx(1.6)
     assert all(p["verdict"] == "pass" for k, p in perf.items() if k != ("link", "B2"))
     assert all(q["verdict"] == "pass" for q in comparison["quantities"])
 
 
-def test_slowdown_within_limit_passes(campaign: Path, tmp_path: Path) -> None:
+def test_slowdown_within_the_factor_passes(campaign: Path, tmp_path: Path) -> None:
     folder, data = _baseline_copy(campaign, tmp_path)
     for run in data["runs"]:
-        run["wall_time_s"] = run["wall_time_s"] / 1.15
+        run["wall_time_s"] = run["wall_time_s"] / 1.4
     proc = _compare(campaign, _write(folder, data))
     assert proc.returncode == 0, proc.stdout + proc.stderr
+
+
+def test_a_baseline_machine_twice_as_fast_is_compared_through_the_calibration(
+    campaign: Path, tmp_path: Path
+) -> None:
+    # The baseline ran on a machine twice as fast (half the wall times, half the
+    # calibration) and on another host: an unchanged tree passes.
+    folder, data = _baseline_copy(campaign, tmp_path)
+    entry = data["calibration"]["hosts"].pop("synthetic-host")
+    data["calibration"]["hosts"]["fast-host"] = entry | {"host": "fast-host",
+                                                         "calibration_s": entry["calibration_s"] / 2}
+    for run in data["runs"]:
+        run["wall_time_s"] /= 2
+        run["host"] = "fast-host"
+    proc = _compare(campaign, _write(folder, data))
+    assert proc.returncode == 0, proc.stdout + proc.stderr
+    comparison = json.loads((campaign / "comparison.json").read_text())
+    assert all(p["verdict"] == "pass" and p["ratio"] == pytest.approx(1.0) for p in comparison["performance"])
+
+
+def test_a_baseline_without_calibration_is_not_compared_raw(campaign: Path, tmp_path: Path) -> None:
+    # As the smoke baseline committed before calibrations existed: its wall times
+    # are half the campaign's, but without a yardstick they say nothing.
+    folder, data = _baseline_copy(campaign, tmp_path)
+    del data["calibration"]
+    for run in data["runs"]:
+        run.pop("host", None)
+        run["wall_time_s"] /= 2
+    proc = _compare(campaign, _write(folder, data))
+    assert proc.returncode == 0, proc.stdout + proc.stderr
+    comparison = json.loads((campaign / "comparison.json").read_text())
+    assert comparison["performance"] and all(p["verdict"] == "not compared" for p in comparison["performance"])
+    assert all("baseline: no calibration" in p["reason"] for p in comparison["performance"])
+    assert comparison["n_performance_not_compared"] == len(comparison["performance"])
+    assert "not compared: baseline: no calibration" in proc.stdout
+
+
+def _one_run(wall: float, calibration: float | None, host: str = "h") -> dict[str, Any]:
+    results: dict[str, Any] = {"tier": "smoke", "runs": [
+        {"case": "c", "run_id": "r", "host": host, "wall_time_s": wall, "quantities": []}]}
+    if calibration is not None:
+        results["calibration"] = {"hosts": {host: {"calibration_s": calibration, "workload": "w"}}}
+    return results
+
+
+@pytest.mark.parametrize(
+    ("wall", "calibration", "verdict"),
+    [
+        (8.0, 2.0, "pass"),  # a machine 2x slower: both wall and calibration doubled
+        (8.0, 1.0, "fail"),  # same machine speed, solver 2x slower
+        (4.0, 1.0, "pass"),  # unchanged
+        (6.4, 1.0, "fail"),  # 1.6x: beyond the factor 1.5
+        (5.6, 1.0, "pass"),  # 1.4x: within
+    ],
+)
+def test_calibrated_wall_time_verdicts(wall: float, calibration: float, verdict: str) -> None:
+    baseline = _one_run(4.0, 1.0, host="baseline-host")
+    result = compare_results(_one_run(wall, calibration, host="slow-host"), baseline)
+    (perf,) = result["performance"]
+    assert perf["verdict"] == verdict
+    assert perf["ratio"] == pytest.approx((wall / calibration) / 4.0)
+    assert result["passed"] is (verdict == "pass")
+
+
+def test_performance_not_compared_without_calibration_on_either_side() -> None:
+    for current, baseline, reason in (
+        (_one_run(8.0, 1.0), _one_run(4.0, None), "baseline: no calibration recorded"),
+        (_one_run(80.0, None), _one_run(4.0, 1.0), "campaign: no calibration recorded"),
+        (_one_run(8.0, 1.0, host="other"), _one_run(4.0, 1.0) | {"calibration": {"hosts": {
+            "a": {"calibration_s": 1.0}, "b": {"calibration_s": 1.0}}}}, "baseline: no calibration for host 'h'"),
+    ):
+        result = compare_results(current, baseline)
+        (perf,) = result["performance"]
+        assert perf["verdict"] == "not compared" and perf["ratio"] is None
+        assert perf["reason"].startswith(reason), perf["reason"]
+        assert result["passed"] is True
+
+
+def test_other_calibration_workload_is_not_compared() -> None:
+    current = _one_run(8.0, 1.0)
+    current["calibration"]["hosts"]["h"]["workload"] = "w2"
+    (perf,) = compare_results(current, _one_run(4.0, 1.0))["performance"]
+    assert perf["verdict"] == "not compared" and "workloads differ" in perf["reason"]
 
 
 def test_missing_baseline_is_bad_input(campaign: Path, tmp_path: Path) -> None:

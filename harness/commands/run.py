@@ -6,7 +6,8 @@ import argparse
 import sys
 from pathlib import Path
 
-from harness.campaign import load_manifest
+from harness.calibration import CalibrationError, ensure_calibrated, load_calibration
+from harness.campaign import RunState, load_manifest
 from harness.execution.discover import (
     CampaignSpecError,
     GenerateUnavailable,
@@ -14,7 +15,7 @@ from harness.execution.discover import (
     default_campaign,
 )
 from harness.execution.local import LocalRunner, TierMismatch, prepare_manifest
-from harness.execution.runfolder import RunFolderError
+from harness.execution.runfolder import RunFolderError, load_run_state
 from harness.specs import TIERS
 
 HELP = "run a campaign locally with mpirun (resumes an interrupted one)"
@@ -29,6 +30,8 @@ def add_arguments(parser: argparse.ArgumentParser) -> None:
     parser.add_argument("--cores", type=int,
                         help="cores to fill with runs (default: all of this machine's)")
     parser.add_argument("--no-progress", action="store_true", help="plain lines, no progress bars")
+    parser.add_argument("--no-calibration", action="store_true",
+                        help="do not time the machine calibration (wall times are then not compared)")
 
 
 def run(args: argparse.Namespace) -> int:
@@ -47,6 +50,8 @@ def run(args: argparse.Namespace) -> int:
         print(f"harness run: {err}", file=sys.stderr)
         return 2
 
+    if not args.no_calibration:
+        calibrate(campaign, runs, args.cores)
     runner = LocalRunner(campaign, runs, cores=args.cores, progress=not args.no_progress)
     try:
         ok = runner.run()
@@ -64,3 +69,25 @@ def run(args: argparse.Namespace) -> int:
         record = manifest.runs[key]
         print(f"  FAILED {key}: {record.failure}")
     return 0 if ok and not runner.skipped else 1
+
+
+def calibrate(campaign: Path, runs: list[Path], cores: int | None) -> None:
+    """Time the machine calibration once per campaign and host, before its runs.
+
+    Only when a run is left to do: a finished campaign keeps the calibration of the
+    machine that ran it (or has none). A failed calibration does not stop the
+    campaign; its wall times are then "not compared" by `harness compare`.
+    """
+    if all(load_run_state(r).state == RunState.finished for r in runs):
+        return
+    known = load_calibration(campaign)
+    if known is None or not known.hosts:
+        print("harness run: timing the machine calibration (fixed liggghts + icoFoam workload)",
+              file=sys.stderr, flush=True)
+    try:
+        cal = ensure_calibrated(campaign, copies=cores)
+    except CalibrationError as err:
+        print(f"harness run: no calibration ({err}); wall times will not be compared",
+              file=sys.stderr)
+        return
+    print(f"harness run: calibration of {cal.host}: {cal.calibration_s:.2f} s", file=sys.stderr)

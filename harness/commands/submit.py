@@ -38,6 +38,8 @@ def add_arguments(parser: argparse.ArgumentParser) -> None:
                         help="MPI ranks per run (used when the campaign is generated)")
     parser.add_argument("--time", default="01:00:00", help="time limit per run, HH:MM:SS")
     parser.add_argument("--campaign", type=Path, help="campaign folder (default campaigns/<tier>)")
+    parser.add_argument("--no-calibration", action="store_true",
+                        help="tasks do not time the machine calibration (wall times are then not compared)")
 
 
 def run(args: argparse.Namespace) -> int:
@@ -70,7 +72,8 @@ def run(args: argparse.Namespace) -> int:
             return 2
         keys = [run_key(campaign, r) for r in todo]
         submission = submit_runs(campaign, todo, keys, tier=args.tier, ntasks=ntasks,
-                                 time_limit=time_limit, partition=args.partition)
+                                 time_limit=time_limit, partition=args.partition,
+                                 calibrate=not args.no_calibration)
     except GenerateUnavailable as err:
         print(f"harness submit: {err}", file=sys.stderr)
         return 3

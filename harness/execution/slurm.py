@@ -47,6 +47,7 @@ def batch_script(
     time_limit: str,
     partition: str | None,
     python: str = sys.executable,
+    calibrate: bool = True,
 ) -> str:
     """The sbatch script of a job array over ``run_dirs`` (absolute paths)."""
     campaign = Path(campaign).resolve()
@@ -68,6 +69,17 @@ def batch_script(
     lines += [
         ")",
         'run="${runs[$SLURM_ARRAY_TASK_ID]}"',
+    ]
+    if calibrate:
+        # Once per node and campaign (the first task measures, under a lock; the
+        # others reuse it). A failed calibration must not cost the run.
+        lines += [
+            "# Machine calibration of this node (harness/calibration.py): the yardstick",
+            "# `harness compare` divides wall times by.",
+            f"{shlex.quote(python)} -m harness.calibration --campaign {shlex.quote(str(campaign))} "
+            '--copies "${SLURM_NTASKS:-1}" || echo "calibration failed; wall times will not be compared" >&2',
+        ]
+    lines += [
         f"exec {shlex.quote(python)} -m harness.execution.task \"$run\" "
         f"--campaign {shlex.quote(str(campaign))}",
         "",
@@ -143,6 +155,7 @@ def submit_runs(
     time_limit: str,
     partition: str | None,
     env: Mapping[str, str] | None = None,
+    calibrate: bool = True,
 ) -> Submission:
     """Write the batch script, submit it, and record the job in campaign.json."""
     campaign = Path(campaign).resolve()
@@ -151,7 +164,8 @@ def submit_runs(
     index = len(list(slurm_dir.glob("submit-*.sbatch"))) + 1
     script = slurm_dir / f"submit-{index:03d}.sbatch"
     script.write_text(batch_script(campaign, run_dirs, job_name=f"harness-{tier}",
-                                   ntasks=ntasks, time_limit=time_limit, partition=partition))
+                                   ntasks=ntasks, time_limit=time_limit, partition=partition,
+                                   calibrate=calibrate))
     script.chmod(0o755)
     job_id = sbatch(script, env)
     submission = Submission(scheduler="slurm", job_id=job_id, submitted=now_iso(),
