@@ -37,6 +37,28 @@ def test_adsorption_law_has_no_desorption() -> None:
     assert law.rate(0.0, 290.0, 0.4) > law.rate(0.0, 310.0, 0.4) > 0
 
 
+def _thermal_log(hp: list[float], hg: list[float]) -> pd.DataFrame:
+    return pd.DataFrame({"time": np.arange(len(hp)) * 0.01, "particle_enthalpy": hp, "gas_enthalpy": hg,
+                         "heat_to_gas": np.array(hp[0]) - np.array(hp)})
+
+
+def test_energy_verdict_needs_heat_exchanged_as_well_as_no_drift() -> None:
+    excess = 10.0  # J: m_p c_p (T_p - T_g)
+    # Particles give 2 J (20 % of the excess) to the gas, H conserved: passes.
+    good = thermal.energy_verdict(_thermal_log([30.0, 29.0, 28.0], [5.0, 6.0, 7.0]), excess)
+    assert good.passed, good.detail
+    assert good.value == pytest.approx(0.0, abs=1e-15)
+    # No heat exchanged (h = 0): no drift either, and still a failure.
+    none = thermal.energy_verdict(_thermal_log([30.0, 30.0, 30.0], [5.0, 5.0, 5.0]), excess)
+    assert not none.passed and "no heat exchanged" in none.detail
+    # 4 % of the excess: below the 5 % threshold.
+    little = thermal.energy_verdict(_thermal_log([30.0, 29.8, 29.6], [5.0, 5.2, 5.4]), excess)
+    assert not little.passed
+    # Heat exchanged but energy created: the drift fails it.
+    drift = thermal.energy_verdict(_thermal_log([30.0, 29.0, 28.0], [5.0, 6.0, 7.1]), excess)
+    assert not drift.passed and drift.value == pytest.approx(0.1 / 30.0)
+
+
 @pytest.mark.verification
 @needs_solver
 def test_lumped_cooling(tmp_path: Path) -> None:
@@ -49,7 +71,7 @@ def test_lumped_cooling(tmp_path: Path) -> None:
 def test_energy_conservation(tmp_path: Path) -> None:
     [r] = thermal.check_energy_conservation(tmp_path)
     assert r.passed, r.detail
-    assert "heat exchanged" in r.detail
+    assert "heat lost by the particles" in r.detail
 
 
 @pytest.mark.verification

@@ -1,7 +1,8 @@
 """Check 7: the same short Muller-like run on 1 and 2 MPI ranks (simple 2 1 1,
 LIGGGHTS on the same grid).
 
-Particle count and bed mass must be equal. The two runs differ only by round-off
+The particle count must be equal (one particle type, so the count is also the bed
+mass: it is not compared twice). The two runs differ only by round-off
 (summation order of ghost forces and of parallel reductions; the linear solvers
 run to 1e-13 so that their tolerance is not the seed). Measured: the mean height
 agrees to ~1e-14 at 0.02 s and ~1e-12 at 0.03 s, then the collapsing lattice
@@ -51,8 +52,7 @@ def _row_at(mon, t: float):
 
 def check_decomposition(workdir: Path) -> list[CheckResult]:
     base = build_case()
-    mass = base.types[0].mass
-    names = ("decomposition_particle_count", "decomposition_bed_mass",
+    names = ("decomposition_particle_count",
              f"decomposition_mean_height_t{EXACT_TIME:g}", f"decomposition_mean_height_t{END_TIME:g}")
     try:
         monitors = []
@@ -61,19 +61,17 @@ def check_decomposition(workdir: Path) -> list[CheckResult]:
             run_case(folder, label=f"decomposition np{n}")
             monitors.append(read_monitor(folder, "typeHeights"))
     except SolverMissing as err:
-        return [not_run(nm, float("nan"), TOL, u, str(err)) for nm, u in zip(names, ("-", "kg", "m", "m"))]
+        return [not_run(nm, float("nan"), TOL, u, str(err)) for nm, u in zip(names, ("-", "m", "m"))]
     one, two = monitors
     e1, e2 = _row_at(one, END_TIME), _row_at(two, END_TIME)
     x1, x2 = _row_at(one, EXACT_TIME), _row_at(two, EXACT_TIME)
     return [
         compare(names[0], float(e2["n_1"]), float(e1["n_1"]), 0.0, "-",
                 detail=f"np2 vs np1 at t = {e1['time']:g} s (initial {len(base.positions)})"),
-        compare(names[1], float(e2["n_1"]) * mass, float(e1["n_1"]) * mass, TOL, "kg",
-                detail="count x particle mass (one particle type)"),
-        compare(names[2], float(x2["ymean_1"]), float(x1["ymean_1"]), TOL, "m",
+        compare(names[1], float(x2["ymean_1"]), float(x1["ymean_1"]), TOL, "m",
                 detail=f"mean particle height np2 vs np1 at t = {x1['time']:g} s: same trajectories "
                 f"(relative difference {abs(x2['ymean_1'] / x1['ymean_1'] - 1):.1e})"),
-        compare(names[3], float(e2["ymean_1"]), float(e1["ymean_1"]), STATISTIC_TOL, "m",
+        compare(names[2], float(e2["ymean_1"]), float(e1["ymean_1"]), STATISTIC_TOL, "m",
                 detail=f"at t = {e1['time']:g} s round-off has grown chaotically (relative difference "
                 f"{abs(e2['ymean_1'] / e1['ymean_1'] - 1):.1e}): same statistic to {STATISTIC_TOL:g}, not the same trajectory"),
     ]

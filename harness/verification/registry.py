@@ -31,7 +31,7 @@ def _solver_checks() -> list[Check]:
         Check("packed_bed", "frozen random bed: pressure gradient vs Ergun at 3 velocities", True, packed_bed.check_packed_bed),
         Check("fluidized_bed", "fluidized bed: mean pressure drop vs (weight - buoyancy)/area", True, fluidized_bed.check_fluidized_bed),
         Check("conservation", "volume deposition and momentum exchange from conservation.csv", True, conservation.check_conservation),
-        Check("decomposition", "1 vs 2 MPI ranks: count, mass, mean bed height", True, decomposition.check_decomposition),
+        Check("decomposition", "1 vs 2 MPI ranks: particle count, mean bed height", True, decomposition.check_decomposition),
         # Ideal-gas solver (cfdDemRhoFoam): issue "Thermal and reacting coupling".
         Check("thermal_lumped_cooling", "hot particles in plug flow vs Gunn exponential", True, thermal.check_lumped_cooling),
         Check("thermal_energy", "closed adiabatic box: particle + gas enthalpy", True, thermal.check_energy_conservation),

@@ -4,7 +4,9 @@
    slip walls) of fixed gas temperature: T_p - T_g follows exp(-h A t / (m c_p)) with
    Gunn's h (Re, eps known exactly); relative error of T_p - T_g at t = 3 tau;
 2. energy conservation: closed adiabatic box, hot particles falling into cold gas:
-   max |H(t) - H(0)| / H_p(0) with H = particle + gas sensible enthalpy;
+   max |H(t) - H(0)| / H_p(0) with H = particle + gas sensible enthalpy, and the
+   particles must have lost more than 5 % of their initial enthalpy excess over the
+   gas (a solver with h = 0 has no drift at all);
 3. adsorption kinetics: (a) particles in gas of held composition and temperature:
    mean q(t) vs scipy solve_ivp of dq/dt = k (q_e - q)^n, max relative error;
    (b) closed box with the species solved: CO2 lost by the gas vs mass gained by
@@ -22,6 +24,7 @@ from dataclasses import dataclass
 from pathlib import Path
 
 import numpy as np
+import pandas as pd
 from scipy.integrate import solve_ivp
 
 from harness.verification.liggghts import ContactSpec, ParticleType
@@ -40,6 +43,7 @@ KINETICS = "adsorption_kinetics"
 MASS = "adsorption_mass_balance"
 LUMPED_TOL = 0.01
 ENERGY_TOL = 1e-6
+MIN_EXCHANGED = 0.05  # of the particles' initial enthalpy excess over the gas
 KINETICS_TOL = 0.01
 MASS_TOL = 1e-8
 
@@ -302,6 +306,33 @@ def energy_case() -> tuple[VerificationCase, ThermalSetup]:
     return case, setup
 
 
+def energy_verdict(log: pd.DataFrame, enthalpy_excess: float) -> CheckResult:
+    """Energy check from monitors/thermal.csv: the drift of H = H_p + H_g must stay
+    below ENERGY_TOL H_p(0), AND the particles must have given the gas more than
+    MIN_EXCHANGED of their initial enthalpy excess over the gas (m_p c_p (T_p(0) -
+    T_g(0))): a solver exchanging no heat (h = 0) conserves H trivially and fails here.
+    """
+    total = (log["particle_enthalpy"] + log["gas_enthalpy"]).to_numpy()
+    hp = log["particle_enthalpy"].to_numpy()
+    hp0 = float(hp[0])
+    drift = float(np.max(np.abs(total - total[0])) / abs(hp0))
+    # Heat lost by the particles, from their own temperatures (not the solver's
+    # heat_to_gas accumulator, which is reported beside it).
+    exchanged = float(hp[0] - hp[-1]) / enthalpy_excess
+    to_gas = float(log["heat_to_gas"].iloc[-1]) / enthalpy_excess
+    result = compare(ENERGY, drift, 0.0, ENERGY_TOL, "-", tolerance_kind="absolute",
+                     detail=f"max over {len(log)} steps of |H(t) - H(0)| / H_p(0) (sensible, T_ref {T_STD} K); "
+                            f"heat lost by the particles {exchanged:.3g} of their initial excess "
+                            f"m_p c_p (T_p - T_g) (must exceed {MIN_EXCHANGED:g}); heat_to_gas {to_gas:.3g} of it")
+    if not exchanged > MIN_EXCHANGED:
+        result = result.model_copy(update={
+            "passed": False,
+            "detail": f"no heat exchanged: only {exchanged:.3g} of the particles' initial enthalpy excess "
+                      f"left them (must exceed {MIN_EXCHANGED:g}); " + result.detail,
+        })
+    return result
+
+
 def check_energy_conservation(workdir: Path) -> list[CheckResult]:
     missing = _solver_missing()
     if missing:
@@ -312,14 +343,8 @@ def check_energy_conservation(workdir: Path) -> list[CheckResult]:
         _run(folder, "energy conservation")
     except (SolverFailed, SolverMissing) as err:
         return [not_run(ENERGY, 0.0, ENERGY_TOL, "-", str(err), "absolute")]
-    log = read_monitor(folder, "thermal")
-    total = (log["particle_enthalpy"] + log["gas_enthalpy"]).to_numpy()
-    hp0 = float(log["particle_enthalpy"].iloc[0])
-    drift = float(np.max(np.abs(total - total[0])) / abs(hp0))
-    exchanged = float(log["heat_to_gas"].iloc[-1]) / abs(hp0)
-    return [compare(ENERGY, drift, 0.0, ENERGY_TOL, "-", tolerance_kind="absolute",
-                    detail=f"max over {len(log)} steps of |H(t) - H(0)| / H_p(0) (sensible, T_ref {T_STD} K); "
-                           f"heat exchanged {exchanged:.3g} H_p(0)")]
+    excess = len(case.positions) * case.types[0].mass * setup.cp_particle * (setup.t_particle - setup.t_gas)
+    return [energy_verdict(read_monitor(folder, "thermal"), excess)]
 
 
 # --- check 3: adsorption -----------------------------------------------------------------
