@@ -14,6 +14,7 @@ from pathlib import Path
 from typing import Any
 
 from harness.derived import ResolvedRun, runs_of_tier
+from harness.progress import iterate
 from harness.foamcase import decomposition, write_foam_case
 from harness.liggghts_input import liggghts_script
 from harness.seeding import Bed, lattice_bed, random_bed, write_particles_data
@@ -164,9 +165,7 @@ def generate_campaign(tier: str, out: Path, case: str | None = None, np: int = 1
     beds = []
     iterator: Any = runs
     if progress:
-        from tqdm import tqdm
-
-        iterator = tqdm(runs, desc=f"seeding {tier}", unit="run")
+        iterator = iterate(runs, f"seeding {tier}", unit="run")
     for path, r in iterator:
         try:
             beds.append(initial_bed(r))
@@ -175,9 +174,7 @@ def generate_campaign(tier: str, out: Path, case: str | None = None, np: int = 1
     written = []
     pairs: Any = list(zip(runs, beds))
     if progress:
-        from tqdm import tqdm
-
-        pairs = tqdm(pairs, desc=f"writing {tier}", unit="run")
+        pairs = iterate(pairs, f"writing {tier}", unit="run")
     for (path, r), bed in pairs:
         written.append(write_run_folder(Path(out) / r.case / r.run_id, r, path, np, bed))
     return written

@@ -4,6 +4,8 @@ scheduling within the cores, progress output, and no rerun of finished runs."""
 from __future__ import annotations
 
 import json
+import os
+import re
 import subprocess
 import sys
 from pathlib import Path
@@ -16,11 +18,14 @@ from harness.execution.logwatch import LogWatcher, divergence_in_line, time_in_l
 REPO_ROOT = Path(__file__).resolve().parent.parent
 
 
-def harness_run(campaign: Path, *extra: str, timeout: float = 90) -> subprocess.CompletedProcess[str]:
+def harness_run(campaign: Path, *extra: str, timeout: float = 90,
+                env: dict[str, str] | None = None) -> subprocess.CompletedProcess[str]:
+    # Stand-in runs: the machine calibration (real liggghts + icoFoam) is not
+    # what these tests are about; tests/test_calibration.py runs it.
     return subprocess.run(
         [sys.executable, "-m", "harness", "run", "--tier", "smoke", "--campaign", str(campaign),
-         *extra],
-        capture_output=True, text=True, timeout=timeout, cwd=REPO_ROOT,
+         "--no-calibration", *extra],
+        capture_output=True, text=True, timeout=timeout, cwd=REPO_ROOT, env=env,
     )
 
 
@@ -124,12 +129,22 @@ def test_runs_share_the_cores_by_their_ranks(tmp_path: Path) -> None:
     assert b0 >= a1, "two 2-rank runs on 2 cores must not overlap"
 
 
-def test_progress_bars_show_simulated_time(tmp_path: Path) -> None:
-    make_standin_run(tmp_path, "muller", "U0.6", end_time=0.6, step_sleep=0.05)
-    proc = harness_run(tmp_path)
+def test_progress_to_a_pipe_is_plain_periodic_lines(tmp_path: Path) -> None:
+    # stdout and stderr are pipes here: no bar, no carriage return, no cursor code,
+    # but a line with the simulated time every interval.
+    make_standin_run(tmp_path, "muller", "U0.6", end_time=1.2, step_sleep=0.05)
+    env = {**os.environ, "HARNESS_PROGRESS_INTERVAL_S": "0.3"}
+    proc = harness_run(tmp_path, env=env)
     assert proc.returncode == 0, proc.stderr
-    assert "muller/U0.6:" in proc.stderr and "/0.6 s" in proc.stderr
-    assert "campaign: 100%" in proc.stderr
+    output = proc.stdout + proc.stderr
+    assert "\r" not in output and "\x1b[" not in output, repr(output[-2000:])
+    run_lines = [m for m in re.finditer(r"^muller/U0\.6: +(\d+)% ([\d.e+-]+)/1\.2 s \(\d+ s elapsed\)$",
+                                        proc.stderr, re.M)]
+    simulated = [float(m.group(2)) for m in run_lines]
+    assert len(simulated) >= 3, proc.stderr  # start, at least one periodic line, end
+    assert simulated == sorted(simulated) and simulated[-1] == pytest.approx(1.2)
+    assert any(0.0 < t < 1.2 for t in simulated), simulated
+    assert re.search(r"^campaign: 100% 1/1 run ", proc.stderr, re.M), proc.stderr
 
 
 def test_commands_that_cannot_start_or_prepare_that_fails(tmp_path: Path) -> None:

@@ -61,7 +61,8 @@ def test_sigkill_mid_campaign_then_resume(tmp_path: Path) -> None:
                              step_sleep=0.02)
             for i in range(3)]
     command = [sys.executable, "-m", "harness", "run", "--tier", "smoke",
-               "--campaign", str(tmp_path), "--cores", "2", "--no-progress"]
+               "--campaign", str(tmp_path), "--cores", "2", "--no-progress",
+               "--no-calibration"]
     # Its own session, so that the whole group (harness, tasks, solvers) can be killed.
     proc = subprocess.Popen(command, cwd=REPO_ROOT, start_new_session=True,
                             stdout=subprocess.DEVNULL, stderr=subprocess.DEVNULL)

@@ -22,7 +22,7 @@ def add_arguments(parser: argparse.ArgumentParser) -> None:
 def run(args: argparse.Namespace) -> int:
     out = Path(args.out) if args.out else REPO_ROOT / "campaigns" / args.tier
     try:
-        folders = generate_campaign(args.tier, out, case=args.case, np=args.np, progress=sys.stderr.isatty())
+        folders = generate_campaign(args.tier, out, case=args.case, np=args.np, progress=True)
     except SpecError as exc:
         print(f"harness generate: error: {exc}", file=sys.stderr)
         return 2

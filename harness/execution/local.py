@@ -24,8 +24,7 @@ from dataclasses import dataclass, field
 from pathlib import Path
 from typing import TextIO
 
-from tqdm import tqdm
-
+from harness import progress as progress_output
 from harness.campaign import Manifest, RunRecord, RunState, new_manifest, now_iso, update_manifest
 from harness.execution.logwatch import LogWatcher, log_tail
 from harness.execution.runfolder import (
@@ -55,7 +54,7 @@ class _Active:
     spec: RunSpec
     proc: subprocess.Popen[bytes]
     watcher: LogWatcher
-    bar: tqdm | None  # type: ignore[type-arg]
+    bar: progress_output.Progress | None
     started: float = field(default_factory=time.monotonic)
 
 
@@ -118,7 +117,7 @@ class LocalRunner:
 
     def _print(self, text: str) -> None:
         if self.progress:
-            tqdm.write(text, file=self.out)
+            progress_output.write(text, self.out)
         else:
             print(text, file=self.out, flush=True)
 
@@ -134,8 +133,8 @@ class LocalRunner:
             )
         bar = None
         if self.progress:
-            bar = tqdm(total=spec.end_time, initial=latest_written_time(run_dir), desc=key,
-                       bar_format=_bar_format(), leave=False, file=self.out, mininterval=1.0)
+            bar = progress_output.Progress(spec.end_time, key, unit="s", initial=latest_written_time(run_dir),
+                                           bar_format=_bar_format(), leave=False, file=self.out)
         return _Active(run_dir, key, spec, proc, LogWatcher(log, offset=offset), bar)
 
     def _finish(self, active: _Active) -> None:
@@ -175,8 +174,8 @@ class LocalRunner:
         done_before = len(self.run_dirs) - len(todo)
         campaign_bar = None
         if self.progress:
-            campaign_bar = tqdm(total=len(self.run_dirs), initial=done_before, desc="campaign",
-                                unit="run", position=0, leave=True, file=self.out)
+            campaign_bar = progress_output.Progress(len(self.run_dirs), "campaign", unit="run",
+                                                    initial=done_before, position=0, file=self.out)
         active: list[_Active] = []
         previous = signal.signal(signal.SIGTERM, _raise_keyboard_interrupt)
         try:
@@ -190,10 +189,7 @@ class LocalRunner:
                 for a in list(active):
                     a.watcher.poll()
                     if a.bar is not None and a.watcher.sim_time is not None:
-                        # update() (not assigning n) so that tqdm's rate and ETA follow.
-                        advance = min(a.watcher.sim_time, a.spec.end_time) - a.bar.n
-                        if advance > 0:
-                            a.bar.update(advance)
+                        a.bar.advance_to(a.watcher.sim_time)
                     if a.proc.poll() is not None:
                         active.remove(a)
                         self._finish(a)

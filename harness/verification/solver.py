@@ -6,14 +6,13 @@ from __future__ import annotations
 import json
 import re
 import subprocess
-import time
 from pathlib import Path
 
 import numpy as np
 import pandas as pd
-from tqdm import tqdm
 
 from harness.foam import foam_environment, user_appbin
+from harness.progress import Progress
 
 SOLVER = "cfdDemFoam"
 TIME_LINE = re.compile(r"^Time = (\S+)")
@@ -39,19 +38,17 @@ def _run_logged(cmd: list[str], cwd: Path, log: Path, end_time: float | None, ti
     with log.open("w") as out, subprocess.Popen(
         cmd, cwd=cwd, env=env, stdout=subprocess.PIPE, stderr=subprocess.STDOUT, text=True
     ) as proc:
-        bar = tqdm(total=end_time, desc=label, unit="s(sim)", leave=False, disable=end_time is None,
-                   bar_format="{desc}: {percentage:3.0f}%|{bar}| {n:.4g}/{total:.4g} s [{elapsed}<{remaining}]")
+        bar = None if end_time is None else Progress(
+            end_time, label, unit="s", leave=False,
+            bar_format="{desc}: {percentage:3.0f}%|{bar}| {n:.4g}/{total:.4g} s [{elapsed}<{remaining}]")
         assert proc.stdout is not None
-        last_refresh = 0.0
         try:
             for line in proc.stdout:
                 out.write(line)
                 m = TIME_LINE.match(line)
-                if m and end_time is not None and time.monotonic() - last_refresh > 2.0:
+                if m and bar is not None:
                     try:
-                        bar.n = min(float(m.group(1)), end_time)
-                        bar.refresh()
-                        last_refresh = time.monotonic()
+                        bar.advance_to(float(m.group(1)))
                     except ValueError:
                         pass
             proc.wait(timeout=timeout_s)
@@ -59,7 +56,8 @@ def _run_logged(cmd: list[str], cwd: Path, log: Path, end_time: float | None, ti
             proc.kill()
             raise SolverFailed(f"{' '.join(cmd)} ran past {timeout_s} s in {cwd}")
         finally:
-            bar.close()
+            if bar is not None:
+                bar.close()
     if proc.returncode != 0:
         tail = log.read_text(errors="replace")[-3000:]
         raise SolverFailed(f"{' '.join(cmd)} failed (exit {proc.returncode}) in {cwd}:\n{tail}")
