@@ -24,15 +24,14 @@ either side has no calibration for the run's host (a baseline made before
 calibrations were recorded, or a workload that changed), performance is "not
 compared", with the reason: wall times of two machines are never compared raw.
 
-Why ``PERFORMANCE_FACTOR = 1.5``: the calibration and the runs are not measured at
-the same moment, and on a shared 2-core machine the load moves between them; the
-calibrated ratio of an unchanged tree was seen to wander by some 10-30 % under
-changing load (tests/test_calibration.py measures it with both cores hogged).
-1.5 stays clear of that noise, and still catches the slowdowns worth a look (a
-lost optimisation, an extra pass over the particles per substep, a solver
-iterating to a tighter tolerance typically cost 1.5-3x). It is deliberately not
-DESIGN-level tight (1.2x): a tight limit on a shared machine only trains people
-to ignore the verdict.
+Why ``PERFORMANCE_FACTOR = 1.75``: the calibration and the runs are not timed at
+the same moment, and on a shared 2-core machine the load moves between them. With
+both cores hogged (tests/test_calibration.py) the raw wall times of the Müller
+smoke runs grew 3-4x and the calibration followed, leaving calibrated ratios of
+0.94-1.37 for an unchanged tree. 1.75 stays clear of that noise and still flags a
+solver that became twice as slow. It is deliberately looser than a same-machine
+limit (e.g. 1.2x): a tight limit on a shared machine only teaches people to
+ignore the verdict.
 
 Everything here is a pure function of the two results dicts, so it is tested on
 synthetic campaigns without running anything.
@@ -44,7 +43,7 @@ import math
 from dataclasses import dataclass
 from typing import Any
 
-PERFORMANCE_FACTOR = 1.5  # calibrated wall time / baseline's; why 1.5: module docstring
+PERFORMANCE_FACTOR = 1.75  # calibrated wall time / baseline's; why 1.75: module docstring
 
 
 @dataclass(frozen=True)

@@ -78,13 +78,13 @@ def test_edited_baseline_quantity_fails(campaign: Path, tmp_path: Path) -> None:
 def test_slowdown_beyond_the_factor_fails_performance(campaign: Path, tmp_path: Path) -> None:
     folder, data = _baseline_copy(campaign, tmp_path)
     link = next(r for r in data["runs"] if r["case"] == "link" and r["run_id"] == "B2")
-    link["wall_time_s"] = link["wall_time_s"] / 1.6  # the campaign is now 1.6x slower than this
+    link["wall_time_s"] = link["wall_time_s"] / 1.9  # the campaign is now 1.9x slower than this
     proc = _compare(campaign, _write(folder, data))
     assert proc.returncode == 1, proc.stdout + proc.stderr
     comparison = json.loads((campaign / "comparison.json").read_text())
     perf = {(p["case"], p["run_id"]): p for p in comparison["performance"]}
     assert perf[("link", "B2")]["verdict"] == "fail"
-    assert perf[("link", "B2")]["ratio"] == pytest.approx(1.6)
+    assert perf[("link", "B2")]["ratio"] == pytest.approx(1.9)
     assert all(p["verdict"] == "pass" for k, p in perf.items() if k != ("link", "B2"))
     assert all(q["verdict"] == "pass" for q in comparison["quantities"])
 
@@ -92,7 +92,7 @@ def test_slowdown_beyond_the_factor_fails_performance(campaign: Path, tmp_path: 
 def test_slowdown_within_the_factor_passes(campaign: Path, tmp_path: Path) -> None:
     folder, data = _baseline_copy(campaign, tmp_path)
     for run in data["runs"]:
-        run["wall_time_s"] = run["wall_time_s"] / 1.4
+        run["wall_time_s"] = run["wall_time_s"] / 1.6
     proc = _compare(campaign, _write(folder, data))
     assert proc.returncode == 0, proc.stdout + proc.stderr
 
@@ -146,8 +146,8 @@ def _one_run(wall: float, calibration: float | None, host: str = "h") -> dict[st
         (8.0, 2.0, "pass"),  # a machine 2x slower: both wall and calibration doubled
         (8.0, 1.0, "fail"),  # same machine speed, solver 2x slower
         (4.0, 1.0, "pass"),  # unchanged
-        (6.4, 1.0, "fail"),  # 1.6x: beyond the factor 1.5
-        (5.6, 1.0, "pass"),  # 1.4x: within
+        (7.2, 1.0, "fail"),  # 1.8x: beyond the factor 1.75
+        (6.4, 1.0, "pass"),  # 1.6x: within
     ],
 )
 def test_calibrated_wall_time_verdicts(wall: float, calibration: float, verdict: str) -> None:
