@@ -18,7 +18,7 @@ from pathlib import Path
 from typing import Annotated, Any, Literal
 
 import yaml
-from pydantic import BaseModel, BeforeValidator, ConfigDict, Field, ValidationError, model_validator
+from pydantic import BaseModel, BeforeValidator, ConfigDict, Field, ValidationError, field_validator, model_validator
 
 REPO_ROOT = Path(__file__).resolve().parent.parent
 CASES_DIR = REPO_ROOT / "cases"
@@ -251,6 +251,17 @@ class Inlet(_Model):
     ramp: list[tuple[Time, Velocity]] = []
     velocity: Literal["U_in", "U_bg_over_active_area"]
     jet: Jet | None = None
+
+    @field_validator("ramp")
+    @classmethod
+    def _times_increase(cls, ramp: list[tuple[float, float]]) -> list[tuple[float, float]]:
+        # The solver interpolates the table in time (seriesInterpolate); a time
+        # that does not increase makes the velocity at that time ambiguous.
+        for k in range(1, len(ramp)):
+            if not ramp[k][0] > ramp[k - 1][0]:
+                raise ValueError(f"times must increase: point {k} ({ramp[k][0]:g} s) is not after "
+                                 f"point {k - 1} ({ramp[k - 1][0]:g} s)")
+        return ramp
 
 
 class LatticeBed(_Model):

@@ -238,6 +238,8 @@ def _mutated_cases(tmp_path: Path, case: str, path: list[object], value: object)
     ("link", ["monitors", 1, "elevation"], "2 m", "monitors[1]"),                     # outside
     ("patil", ["initial_bed", "height"], "400 mm", "initial_bed.height"),             # bed too tall
     ("muller", ["initial_bed", "count"], 9409, "initial_bed.count"),                  # more than the sites
+    ("muller", ["inlet", "ramp"], [["2 s", "0.4 m/s"], ["1 s", "0.6 m/s"], ["3 s", "0.9 m/s"]],
+     "inlet.ramp"),                                                                   # time goes back
 ])
 def test_generate_rejects_bad_spec_before_writing(tmp_path: Path, case: str, path: list[object],
                                                    value: object, key: str) -> None:

@@ -108,3 +108,18 @@ def test_invalid_yaml(tmp_path: Path) -> None:
     (d / "spec.yaml").write_text("case: [unclosed\n")
     with pytest.raises(SpecError, match="not valid YAML"):
         load_spec(d / "spec.yaml")
+
+
+@pytest.mark.parametrize("ramp,point", [
+    ([["2 s", "0.4 m/s"], ["1 s", "0.6 m/s"], ["3 s", "0.9 m/s"]], "point 1 (1 s) is not after point 0 (2 s)"),
+    ([["0 s", "0.4 m/s"], ["1 s", "0.6 m/s"], ["1 s", "0.9 m/s"]], "point 2 (1 s) is not after point 1 (1 s)"),
+])
+def test_inlet_ramp_times_must_increase(ramp: list[list[str]], point: str) -> None:
+    data = _muller()
+    data["inlet"]["ramp"] = ramp
+    with pytest.raises(SpecError) as info:
+        parse_spec(data, MULLER)
+    assert (info.value.key, info.value.reason) == ("inlet.ramp", f"times must increase: {point}")
+    assert str(info.value).startswith(f"{MULLER}: inlet.ramp: times must increase")
+    data["inlet"]["ramp"] = [["0 s", "0.4 m/s"], ["1 s", "0.6 m/s"], ["2 s", "0.9 m/s"]]
+    assert parse_spec(data, MULLER).inlet.ramp[-1] == pytest.approx((2.0, 0.9))
