@@ -13,7 +13,7 @@ SCHEDULER   ?= local
 export OPENFOAM_SRC
 
 .PHONY: setup setup-system setup-openfoam setup-python setup-coupling \
-        test report nightly release bench clean mutation-check install-nightly
+        test test-fast report nightly release bench clean mutation-check install-nightly
 
 ## setup: everything a fresh Debian 12 machine needs (run as root); idempotent
 setup: setup-system setup-openfoam setup-python setup-coupling
@@ -35,6 +35,12 @@ setup-coupling: setup-openfoam
 test:
 	@[ -x $(VENV)/bin/python ] || { echo "make test: run 'make setup' first" >&2; exit 1; }
 	$(VENV)/bin/python -m pytest $(PYTEST_ARGS)
+
+## test-fast: unit tests only (no toolchain, solvers, Slurm or browser); under 2 minutes
+FAST_MARKERS = not toolchain and not verification and not slurm and not integration
+test-fast:
+	@[ -x $(VENV)/bin/python ] || { echo "make test-fast: run 'make setup-python' first" >&2; exit 1; }
+	$(VENV)/bin/python -m pytest -m "$(FAST_MARKERS)" $(PYTEST_ARGS)
 
 ## report: run the $(TIER) campaign, post-process it and write the report
 report:

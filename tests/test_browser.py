@@ -13,7 +13,10 @@ from report.browser import chromium, dump_dom, screenshot, serve
 from report.build import build_report
 from report.synthetic import write_campaign
 
-pytestmark = pytest.mark.skipif(chromium() is None, reason="chromium not installed (Debian package `chromium`; make setup)")
+pytestmark = [
+    pytest.mark.integration,  # a real headless Chromium
+    pytest.mark.skipif(chromium() is None, reason="chromium not installed (Debian package `chromium`; make setup)"),
+]
 
 
 class _Dom(HTMLParser):

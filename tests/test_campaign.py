@@ -67,7 +67,7 @@ def test_atomic_write_survives_sigkill(tmp_path: Path) -> None:
     for attempt in range(6):
         ready = tmp_path / f"ready{attempt}"
         proc = subprocess.Popen([sys.executable, "-c", WRITER, str(path), str(ready)])
-        deadline = time.monotonic() + 20
+        deadline = time.monotonic() + 120  # a hang guard, generous for a loaded machine
         while not ready.exists():
             assert proc.poll() is None, "writer died on its own"
             assert time.monotonic() < deadline
@@ -78,7 +78,10 @@ def test_atomic_write_survives_sigkill(tmp_path: Path) -> None:
         data = json.loads(path.read_text())  # never truncated: this must parse
         assert len(data["runs"]) == data["i"] % 300
         counts.append(data["i"])
-    assert counts == sorted(counts) and counts[-1] > 20
+    # Each kill came after the 20th write, so the file parsed is one of the later
+    # rewrites. (Not asserted: that later kills saw more writes; under load a
+    # writer may get less CPU in a longer sleep, so that is a timing claim.)
+    assert all(count >= 20 for count in counts), counts
 
 
 UPDATER = """

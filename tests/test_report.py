@@ -38,6 +38,8 @@ def _chapters(html: str) -> dict[str, str]:
     return {parts[i].removeprefix("case-"): parts[i + 1].split("</section>")[0] for i in range(1, len(parts), 2)}
 
 
+@pytest.mark.integration  # `harness report` with the PDF: LaTeX, pdftoppm
+@pytest.mark.timeout(900)
 def test_report_writes_html_and_pdf(built: tuple[Path, Path, subprocess.CompletedProcess[str]]) -> None:
     campaign, out, proc = built
     assert proc.returncode == 0, proc.stderr
@@ -49,6 +51,8 @@ def test_report_writes_html_and_pdf(built: tuple[Path, Path, subprocess.Complete
     assert str(out / "index.html") in proc.stdout
 
 
+@pytest.mark.integration  # `harness report` with the PDF: LaTeX, pdftoppm
+@pytest.mark.timeout(900)
 def test_five_chapters_each_with_a_figure_that_exists(built: tuple[Path, Path, subprocess.CompletedProcess[str]]) -> None:
     _, out, _ = built
     chapters = _chapters((out / "index.html").read_text())
@@ -62,6 +66,8 @@ def test_five_chapters_each_with_a_figure_that_exists(built: tuple[Path, Path, s
     assert "<link" not in (out / "index.html").read_text()  # CSS inline, nothing fetched
 
 
+@pytest.mark.integration  # `harness report` with the PDF: LaTeX, pdftoppm
+@pytest.mark.timeout(900)
 def test_chapters_carry_spec_parameters_notes_and_metrics(built: tuple[Path, Path, subprocess.CompletedProcess[str]]) -> None:
     _, out, _ = built
     chapters = _chapters((out / "index.html").read_text())
@@ -130,6 +136,8 @@ def test_verification_and_comparison_appear(tmp_path: Path) -> None:
     assert "Regression verdict: PASS" in html
 
 
+@pytest.mark.integration  # `harness report` with the PDF: LaTeX, pdftoppm
+@pytest.mark.timeout(900)
 def test_pdf_pages_render(built: tuple[Path, Path, subprocess.CompletedProcess[str]], artifacts_dir: Path) -> None:
     _, out, _ = built
     if not shutil.which("pdftoppm"):

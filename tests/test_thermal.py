@@ -12,12 +12,21 @@ import numpy as np
 import pandas as pd
 import pytest
 
-from harness.foam import foam_environment, user_appbin
+from harness.foam import ToolchainError, foam_environment, user_appbin
 from harness.verification import thermal
 
 REPO = Path(__file__).resolve().parents[1]
-needs_solver = pytest.mark.skipif(not (user_appbin() / thermal.SOLVER).is_file(),
-                                  reason="cfdDemRhoFoam not built (coupling/Allwmake)")
+
+
+def _solver_built() -> bool:
+    # Without the toolchain (no OpenFOAM source tree yet) the unit tests here still run.
+    try:
+        return (user_appbin() / thermal.SOLVER).is_file()
+    except ToolchainError:
+        return False
+
+
+needs_solver = pytest.mark.skipif(not _solver_built(), reason="cfdDemRhoFoam not built (coupling/Allwmake)")
 
 
 def test_gunn_nusselt_limits() -> None:
@@ -60,6 +69,7 @@ def test_energy_verdict_needs_heat_exchanged_as_well_as_no_drift() -> None:
 
 
 @pytest.mark.verification
+@pytest.mark.timeout(600)
 @needs_solver
 def test_lumped_cooling(tmp_path: Path) -> None:
     [r] = thermal.check_lumped_cooling(tmp_path)
@@ -67,6 +77,7 @@ def test_lumped_cooling(tmp_path: Path) -> None:
 
 
 @pytest.mark.verification
+@pytest.mark.timeout(600)
 @needs_solver
 def test_energy_conservation(tmp_path: Path) -> None:
     [r] = thermal.check_energy_conservation(tmp_path)
@@ -75,6 +86,7 @@ def test_energy_conservation(tmp_path: Path) -> None:
 
 
 @pytest.mark.verification
+@pytest.mark.timeout(600)
 @needs_solver
 def test_adsorption_kinetics_and_mass(tmp_path: Path) -> None:
     results = thermal.check_adsorption(tmp_path)
@@ -84,6 +96,7 @@ def test_adsorption_kinetics_and_mass(tmp_path: Path) -> None:
 
 
 @pytest.mark.integration
+@pytest.mark.timeout(900)
 @needs_solver
 @pytest.mark.parametrize("case,run_id", [("patil", "M75_U1.20"), ("li_janssen", "Y0.4")])
 def test_smoke_run_writes_mean_temperature(tmp_path: Path, case: str, run_id: str) -> None:
