@@ -100,6 +100,9 @@ def test_submit_job_array_and_resubmit_only_unfinished(
     assert monitor_times(extra / "monitors/probe.csv") == expected_sample_times(0.2, 0.02)
     for run_dir in runs:  # the first two were not run again
         assert json.loads((run_dir / "harness-run.json").read_text())["attempts"] == 1
+    # The job's tasks timed the node's calibration once (campaign.json's host).
+    hosts = json.loads((campaign / "calibration.json").read_text())["hosts"]
+    assert set(hosts) == {json.loads((campaign / "campaign.json").read_text())["runs"]["muller/U0.6"]["host"]}
 
 
 def test_batch_script_maps_array_index_to_run(tmp_path: Path) -> None:
@@ -114,6 +117,10 @@ def test_batch_script_maps_array_index_to_run(tmp_path: Path) -> None:
         assert out.stdout.split() == ["/venv/bin/python", "-m", "harness.execution.task",
                                       *str(run_dir).split(), "--campaign", str(tmp_path)]
     assert "#SBATCH --ntasks=2" in script and "--partition" not in script
+    # Each task first times the node's calibration (a failure does not stop the run).
+    assert f"-m harness.calibration --campaign {tmp_path}" in script
+    assert "harness.calibration" not in batch_script(tmp_path, runs, job_name="j", ntasks=1, time_limit="00:01:00",
+                                                     partition=None, calibrate=False)
 
 
 def test_time_limit_is_checked() -> None:

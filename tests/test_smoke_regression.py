@@ -2,7 +2,9 @@
 
 The Müller smoke runs are rerun with the solver built here and compared with
 cases/baselines/smoke/results.json: an unchanged tree passes; a baseline quantity
-edited to disagree fails, and exactly that quantity is flagged."""
+edited to disagree fails, and exactly that quantity is flagged. Wall times count
+only as multiples of each machine's calibration (report/regression.py), so a
+slower or busier machine than the baseline's does not fail."""
 
 from __future__ import annotations
 
@@ -50,6 +52,14 @@ def test_unchanged_tree_matches_the_smoke_baseline(muller_smoke: Path) -> None:
     assert status == 0, f"flagged: {failed} {slow}"
     assert comparison["quantities"], "nothing was compared"
     assert {q["run_id"] for q in comparison["quantities"]} == {"U0.6", "U0.9"}
+    # Wall times only through the machine calibration: the campaign carries one,
+    # and a baseline without one (as the committed one until it is remade) is
+    # "not compared", never compared raw against another machine's seconds.
+    results = json.loads((muller_smoke / "results.json").read_text())
+    assert results["calibration"]["hosts"], "the campaign timed no calibration"
+    baseline = json.loads(BASELINE.read_text())
+    expected = "pass" if (baseline.get("calibration") or {}).get("hosts") else "not compared"
+    assert {p["verdict"] for p in comparison["performance"]} == {expected}, comparison["performance"]
 
 
 @pytest.mark.timeout(900)

@@ -24,7 +24,7 @@ def _solver_missing_reason() -> str | None:
 
 
 @pytest.mark.parametrize("check", all_checks(), ids=lambda c: c.name)
-@pytest.mark.timeout(180)
+@pytest.mark.timeout(600)  # a hang guard: a loaded 2-core machine runs a check for minutes
 def test_verification_check(check, tmp_path: Path) -> None:
     if check.needs_solver and (reason := _solver_missing_reason()):
         pytest.skip(f"coupled solver not built yet: {reason}")
