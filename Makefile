@@ -36,7 +36,7 @@ test:
 	@[ -x $(VENV)/bin/python ] || { echo "make test: run 'make setup' first" >&2; exit 1; }
 	$(VENV)/bin/python -m pytest $(PYTEST_ARGS)
 
-## test-fast: unit tests only (no toolchain, solvers, Slurm or browser); under 2 minutes
+## test-fast: unit tests only (no toolchain, solvers, Slurm, LaTeX or browser)
 FAST_MARKERS = not toolchain and not verification and not slurm and not integration
 test-fast:
 	@[ -x $(VENV)/bin/python ] || { echo "make test-fast: run 'make setup-python' first" >&2; exit 1; }
