@@ -195,6 +195,9 @@ class CampaignCalibration(BaseModel):
     model_config = ConfigDict(extra="forbid")
 
     schema_: int = Field(SCHEMA, alias="schema")
+    # The first host's calibration_s (a local campaign has only one host): the one
+    # number for readers that want one (harness history).
+    seconds: float | None = None
     hosts: dict[str, HostCalibration] = Field(default_factory=dict)
 
     def to_json(self) -> dict[str, Any]:
@@ -318,6 +321,8 @@ def ensure_calibrated(campaign: Path, copies: int | None = None,
             return known
         measured = measure(copies=copies, repeats=repeats)
         current.hosts[host] = measured
+        if current.seconds is None:
+            current.seconds = measured.calibration_s
         atomic_write_json(calibration_path(campaign), current.to_json())
         return measured
 
