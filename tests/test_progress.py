@@ -68,7 +68,17 @@ def test_a_terminal_gets_a_bar() -> None:
             assert bar.is_bar
             bar.advance_to(1.0)
             bar.close()
-        drawn = os.read(master, 65536).decode(errors="replace")
+        os.set_blocking(master, False)
+        chunks = []
+        while True:
+            try:
+                chunk = os.read(master, 65536)
+            except (BlockingIOError, OSError):  # nothing more; EIO once the terminal side is closed
+                break
+            if not chunk:
+                break
+            chunks.append(chunk)
+        drawn = b"".join(chunks).decode(errors="replace")
     finally:
         os.close(master)
     assert "\r" in drawn and "100%" in drawn
