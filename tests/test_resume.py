@@ -12,7 +12,7 @@ from pathlib import Path
 
 from standin.runs import expected_sample_times, make_standin_run, monitor_times
 
-from harness.execution.resume import truncate_monitor_csv
+from harness.execution.resume import discard_incomplete_writes, truncate_monitor_csv
 from harness.execution.runfolder import latest_written_time, load_run_state
 
 REPO_ROOT = Path(__file__).resolve().parent.parent
@@ -36,16 +36,69 @@ def test_truncate_to_zero_keeps_only_the_header(tmp_path: Path) -> None:
     assert csv.read_text() == "time,n,mean_temperature\n"
 
 
-def test_latest_written_time(tmp_path: Path) -> None:
+def _write_time(run_dir: Path, name: str, ranks: int = 1, restart: bool = True,
+                complete: tuple[int, ...] | None = None) -> None:
+    """The on-disk parts of one coupled write (RUN_FOLDER.md, Restart): the DEM
+    restart, the gas folder on each rank and, on the ranks in ``complete`` (default
+    all), its completion marker."""
+    roots = [run_dir] if ranks == 1 else [run_dir / f"processor{i}" for i in range(ranks)]
+    if restart:
+        (run_dir / "dem/restart").mkdir(parents=True, exist_ok=True)
+        (run_dir / f"dem/restart/{name}.restart").write_text("restart")
+    for i, root in enumerate(roots):
+        (root / name / "uniform").mkdir(parents=True, exist_ok=True)
+        (root / name / "U").write_text("field")
+        if complete is None or i in complete:
+            (root / name / "uniform/writeComplete").write_text("complete")
+
+
+def test_latest_written_time_needs_restart_and_complete_gas_folder(tmp_path: Path) -> None:
     assert latest_written_time(tmp_path) == 0.0
-    for name in ("0", "0.05", "0.1", "constant", "system", "1e-3"):
+    for name in ("0", "constant", "system", "1e-3"):
         (tmp_path / name).mkdir()
     (tmp_path / "7").write_text("a file, not a time folder")
+    _write_time(tmp_path, "0.05")
+    _write_time(tmp_path, "0.1")
     assert latest_written_time(tmp_path) == 0.1
-    # A decomposed case writes its times only under processor*/.
-    for name in ("0", "0.15", "0.2"):
-        (tmp_path / "processor0" / name).mkdir(parents=True)
+    _write_time(tmp_path, "0.15", restart=False)  # gas folder without restart (the old write order)
+    _write_time(tmp_path, "0.2", complete=())  # killed while the gas fields were written
+    (tmp_path / "dem/restart/0.25.restart").write_text("restart")  # killed before the gas folder
+    assert latest_written_time(tmp_path) == 0.1
+
+
+def test_latest_written_time_of_a_decomposed_case_needs_every_rank(tmp_path: Path) -> None:
+    _write_time(tmp_path, "0.15", ranks=2)
+    _write_time(tmp_path, "0.2", ranks=2, complete=(0,))  # rank 1 killed mid-write
+    assert latest_written_time(tmp_path) == 0.15
+    _write_time(tmp_path, "0.2", ranks=2)
     assert latest_written_time(tmp_path) == 0.2
+
+
+def test_discard_incomplete_writes_removes_what_cannot_be_resumed(tmp_path: Path) -> None:
+    _write_time(tmp_path, "0.1", ranks=2)
+    _write_time(tmp_path, "0.15", ranks=2, restart=False)
+    _write_time(tmp_path, "0.2", ranks=2, complete=(0,))
+    (tmp_path / "dem/restart/0.25.restart").write_text("restart")
+    (tmp_path / "dem/restart/0.3.restart.tmp").write_text("half a restart")
+    notes = discard_incomplete_writes(tmp_path)
+    assert len(notes) == 4, notes
+    assert notes[0] == "removed unfinished DEM restart dem/restart/0.3.restart.tmp"
+    assert notes[1].startswith("time 0.15 is incomplete (restart missing, gas folder on 2/2")
+    assert "complete on 1" in notes[2] and "processor1/0.2" in notes[2]
+    assert notes[3].endswith("removed dem/restart/0.25.restart; resuming from 0.1")
+    left = sorted(p.relative_to(tmp_path).as_posix() for p in tmp_path.rglob("*") if p.is_file())
+    assert left == ["dem/restart/0.1.restart", "processor0/0.1/U", "processor0/0.1/uniform/writeComplete",
+                    "processor1/0.1/U", "processor1/0.1/uniform/writeComplete"]
+    assert latest_written_time(tmp_path) == 0.1
+    assert discard_incomplete_writes(tmp_path) == []
+
+
+def test_discard_keeps_incomplete_times_before_the_restart_time(tmp_path: Path) -> None:
+    """Only what lies after the restart time can mislead startFrom latestTime."""
+    _write_time(tmp_path, "0.1", restart=False)
+    _write_time(tmp_path, "0.2")
+    assert discard_incomplete_writes(tmp_path) == []
+    assert (tmp_path / "0.1/U").is_file()
 
 
 def _progress(run_dir: Path) -> tuple[float, float]:

@@ -14,6 +14,7 @@ import json
 import math
 import os
 import socket
+from dataclasses import dataclass
 from pathlib import Path
 
 from pydantic import BaseModel, ConfigDict, Field, ValidationError
@@ -141,22 +142,92 @@ def _time_value(name: str) -> float | None:
     return value if math.isfinite(value) else None
 
 
+# The coupled solver writes a time in this order (harness/RUN_FOLDER.md, Restart):
+# the DEM restart (to <name>.restart.tmp, then renamed), the gas time folder on each
+# rank, then the marker WRITE_COMPLETE in each gas time folder.
+RESTART_DIR = Path("dem") / "restart"
+RESTART_SUFFIX = ".restart"
+PARTIAL_SUFFIX = ".tmp"
+WRITE_COMPLETE = Path("uniform") / "writeComplete"
+
+
+@dataclass(frozen=True)
+class WrittenTime:
+    """One time name found in a run folder, and which of its parts are on disk."""
+
+    name: str
+    value: float
+    restart: bool  # dem/restart/<name>.restart
+    gas_folders: int  # gas roots holding a <name>/ folder
+    gas_complete: int  # gas roots whose <name>/ has the completion marker
+    n_roots: int
+
+    @property
+    def resumable(self) -> bool:
+        return self.restart and self.gas_complete == self.n_roots
+
+
+def gas_roots(run_dir: Path) -> list[Path]:
+    """Where the gas time folders are: processor0..N-1 of a decomposed case (every
+    rank writes its own), else the case folder."""
+    run_dir = Path(run_dir)
+    processors = sorted(
+        (int(p.name[len("processor"):]), p) for p in run_dir.glob("processor*")
+        if p.is_dir() and p.name[len("processor"):].isdigit()
+    )
+    return [p for _, p in processors] if processors else [run_dir]
+
+
+def _numeric_dirs(folder: Path) -> dict[str, float]:
+    if not folder.is_dir():
+        return {}
+    found = {}
+    with os.scandir(folder) as entries:
+        for entry in entries:
+            value = _time_value(entry.name)
+            if entry.is_dir() and value is not None and value > 0:
+                found[entry.name] = value
+    return found
+
+
+def written_times(run_dir: Path) -> list[WrittenTime]:
+    """Every time > 0 that has any part written (a gas folder on some rank or a
+    finished restart file), in increasing time order."""
+    run_dir = Path(run_dir)
+    roots = gas_roots(run_dir)
+    per_root = [_numeric_dirs(root) for root in roots]
+    names: dict[str, float] = {}
+    for found in per_root:
+        names.update(found)
+    restart_dir = run_dir / RESTART_DIR
+    restarts: set[str] = set()
+    if restart_dir.is_dir():
+        for path in restart_dir.iterdir():
+            if path.name.endswith(RESTART_SUFFIX) and path.is_file():
+                name = path.name[: -len(RESTART_SUFFIX)]
+                value = _time_value(name)
+                if value is not None and value > 0:
+                    restarts.add(name)
+                    names[name] = value
+    times = [
+        WrittenTime(
+            name=name, value=value, restart=name in restarts,
+            gas_folders=sum(name in found for found in per_root),
+            gas_complete=sum((root / name / WRITE_COMPLETE).is_file() for root in roots),
+            n_roots=len(roots),
+        )
+        for name, value in names.items()
+    ]
+    return sorted(times, key=lambda t: t.value)
+
+
 def latest_written_time(run_dir: Path) -> float:
-    """The time the solver restarts from: the largest numeric time folder in the
-    case root or in processor0/ (a decomposed case writes only there), excluding 0;
-    0.0 when nothing has been written yet."""
-    latest = 0.0
-    for folder in (Path(run_dir), Path(run_dir) / "processor0"):
-        if not folder.is_dir():
-            continue
-        with os.scandir(folder) as entries:
-            for entry in entries:
-                if not entry.is_dir():
-                    continue
-                value = _time_value(entry.name)
-                if value is not None and value > latest:
-                    latest = value
-    return latest
+    """The time the solver resumes from: the latest time with both its DEM restart
+    and a complete gas time folder on every rank; 0.0 when there is none (a fresh
+    start). Later, incomplete times are removed before a relaunch
+    (``harness.execution.resume.discard_incomplete_writes``)."""
+    resumable = [t.value for t in written_times(run_dir) if t.resumable]
+    return max(resumable, default=0.0)
 
 
 def find_run_folders(campaign: Path) -> list[Path]:

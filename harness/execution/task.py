@@ -1,8 +1,8 @@
 """Execute one run: the single code path behind ``harness run`` and ``harness submit``.
 
 ``python -m harness.execution.task <run folder> [--campaign DIR]`` runs the prepare
-steps once (recorded in the run's ``harness-run.json``), cuts the monitor CSVs back
-to the restart time, runs the solve commands with their output in ``log.<solver>``
+steps once (recorded in the run's ``harness-run.json``), removes the parts of a
+write a kill left incomplete, cuts the monitor CSVs back to the restart time, runs the solve commands with their output in ``log.<solver>``
 while watching that log for divergence, and records the outcome in the run's state
 file and, with ``--campaign``, in the campaign manifest. The local runner starts one
 such process per run; a Slurm array task runs the same command on its node.
@@ -24,7 +24,7 @@ from pathlib import Path
 
 from harness.campaign import Manifest, RunState, now_iso, update_manifest, update_run
 from harness.execution.logwatch import LogWatcher, log_tail
-from harness.execution.resume import truncate_monitors
+from harness.execution.resume import discard_incomplete_writes, truncate_monitors
 from harness.execution.runfolder import (
     RunFolderError,
     RunSpec,
@@ -184,9 +184,15 @@ class RunExecutor:
         return True
 
     def _solve(self, env: Mapping[str, str]) -> bool:
+        log = solver_log_path(self.run_dir, self.spec)
+        # A kill between the DEM restart and the gas folder leaves a latest time
+        # the solver cannot start from: remove it first, with a note in the log.
+        notes = discard_incomplete_writes(self.run_dir)
+        if notes:
+            with open(log, "a", encoding="utf-8") as out:
+                out.writelines(f"// harness: resume: {note}\n" for note in notes)
         restart = latest_written_time(self.run_dir)
         truncate_monitors(self.run_dir, self.spec, restart)
-        log = solver_log_path(self.run_dir, self.spec)
         for command in self.spec.commands.solve:
             rc, problem, start = self._run_logged(command, log, env, append=True)
             if problem is not None:

@@ -4,12 +4,12 @@ From the harness's point of view it behaves like the coupled solver of
 harness/RUN_FOLDER.md, so that execution, resume and Slurm can be tested without
 the solver or OpenFOAM: run in a run folder, it reads ``system/controlDict``
 (endTime, deltaT, writeInterval; endTime falls back to run.json's end_time) and the
-monitors of ``run.json``, starts from the latest written time folder (like
-``startFrom latestTime``), advances in steps printing OpenFOAM's ``Courant Number``
-and ``Time = <t>`` lines, appends one row to each monitor CSV at each multiple of
-its interval, writes a time folder (and a DEM restart file) at each multiple of the
-write interval, sleeps a little per step so tests can interrupt it, writes
-timing.json and exits 0 at the end.
+monitors of ``run.json``, starts from the latest time with its DEM restart and a
+complete time folder, advances in steps printing OpenFOAM's ``Courant Number`` and
+``Time = <t>`` lines, appends one row to each monitor CSV at each multiple of its
+interval, writes a DEM restart file, then a time folder and its completion marker
+(the solver's write order) at each multiple of the write interval, sleeps a little
+per step so tests can interrupt it, writes timing.json and exits 0 at the end.
 
 It does NOT cut monitor rows back on restart: that is the harness's job, which the
 resume test checks.
@@ -44,6 +44,8 @@ def _time_name(t: float) -> str:
 
 
 def _latest_time(case: Path) -> float:
+    """The latest time with its DEM restart and a complete gas folder (the harness
+    removes incomplete later ones before it relaunches)."""
     latest = 0.0
     for folder in (case, case / "processor0"):
         if not folder.is_dir():
@@ -53,20 +55,25 @@ def _latest_time(case: Path) -> float:
                 value = float(entry.name)
             except ValueError:
                 continue
-            if entry.is_dir() and value > latest:
+            complete = (entry / "uniform" / "writeComplete").is_file() and (
+                case / "dem" / "restart" / f"{entry.name}.restart").is_file()
+            if entry.is_dir() and complete and value > latest:
                 latest = value
     return latest
 
 
 def _write_time_folder(case: Path, t: float, step: int) -> None:
+    """The coupled solver's order: DEM restart (.tmp, renamed), gas folder, marker."""
     name = _time_name(t)
-    tmp = case / f".{name}.writing"
-    tmp.mkdir(exist_ok=True)
-    (tmp / "U").write_text(f"// stand-in field at time {name}, step {step}\n")
-    os.replace(tmp, case / name)
     restart = case / "dem" / "restart"
     restart.mkdir(parents=True, exist_ok=True)
-    (restart / f"{name}.restart").write_text(f"step {step}\n")
+    tmp = restart / f"{name}.restart.tmp"
+    tmp.write_text(f"step {step}\n")
+    os.replace(tmp, restart / f"{name}.restart")
+    folder = case / name
+    (folder / "uniform").mkdir(parents=True, exist_ok=True)
+    (folder / "U").write_text(f"// stand-in field at time {name}, step {step}\n")
+    (folder / "uniform" / "writeComplete").write_text("complete\n")
 
 
 def _sample(t: float, column: int) -> float:

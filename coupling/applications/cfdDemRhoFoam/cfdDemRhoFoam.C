@@ -47,6 +47,7 @@ Usage
 #include "seriesInterpolate.H"
 #include "gasVoidFraction.H"
 #include "gasStepControl.H"
+#include "coupledWrite.H"
 #include "heatTransferModel.H"
 #include "adsorptionModel.H"
 #include "particleThermalExchange.H"
@@ -284,9 +285,9 @@ int main(int argc, char *argv[])
 
             if (runTime.writeTime())
             {
-                runTime.write();
-                dem.writeRestart("dem/restart/" + runTime.timeName() + ".restart");
-                Info<< "Wrote gas fields and LIGGGHTS restart at "
+                // Restart first, then gas, then the marker (coupledWrite.H)
+                cfdDem::writeCoupledTime(runTime, dem);
+                Info<< "Wrote LIGGGHTS restart and gas fields at "
                     << runTime.timeName() << endl;
             }
         }

@@ -6,6 +6,8 @@
 #include <mpi.h>
 #include <fenv.h>
 #include <unistd.h>
+#include <fcntl.h>
+#include <cstdio>
 #include <string>
 #include <vector>
 #include <sstream>
@@ -337,15 +339,42 @@ void Foam::cfdDem::liggghtsBridge::run(label n)
 
 void Foam::cfdDem::liggghtsBridge::writeRestart(const fileName& file)
 {
+    // Written under a temporary name and renamed once complete: a kill while
+    // LIGGGHTS writes leaves only <file>.tmp, never a truncated <file>.
+    const fileName tmp(file + ".tmp");
     if (Pstream::master())
     {
         mkDir(file.path());
     }
-    command("write_restart " + file);
+    command("write_restart " + tmp);
     // write_restart re-runs the border exchange: set up again before stepping
     needSetup_ = true;
     command("run 0 post no");
     needSetup_ = false;
+
+    // One restart file, written by the master (LIGGGHTS gathers to rank 0)
+    bool ok = true;
+    if (Pstream::master())
+    {
+        const int fd = ::open(tmp.c_str(), O_RDONLY);
+        ok = fd >= 0 && ::fsync(fd) == 0;
+        if (fd >= 0) ::close(fd);
+        ok = ok && std::rename(tmp.c_str(), file.c_str()) == 0;
+        const int dir = ::open(file.path().c_str(), O_RDONLY);
+        if (dir >= 0)
+        {
+            ::fsync(dir);
+            ::close(dir);
+        }
+    }
+    // The reduce is also the barrier: no rank goes on to write its gas
+    // fields before the restart has its final name
+    if (!returnReduce(ok, andOp<bool>()))
+    {
+        FatalErrorInFunction
+            << "cannot complete the LIGGGHTS restart " << file
+            << " (fsync or rename of " << tmp << " failed)" << exit(FatalError);
+    }
 }
 
 void Foam::cfdDem::liggghtsBridge::command(const std::string& cmd)

@@ -174,7 +174,8 @@ public:
 
             label nStepsRun() const { return nStepsRun_; }
 
-            //- Write a LIGGGHTS restart file (path relative to case)
+            //- Write a LIGGGHTS restart file (path relative to case): to
+            //  <file>.tmp, fsync, rename; returns on all ranks once renamed
             void writeRestart(const fileName& file);
 
             //- Execute one LIGGGHTS command
