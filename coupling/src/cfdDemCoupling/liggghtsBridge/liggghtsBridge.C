@@ -10,6 +10,7 @@
 #include <cstdio>
 #include <string>
 #include <vector>
+#include <algorithm>
 #include <sstream>
 #include <iomanip>
 
@@ -117,7 +118,8 @@ Foam::cfdDem::liggghtsBridge::liggghtsBridge
 
     // Coupling fixes (see class description). The force is evaluated every
     // DEM substep from the current particle velocity.
-    command("fix cfdForce all property/atom cfdForce vector no no no 0 0 0 0 0 0 0");
+    // cfdForce is stored in restart files (see restoredForce_)
+    command("fix cfdForce all property/atom cfdForce vector yes no no 0 0 0 0 0 0 0");
     command("fix cfdK all property/atom cfdK scalar no yes no 0");
     command("fix cfdAccum all property/atom cfdAccum vector no no yes 0 0 0 0 0 0 0");
     installDragFix();
@@ -139,6 +141,26 @@ Foam::cfdDem::liggghtsBridge::liggghtsBridge
     // Set up neighbour lists and ghosts without moving anything.
     command("run 0 post no");
     needSetup_ = false;
+
+    // After a restart, keep the forces the restart file brought back (every
+    // K > 0: the file was written by a coupled run) for the first DEM steps.
+    if (restartFile != "none")
+    {
+        const label n = nLocal();
+        bool stored = true;
+        for (label i = 0; i < n; ++i)
+        {
+            stored = stored && forceFix_->array_atom[i][0] > 0;
+        }
+        if (returnReduce(stored, andOp<bool>()))
+        {
+            restoredForce_.resize(7*n);
+            for (label i = 0; i < n; ++i)
+            {
+                std::copy_n(forceFix_->array_atom[i], 7, &restoredForce_[7*i]);
+            }
+        }
+    }
 }
 
 
@@ -330,6 +352,19 @@ void Foam::cfdDem::liggghtsBridge::setForce
 void Foam::cfdDem::liggghtsBridge::run(label n)
 {
     if (n <= 0) return;
+    if (!restoredForce_.empty())
+    {
+        // First steps after a restart: the forces of the last coupling before
+        // the write. The solver's start-up coupling recomputed K from the
+        // written gas velocity, not from the one before that step's gas solve
+        // that the drag was frozen with, and the particles would feel a
+        // different drag than in an uninterrupted run.
+        for (label i = 0; i < nLocal(); ++i)
+        {
+            std::copy_n(&restoredForce_[7*i], 7, forceFix_->array_atom[i]);
+        }
+        restoredForce_.clear();
+    }
     std::ostringstream os;
     os  << "run " << n << (needSetup_ ? " pre yes" : " pre no") << " post no";
     command(os.str());

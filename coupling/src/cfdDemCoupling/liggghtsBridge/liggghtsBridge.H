@@ -34,6 +34,8 @@ Description
 #include "boundBox.H"
 #include "labelVector.H"
 
+#include <vector>
+
 namespace LAMMPS_NS
 {
     class LAMMPS;
@@ -65,6 +67,10 @@ class liggghtsBridge
         label nStepsRun_;
 
         scalar timeStep_;
+
+        //- After a restart: cfdForce rows (7 per owned atom) of the restart
+        //  file, put back before the first run; empty otherwise
+        std::vector<double> restoredForce_;
 
 
     // Private Member Functions
