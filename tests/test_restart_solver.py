@@ -279,6 +279,31 @@ def test_cfdDemFoam_2_ranks_sigkill_at_a_write_then_resume(gas_reference: Path, 
     _assert_same_monitors(run_dir, gas_reference, list(GAS_MONITORS))
 
 
+@_needs("cfdDemFoam")
+@pytest.mark.timeout(900)
+def test_cfdDemFoam_gas_folder_without_restart_is_discarded(gas_reference: Path, tmp_path: Path) -> None:
+    """The state the former write order (gas folder first) left after a kill between
+    the two writes: the latest gas folder complete, its restart missing. Before, the
+    solver started from it and stopped with a fatal error ("no LIGGGHTS restart
+    file"); now the harness drops it and resumes from the time before."""
+    run_dir = tmp_path / "old_order"
+    shutil.copytree(gas_reference, run_dir)
+    for name in ("0.004",):  # what the kill at 0.003 had not written yet
+        for root in gas_roots(run_dir):
+            shutil.rmtree(root / name)
+        (run_dir / "dem/restart" / f"{name}.restart").unlink()
+    (run_dir / "dem/restart/0.003.restart").unlink()
+    state = (run_dir / "harness-run.json").read_text().replace('"finished"', '"failed"')
+    (run_dir / "harness-run.json").write_text(state)
+    assert latest_written_time(run_dir) == pytest.approx(0.002)
+    _run_task(run_dir)
+    log = _resume_log_notes(run_dir, "cfdDemFoam")
+    assert ("// harness: resume: time 0.003 is incomplete (restart missing, gas folder on 2/2 rank(s), "
+            "complete on 2): removed processor0/0.003, processor1/0.003; resuming from 0.002") in log
+    assert 'restart "dem/restart/0.002.restart"' in log and "FOAM FATAL" not in log
+    _assert_same_monitors(run_dir, gas_reference, list(GAS_MONITORS))
+
+
 # --- cfdDemRhoFoam: temperature and loading across a restart; 1 vs 2 ranks ----------------
 
 
