@@ -389,7 +389,9 @@ def test_cfdDemRhoFoam_sigkill_at_a_write_keeps_temperature_and_loading(
 # differs by 3e-5 relative between 1 and 2 ranks (with the linear solvers at 1e-14,
 # and with no particle centre on the processor boundary alike), so some term of the
 # thermal coupling depends on the decomposition (test_..._first_step_heat below, an
-# expected failure until it is found). Measured over the 4 ms: max relative
+# expected failure until it is found). It is on the particle side, for particles
+# whose satellites straddle the processor boundary: split in y instead (1 2 1, the
+# boundary above the bed), the first step's heat agrees to 2e-8. Measured over the 4 ms: max relative
 # difference 2.2e-5 of the mean particle temperature excess over the gas, 5.7e-5 of
 # the mean loading, 1e-8 of the mean height. Stated tolerances, 3x above that and far
 # below what a wrong parallel treatment gives (a particle's heat lost or counted twice
