@@ -166,3 +166,19 @@ def test_sigkill_mid_campaign_then_resume(tmp_path: Path) -> None:
             assert record["attempts"] == 2
         if run_dir.name not in interrupted:
             assert record["attempts"] == 1
+
+
+def test_time_written_in_the_former_order_counts_as_complete(tmp_path: Path) -> None:
+    """A solver older than the marker wrote the gas folder, then the restart: such a
+    time is complete when the restart is newer than every file of the folder, so an
+    old campaign still resumes from where it was."""
+    _write_time(tmp_path, "0.1", ranks=2, restart=False, complete=())
+    old = time.time() - 60
+    for f in tmp_path.rglob("*"):
+        if f.is_file():
+            os.utime(f, (old, old))
+    (tmp_path / "dem/restart").mkdir(parents=True)
+    (tmp_path / "dem/restart/0.1.restart").write_text("restart")
+    _write_time(tmp_path, "0.2", ranks=2, complete=())  # current order, killed mid-write
+    assert latest_written_time(tmp_path) == 0.1
+    assert [n.split(" (")[0] for n in discard_incomplete_writes(tmp_path)] == ["time 0.2 is incomplete"]

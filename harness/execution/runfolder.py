@@ -209,16 +209,31 @@ def written_times(run_dir: Path) -> list[WrittenTime]:
                 if value is not None and value > 0:
                     restarts.add(name)
                     names[name] = value
-    times = [
-        WrittenTime(
+    times = []
+    for name, value in names.items():
+        restart_mtime = (restart_dir / f"{name}{RESTART_SUFFIX}").stat().st_mtime_ns \
+            if name in restarts else None
+        times.append(WrittenTime(
             name=name, value=value, restart=name in restarts,
             gas_folders=sum(name in found for found in per_root),
-            gas_complete=sum((root / name / WRITE_COMPLETE).is_file() for root in roots),
+            gas_complete=sum(_gas_complete(root / name, restart_mtime) for root in roots),
             n_roots=len(roots),
-        )
-        for name, value in names.items()
-    ]
+        ))
     return sorted(times, key=lambda t: t.value)
+
+
+def _gas_complete(folder: Path, restart_mtime: int | None) -> bool:
+    """The completion marker is there; or, for a time written by a solver older than
+    the marker (gas folder first, DEM restart last), every file of the folder is
+    strictly older than the restart file: that order finished both. (The current
+    order writes the gas files after the restart, so without their marker they never
+    pass this; strictly older, as file times are only as fine as the kernel's tick.)"""
+    if (folder / WRITE_COMPLETE).is_file():
+        return True
+    if restart_mtime is None or not folder.is_dir():
+        return False
+    files = [p for p in folder.rglob("*") if p.is_file()]
+    return bool(files) and all(p.stat().st_mtime_ns < restart_mtime for p in files)
 
 
 def latest_written_time(run_dir: Path) -> float:
