@@ -34,7 +34,7 @@ import signal
 import subprocess
 import sys
 import time
-from dataclasses import replace
+from collections.abc import Callable
 from pathlib import Path
 
 import numpy as np
@@ -108,8 +108,7 @@ STATE_DUMP = (f"dump state all custom {DEM_STEPS_PER_WRITE} dem/state_${{restart
 
 
 def _gas_folder(folder: Path, ranks: int) -> Path:
-    folder = write_run_folder(folder, _bed(ranks, GAS_MONITORS), folder.name)
-    return folder
+    return write_run_folder(folder, _bed(ranks, GAS_MONITORS), folder.name)
 
 
 def _thermal_folder(folder: Path, ranks: int) -> Path:
@@ -153,7 +152,8 @@ def _sigkill(pids: list[int]) -> None:
             pass
 
 
-def _kill_when(run_dir: Path, ready, what: str, poll_s: float, solver: str) -> None:
+def _kill_when(run_dir: Path, ready: Callable[[Path], bool], what: str, poll_s: float,
+               solver: str) -> None:
     """Run the task and SIGKILL it, mpirun and both solver ranks as soon as
     ``ready(run_dir)`` holds."""
     proc = subprocess.Popen(_task(run_dir), cwd=REPO_ROOT, start_new_session=True,
@@ -202,7 +202,7 @@ def _mid_interval(run_dir: Path) -> bool:
     return written >= WRITE_INTERVAL - 1e-12 and written + 0.4 * WRITE_INTERVAL < last < END_TIME - WRITE_INTERVAL
 
 
-def _restart_of(name: str):
+def _restart_of(name: str) -> Callable[[Path], bool]:
     return lambda run_dir: (run_dir / "dem/restart" / f"{name}.restart").is_file()
 
 
@@ -333,8 +333,7 @@ def _saved_particles(run_dir: Path, name: str, scratch: Path) -> pd.DataFrame:
     shutil.copy(run_dir / "dem/restart" / f"{name}.restart", scratch / "saved.restart")
     script = (run_dir / "in.liggghts").read_text().replace("dem/state_", "saved_") + "run 0\n"
     (scratch / "in.extract").write_text(script)
-    for f in ("particles.data",):
-        shutil.copy(run_dir / f, scratch / f)
+    shutil.copy(run_dir / "particles.data", scratch / "particles.data")
     cmd = ["liggghts", "-in", "in.extract", "-log", "log.extract", "-screen", "none",
            "-var", "px", "1", "-var", "py", "1", "-var", "pz", "1",
            "-var", "restart", "saved.restart", "-var", "restarted", "1"]

@@ -28,7 +28,7 @@ void Foam::cfdDem::writeCoupledTime(Time& runTime, liggghtsBridge& dem)
     OFstream marker(uniformDir/writeCompleteMarker);
     marker
         << "gas fields of time " << runTime.timeName() << " and "
-        << restartFile(runTime.timeName()) << " complete" << nl;
+        << restartFile(runTime.timeName()).c_str() << " complete" << nl;
     marker.flush();
 }
 
