@@ -172,9 +172,11 @@ def _kill_when(run_dir: Path, ready: Callable[[Path], bool], what: str, poll_s: 
     finally:
         _sigkill(sorted(known, key=lambda pid: known[pid] != solver))  # the ranks first
         _sigkill([proc.pid])
-        _sigkill(list(_processes_in(run_dir)))
+        late = _processes_in(run_dir)  # started after the last scan
+        _sigkill(list(late))
         proc.wait()
-    assert list(known.values()).count(solver) == 2, known  # it was killed while solving
+    killed = {**known, **late}
+    assert list(killed.values()).count(solver) == 2, killed  # it was killed while solving
     for _ in range(200):
         if not _processes_in(run_dir):
             break
