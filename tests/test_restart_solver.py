@@ -17,9 +17,9 @@ fluid forces stored in the restart file. The decomposition check
 (harness/verification/decomposition.py) measured such seeds growing to ~1e-12 in
 0.03 s of a collapsing bed; these runs continue for at most 3 ms. Every monitor value
 must agree to RESUME_RTOL = 1e-9 relative (RESUME_ATOL = 1e-12 for values near 0:
-velocities here are ~1e-2 m/s, heights ~4e-3 m). Measured: cfdDemFoam monitors equal
-in all 15 printed digits except one near-zero box mean velocity (3e-9 m/s, differing
-by 3e-18 m/s); cfdDemRhoFoam max relative difference 2e-14. A wrong restart is far
+velocities here are ~1e-2 m/s, heights ~4e-3 m). Measured: cfdDemFoam void fractions
+and mean heights identical in all 15 printed digits, box mean velocities to 7e-15
+relative (1e-16 m/s); cfdDemRhoFoam mean particle temperature to 4e-15. A wrong restart is far
 outside: the drag coefficient recomputed from the written gas velocity instead of
 the stored one gave 8e-5 within one gas step; a particle temperature reset to its
 initial value would give 1e-2.
