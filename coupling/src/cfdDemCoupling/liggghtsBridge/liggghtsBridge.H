@@ -34,6 +34,8 @@ Description
 #include "boundBox.H"
 #include "labelVector.H"
 
+#include <vector>
+
 namespace LAMMPS_NS
 {
     class LAMMPS;
@@ -65,6 +67,10 @@ class liggghtsBridge
         label nStepsRun_;
 
         scalar timeStep_;
+
+        //- After a restart: cfdForce rows (7 per owned atom) of the restart
+        //  file, put back before the first run; empty otherwise
+        std::vector<double> restoredForce_;
 
 
     // Private Member Functions
@@ -174,7 +180,8 @@ public:
 
             label nStepsRun() const { return nStepsRun_; }
 
-            //- Write a LIGGGHTS restart file (path relative to case)
+            //- Write a LIGGGHTS restart file (path relative to case): to
+            //  <file>.tmp, fsync, rename; returns on all ranks once renamed
             void writeRestart(const fileName& file);
 
             //- Execute one LIGGGHTS command
