@@ -6,15 +6,22 @@
 // eps is the gas volume fraction bounded below (epsGas, cfdDem::gasVoidFraction).
 surfaceScalarField epsPhi("epsPhi", epsf*phi);
 
+// The drag as its own matrix: the conservation log evaluates exactly what
+// the gas equation holds (momentumExchange::sumImpulses)
+fvVectorMatrix dragEqn
+(
+    fvm::Sp(Ksl/rhoGas, U)
+ ==
+    KslUp/rhoGas
+);
+
 fvVectorMatrix UEqn
 (
     fvm::ddt(epsGas, U) + fvm::div(epsPhi, U)
   - fvm::Sp(fvc::ddt(epsGas) + fvc::div(epsPhi), U)
   - fvm::laplacian(epsf*nuGas, U)
   - fvc::div((epsGas*nuGas)*dev2(T(fvc::grad(U))))
-  + fvm::Sp(Ksl/rhoGas, U)
- ==
-    KslUp/rhoGas
+  + dragEqn
 );
 
 UEqn.relax();

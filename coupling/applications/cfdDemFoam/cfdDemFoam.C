@@ -84,7 +84,7 @@ int main(int argc, char *argv[])
         }
         exchange.updateDrag(U, eps, Ksl, KslUp);
         gradp = fvc::reconstruct(fvc::snGrad(p)*mesh.magSf());
-        exchange.updateForces(U, eps, gradp, Ksl, KslUp);
+        exchange.updateForces(U, eps, gradp);
     }
     Info<< "Particle volume " << exchange.particleVolume()
         << ", solid volume in cells " << exchange.solidVolumeInCells()
@@ -162,6 +162,17 @@ int main(int argc, char *argv[])
                 {
                     #include "pEqn.H"
                 }
+
+                // Exchange as assembled, with this iteration's solved U and
+                // p (the last outer iteration's is logged)
+                if (conservationLog.valid())
+                {
+                    exchange.sumImpulses
+                    (
+                        dragEqn, rhoGas.value(), U, p, epsf,
+                        runTime.deltaTValue()
+                    );
+                }
             }
         }
 
@@ -169,7 +180,7 @@ int main(int argc, char *argv[])
         {
             auto s = timer.scope(cfdDem::couplingTimer::coupling);
             gradp = fvc::reconstruct(fvc::snGrad(p)*mesh.magSf());
-            exchange.updateForces(U, eps, gradp, Ksl, KslUp);
+            exchange.updateForces(U, eps, gradp);
         }
 
         // 5. Monitors and output
@@ -178,14 +189,16 @@ int main(int argc, char *argv[])
             if (conservationLog.valid())
             {
                 const vector& F = exchange.fluidForce();
-                const vector& S = exchange.gasSource();
+                const vector& Jp = exchange.particleImpulse();
+                const vector& Jg = exchange.gasImpulse();
                 conservationLog->row
                 (
                     runTime.value(),
                     scalarList
                     {
                         exchange.particleVolume(), exchange.solidVolumeInCells(),
-                        F.x(), F.y(), F.z(), S.x(), S.y(), S.z()
+                        F.x(), F.y(), F.z(),
+                        Jp.x(), Jp.y(), Jp.z(), Jg.x(), Jg.y(), Jg.z()
                     }
                 );
             }

@@ -168,7 +168,8 @@ if (conservationLogOn)
             {
                 "particle_volume", "solid_volume_in_cells",
                 "fluid_force_x", "fluid_force_y", "fluid_force_z",
-                "gas_source_x", "gas_source_y", "gas_source_z"
+                "particle_impulse_x", "particle_impulse_y", "particle_impulse_z",
+                "gas_impulse_x", "gas_impulse_y", "gas_impulse_z"
             },
             runTime.value()
         )

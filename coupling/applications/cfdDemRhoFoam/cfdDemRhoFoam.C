@@ -147,7 +147,7 @@ int main(int argc, char *argv[])
         }
         exchange.updateDrag(U, eps, Ksl, KslUp, &rho);
         gradp = fvc::reconstruct(fvc::snGrad(p)*mesh.magSf());
-        exchange.updateForces(U, eps, gradp, Ksl, KslUp);
+        exchange.updateForces(U, eps, gradp);
         updateFeedMoleFraction();
     }
     Info<< "Particle volume " << exchange.particleVolume()
@@ -259,7 +259,7 @@ int main(int argc, char *argv[])
         {
             auto s = timer.scope(cfdDem::couplingTimer::coupling);
             gradp = fvc::reconstruct(fvc::snGrad(p)*mesh.magSf());
-            exchange.updateForces(U, eps, gradp, Ksl, KslUp);
+            exchange.updateForces(U, eps, gradp);
             thermalExchange.updateParticles(TLin, thermo.he(), dt);
             heatToGasSum += thermalExchange.heatToGas();
             massAdsorbedSum += thermalExchange.massAdsorbed();

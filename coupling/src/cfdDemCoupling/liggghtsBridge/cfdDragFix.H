@@ -24,6 +24,14 @@ Description
     not written to restart files (nothing to store: the bridge refills
     cfdForce before the next DEM steps).
 
+    It also sums the fluid impulse it gives its owned atoms, sum over
+    substeps of F_i dt_DEM (this rank's part), for the conservation log: the
+    bridge zeroes the sum before each `run`. The force of the setup
+    evaluation (run setup, no time step) is not counted. Velocity Verlet
+    gives an atom dt/2 (F_k + F_k+1) per step, so the sum differs from the
+    impulse integrated by LIGGGHTS by dt/2 (F_0 - F_N) per run, which cancels
+    from one run to the next except at the ends of a simulation.
+
     Header-only: used by liggghtsBridge.C alone.
 
 \*---------------------------------------------------------------------------*/
@@ -35,6 +43,7 @@ Description
 #include "atom.h"
 #include "modify.h"
 #include "error.h"
+#include "update.h"
 
 namespace Foam
 {
@@ -51,6 +60,40 @@ class cfdDragFix
     //- Id of the coefficient fix
     std::string coeffsId_;
 
+    //- Sum over substeps and owned atoms of F dt since the last reset (N s)
+    double impulse_[3];
+
+    //- Add F = K (ug - v) + fo to the owned atoms; with dt > 0 also add
+    //  F dt to the impulse sum
+    void addFluidForce(const double dt)
+    {
+        double** f = atom->f;
+        double** v = atom->v;
+        const int* mask = atom->mask;
+        const int nlocal = atom->nlocal;
+        // array_atom moves when the per-atom arrays grow: read it each call
+        double** c = coeffs_->array_atom;
+
+        double sum[3] = {0, 0, 0};
+        for (int i = 0; i < nlocal; ++i)
+        {
+            if (mask[i] & groupbit)
+            {
+                const double* r = c[i];
+                const double fx = r[0]*(r[1] - v[i][0]) + r[4];
+                const double fy = r[0]*(r[2] - v[i][1]) + r[5];
+                const double fz = r[0]*(r[3] - v[i][2]) + r[6];
+                f[i][0] += fx;
+                f[i][1] += fy;
+                f[i][2] += fz;
+                sum[0] += fx;
+                sum[1] += fy;
+                sum[2] += fz;
+            }
+        }
+        for (int k = 0; k < 3; ++k) impulse_[k] += dt*sum[k];
+    }
+
 
 public:
 
@@ -60,7 +103,8 @@ public:
     :
         LAMMPS_NS::Fix(lmp, 3, arg),
         coeffs_(nullptr),
-        coeffsId_(coeffsId)
+        coeffsId_(coeffsId),
+        impulse_{0, 0, 0}
     {}
 
     int setmask() override
@@ -85,30 +129,26 @@ public:
     }
 
     //- As fix addforce: include the force in the setup force evaluation
-    void setup(int vflag) override
+    //  (not a time step: no impulse)
+    void setup(int) override
     {
-        post_force(vflag);
+        addFluidForce(0);
     }
 
     void post_force(int) override
     {
-        double** f = atom->f;
-        double** v = atom->v;
-        const int* mask = atom->mask;
-        const int nlocal = atom->nlocal;
-        // array_atom moves when the per-atom arrays grow: read it each call
-        double** c = coeffs_->array_atom;
+        addFluidForce(update->dt);
+    }
 
-        for (int i = 0; i < nlocal; ++i)
-        {
-            if (mask[i] & groupbit)
-            {
-                const double* r = c[i];
-                f[i][0] += r[0]*(r[1] - v[i][0]) + r[4];
-                f[i][1] += r[0]*(r[2] - v[i][1]) + r[5];
-                f[i][2] += r[0]*(r[3] - v[i][2]) + r[6];
-            }
-        }
+    //- This rank's fluid impulse on its owned atoms since the last reset
+    const double* impulse() const
+    {
+        return impulse_;
+    }
+
+    void resetImpulse()
+    {
+        impulse_[0] = impulse_[1] = impulse_[2] = 0;
     }
 };
 

@@ -57,6 +57,7 @@ Foam::cfdDem::liggghtsBridge::liggghtsBridge
     forceFix_(nullptr),
     kFix_(nullptr),
     accumFix_(nullptr),
+    dragFix_(nullptr),
     needSetup_(true),
     nStepsRun_(0),
     timeStep_(0)
@@ -158,10 +159,10 @@ void Foam::cfdDem::liggghtsBridge::installDragFix()
     }
     std::string id("cfdDrag"), group("all"), style("cfdDrag");
     char* arg[3] = {&id[0], &group[0], &style[0]};
-    LAMMPS_NS::Fix* drag = new cfdDragFix(lmp_, arg, "cfdForce");
+    dragFix_ = new cfdDragFix(lmp_, arg, "cfdForce");
     delete modify.fix[i];
-    modify.fix[i] = drag;
-    modify.fmask[i] = drag->setmask();
+    modify.fix[i] = dragFix_;
+    modify.fmask[i] = dragFix_->setmask();
 }
 
 
@@ -327,12 +328,19 @@ void Foam::cfdDem::liggghtsBridge::setForce
 
 void Foam::cfdDem::liggghtsBridge::run(label n)
 {
+    dragFix_->resetImpulse();
     if (n <= 0) return;
     std::ostringstream os;
     os  << "run " << n << (needSetup_ ? " pre yes" : " pre no") << " post no";
     command(os.str());
     needSetup_ = false;
     nStepsRun_ += n;
+}
+
+Foam::vector Foam::cfdDem::liggghtsBridge::fluidImpulse() const
+{
+    const double* J = dragFix_->impulse();
+    return vector(J[0], J[1], J[2]);
 }
 
 void Foam::cfdDem::liggghtsBridge::writeRestart(const fileName& file)

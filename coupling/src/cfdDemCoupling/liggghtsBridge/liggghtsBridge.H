@@ -45,6 +45,8 @@ namespace Foam
 namespace cfdDem
 {
 
+class cfdDragFix;
+
 class liggghtsBridge
 {
     // Private data
@@ -57,6 +59,7 @@ class liggghtsBridge
         LAMMPS_NS::Fix* forceFix_;
         LAMMPS_NS::Fix* kFix_;
         LAMMPS_NS::Fix* accumFix_;
+        cfdDragFix* dragFix_;
 
         //- Next `run` needs LIGGGHTS' setup (after write_restart)
         bool needSetup_;
@@ -171,6 +174,11 @@ public:
 
             //- Run n DEM steps
             void run(label n);
+
+            //- This rank's fluid impulse on its owned atoms over the DEM
+            //  steps of the last `run`: sum over substeps of F dt_DEM (N s),
+            //  F re-evaluated at every substep (cfdDragFix)
+            vector fluidImpulse() const;
 
             label nStepsRun() const { return nStepsRun_; }
 

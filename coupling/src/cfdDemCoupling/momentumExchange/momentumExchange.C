@@ -1,5 +1,7 @@
 #include "momentumExchange.H"
 #include "mathematicalConstants.H"
+#include "fvcReconstruct.H"
+#include "fvcSnGrad.H"
 
 namespace
 {
@@ -26,7 +28,8 @@ Foam::cfdDem::momentumExchange::momentumExchange
     particleVolume_(0),
     solidVolumeInCells_(0),
     fluidForce_(Zero),
-    gasSource_(Zero)
+    particleImpulse_(Zero),
+    gasImpulse_(Zero)
 {}
 
 
@@ -138,9 +141,7 @@ void Foam::cfdDem::momentumExchange::updateForces
 (
     const volVectorField& U,
     const volScalarField& eps,
-    const volVectorField& gradp,
-    const volScalarField& Ksl,
-    const volVectorField& KslUp
+    const volVectorField& gradp
 )
 {
     interpolate(U.primitiveField(), eps.primitiveField(), gradp.primitiveField());
@@ -160,13 +161,30 @@ void Foam::cfdDem::momentumExchange::updateForces
         force += Kp_[p]*(ug - vp) + fp;
     }
     fluidForce_ = returnReduce(force, sumOp<vector>());
+}
 
-    const scalarField& V = U.mesh().V().field();
-    gasSource_ = gSum
+
+void Foam::cfdDem::momentumExchange::sumImpulses
+(
+    const fvVectorMatrix& dragEqn,
+    const scalar rhoScale,
+    const volVectorField& U,
+    const volScalarField& p,
+    const surfaceScalarField& epsf,
+    const scalar dt
+)
+{
+    particleImpulse_ = returnReduce(dem_.fluidImpulse(), sumOp<vector>());
+
+    // (M & U) = (A U - b)/V: the drag term as assembled, with the solved U
+    const vectorField drag((dragEqn & U)().primitiveField());
+    const vectorField pressure
     (
-        V*(-(Ksl.primitiveField()*U.primitiveField() - KslUp.primitiveField())
-      + (1.0 - eps.primitiveField())*gradp.primitiveField())
+        fvc::reconstruct((1.0 - epsf)*fvc::snGrad(p)*p.mesh().magSf())()
+       .primitiveField()
     );
+    const scalarField& V = U.mesh().V().field();
+    gasImpulse_ = dt*gSum(V*(pressure - rhoScale*drag));
 }
 
 // ************************************************************************* //

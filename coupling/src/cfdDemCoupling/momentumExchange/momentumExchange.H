@@ -17,7 +17,23 @@ Description
     The gas sees -Ksl (u - KslUp/Ksl) (semi-implicit) and, writing model A's
     -eps grad p as -grad p + (1 - eps) grad p, the particle source
         S_c = -(Ksl_c u_c - KslUp_c) + (1 - eps_c)(grad p)_c .
-    Summed, sum_c S_c V_c = -sum_p F_p exactly (same w_pc both ways).
+
+    Conservation log (sumImpulses, after the gas solve of a step of dt):
+      particle impulse  J_p = sum over the step's DEM substeps k and owned
+                        particles of F_p(v_p(t_k)) dt_DEM, with the drag
+                        re-evaluated at each substep (cfdDragFix)
+      gas impulse       J_g = dt sum_c V_c [ -rho (D & u)_c
+                                + reconstruct((1 - eps_f) snGrad(p) |Sf|)_c ]
+    where D is the drag matrix as assembled into the gas momentum equation
+    (D & u = Ksl/rho u - KslUp/rho for cfdDemFoam), u and p the solved gas
+    velocity and pressure of the step, and the second term the part of the
+    gas' face pressure force -eps_f snGrad(p) |Sf| beyond -grad p (the
+    reconstructed face gradient also handed to the particles). The two are
+    not equal by construction: the gas holds the drag frozen at the particle
+    velocities of the coupling, the particles feel it at their current
+    velocity; the particles' substeps of step n use the exchange assembled
+    in step n-1; and the gas sees eps on faces, the particles (1 - eps) of
+    their cells (coupling/README.md, "Exchange balance").
 
     Particles on a rank boundary: every rank handles its own cells for the
     owned and ghost particles it sees; partial interpolations are summed to
@@ -30,6 +46,8 @@ Description
 #define cfdDem_momentumExchange_H
 
 #include "volFields.H"
+#include "surfaceFields.H"
+#include "fvMatrices.H"
 #include "particleCellWeights.H"
 #include "dragModel.H"
 
@@ -53,7 +71,8 @@ class momentumExchange
     scalar particleVolume_;
     scalar solidVolumeInCells_;
     vector fluidForce_;
-    vector gasSource_;
+    vector particleImpulse_;
+    vector gasImpulse_;
 
     //- Interpolate (partial, then summed to owners) into the accumulator:
     //  slots 0-2 from vf, 3 from sf, 4-6 from wf
@@ -94,14 +113,28 @@ public:
         );
 
         //- Particle forces from the solved gas; hands them to LIGGGHTS and
-        //  sums both sides of the exchange
+        //  sums them (at the particles' current velocity)
         void updateForces
         (
             const volVectorField& U,
             const volScalarField& eps,
-            const volVectorField& gradp,
-            const volScalarField& Ksl,
-            const volVectorField& KslUp
+            const volVectorField& gradp
+        );
+
+        //- Both sides of the momentum exchange over the gas step of length
+        //  dt just solved (see the class description): dragEqn is the drag
+        //  matrix as added to the gas momentum equation, rhoScale the
+        //  factor that makes its (D & U) a force per volume (rhoGas for an
+        //  equation divided by the density, 1 otherwise). Call after the
+        //  last pressure corrector and before the next DEM run.
+        void sumImpulses
+        (
+            const fvVectorMatrix& dragEqn,
+            const scalar rhoScale,
+            const volVectorField& U,
+            const volScalarField& p,
+            const surfaceScalarField& epsf,
+            const scalar dt
         );
 
         //- Share matrix of the last depositVolume (owned + ghost rows)
@@ -109,8 +142,14 @@ public:
 
         scalar particleVolume() const { return particleVolume_; }
         scalar solidVolumeInCells() const { return solidVolumeInCells_; }
+        //- Sum of the fluid forces last handed to LIGGGHTS (N)
         const vector& fluidForce() const { return fluidForce_; }
-        const vector& gasSource() const { return gasSource_; }
+
+        //- Fluid impulse on all particles over the step's DEM substeps (N s)
+        const vector& particleImpulse() const { return particleImpulse_; }
+
+        //- Impulse the gas equations received from the particles (N s)
+        const vector& gasImpulse() const { return gasImpulse_; }
 };
 
 
