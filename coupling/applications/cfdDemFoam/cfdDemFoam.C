@@ -163,13 +163,14 @@ int main(int argc, char *argv[])
                     #include "pEqn.H"
                 }
 
-                // Exchange as assembled, with this iteration's solved U and
-                // p (the last outer iteration's is logged)
+                // Exchange as assembled (drag matrix; face factor of the
+                // pressure force, Dp rho/rAUf = eps_f) with this iteration's
+                // solved U and p (the last outer iteration's is logged)
                 if (conservationLog.valid())
                 {
                     exchange.sumImpulses
                     (
-                        dragEqn, rhoGas.value(), U, p, epsf,
+                        dragEqn, rhoGas.value(), U, p, rhoGas*Dp/rAUf,
                         runTime.deltaTValue()
                     );
                 }

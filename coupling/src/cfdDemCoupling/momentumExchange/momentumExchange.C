@@ -170,7 +170,7 @@ void Foam::cfdDem::momentumExchange::sumImpulses
     const scalar rhoScale,
     const volVectorField& U,
     const volScalarField& p,
-    const surfaceScalarField& epsf,
+    const surfaceScalarField& pressureFaceFactor,
     const scalar dt
 )
 {
@@ -180,7 +180,10 @@ void Foam::cfdDem::momentumExchange::sumImpulses
     const vectorField drag((dragEqn & U)().primitiveField());
     const vectorField pressure
     (
-        fvc::reconstruct((1.0 - epsf)*fvc::snGrad(p)*p.mesh().magSf())()
+        fvc::reconstruct
+        (
+            (1.0 - pressureFaceFactor)*fvc::snGrad(p)*p.mesh().magSf()
+        )()
        .primitiveField()
     );
     const scalarField& V = U.mesh().V().field();

@@ -23,17 +23,17 @@ Description
                         particles of F_p(v_p(t_k)) dt_DEM, with the drag
                         re-evaluated at each substep (cfdDragFix)
       gas impulse       J_g = dt sum_c V_c [ -rho (D & u)_c
-                                + reconstruct((1 - eps_f) snGrad(p) |Sf|)_c ]
+                                + reconstruct((1 - e_f) snGrad(p) |Sf|)_c ]
     where D is the drag matrix as assembled into the gas momentum equation
     (D & u = Ksl/rho u - KslUp/rho for cfdDemFoam), u and p the solved gas
-    velocity and pressure of the step, and the second term the part of the
-    gas' face pressure force -eps_f snGrad(p) |Sf| beyond -grad p (the
+    velocity and pressure of the step, and e_f the face factor of the gas'
+    pressure force -e_f snGrad(p) |Sf| as the flux equation holds it (eps_f
+    in model A): the second term is that force's part beyond -grad p (the
     reconstructed face gradient also handed to the particles). The two are
     not equal by construction: the gas holds the drag frozen at the particle
     velocities of the coupling, the particles feel it at their current
-    velocity; the particles' substeps of step n use the exchange assembled
-    in step n-1; and the gas sees eps on faces, the particles (1 - eps) of
-    their cells (coupling/README.md, "Exchange balance").
+    velocity, and the particles' substeps of step n use the exchange
+    assembled in step n-1 (coupling/README.md, "Exchange balance").
 
     Particles on a rank boundary: every rank handles its own cells for the
     owned and ghost particles it sees; partial interpolations are summed to
@@ -125,15 +125,16 @@ public:
         //  dt just solved (see the class description): dragEqn is the drag
         //  matrix as added to the gas momentum equation, rhoScale the
         //  factor that makes its (D & U) a force per volume (rhoGas for an
-        //  equation divided by the density, 1 otherwise). Call after the
-        //  last pressure corrector and before the next DEM run.
+        //  equation divided by the density, 1 otherwise), pressureFaceFactor
+        //  e_f of the face pressure force. Call after the last pressure
+        //  corrector and before the next DEM run.
         void sumImpulses
         (
             const fvVectorMatrix& dragEqn,
             const scalar rhoScale,
             const volVectorField& U,
             const volScalarField& p,
-            const surfaceScalarField& epsf,
+            const surfaceScalarField& pressureFaceFactor,
             const scalar dt
         );
 
