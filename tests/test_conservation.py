@@ -1,4 +1,4 @@
-"""Verification checks 5 and 6 (issue 3) on the coupled solver, on 1 and 2 ranks.
+"""Verification checks 5 and 6 (issue 3, issue 9) on the coupled solver, on 1 and 2 ranks.
 
 A small box bed (8 x 12 x 6 cells of dx = 1.38 mm, i.e. dx/d_p = 1.15) holds a
 lattice of 1.2 mm particles whose outer layers touch every side wall and the floor,
@@ -8,9 +8,19 @@ monitors/conservation.csv every coupling step. The same bed also runs on a
 three-block mesh whose x cells are 1.495/1.38/1.495 mm (the 13/12/13 ratio of the
 Link jet mesh): a tensor-product grid, not a uniform one.
 
-check 5: sum over cells of (1 - eps) V_cell = total particle volume to 1e-9 relative.
-check 6: sum of fluid forces on particles = - volume integral of the particle source
-         in the gas momentum equation, to 1e-8 relative, every coupling step.
+check 5: sum over cells of (1 - eps) V_cell = total particle volume to 1e-9 relative,
+         and the particle volume = count x pi d^3/6 of the input. Both log columns use
+         the same radii: this proves sum_c w_pc = 1 (wall satellites kept) and that each
+         satellite is deposited once over the ranks, not where the solid goes (the eps
+         test below does that).
+check 6: the particle impulse summed per DEM substep by the drag fix against the impulse
+         the gas equations received in the step before (assembled drag matrix with the
+         solved U, face pressure force), as mean forces, relative to the run's mean
+         particle force (harness/verification/conservation.py, coupling/README.md
+         "Exchange balance"). Measured at most 2.6e-2, in the first 0.6 ms while the
+         lattice settles and the net force changes sign (median 1.4e-3, 1 rank);
+         tolerance GAP_TOL. Its gas side alone (assembled impulse against the force
+         handed to the particles) to GAS_SIDE_TOL.
 """
 
 from __future__ import annotations
@@ -20,10 +30,12 @@ import re
 from pathlib import Path
 
 import numpy as np
+import pandas as pd
 import pytest
 
 from fixtures.solver_case import SolverCase, wall_lattice, write_case
 from fixtures.solver_run import prepare_and_solve, read_csv, read_internal_scalar_field
+from harness.verification.conservation import exchange_force_gap, impulses
 
 pytestmark = pytest.mark.verification
 
@@ -32,6 +44,12 @@ DX = 1.38e-3
 D_P = 1.2e-3
 WALL_OVERLAP = 0.04e-3
 LINK_LIKE_X_BLOCKS = ((3, DX * 13 / 12), (2, DX), (3, DX * 13 / 12))
+# check 6 (the gap): measured max 2.6e-2 (np1, first 0.6 ms); 2x margin. A one-sided
+# K x 0.9 in UEqn.H gives 9.8e-2, a flipped KslUp 0.74 (coupling/README.md)
+GAP_TOL = 5e-2
+# its gas side alone: measured 1.3e-15 on the uniform mesh (face and cell eps sums equal),
+# 1.4e-3 on the three-block grid (they are not); the same mutations give 8.7e-2 and 0.74
+GAS_SIDE_TOL = {"uniform": 1e-8, "xblocks": 5e-3}
 
 
 def _case(np_: int, x_blocks: tuple[tuple[int, float], ...] | None = None) -> SolverCase:
@@ -104,14 +122,40 @@ def test_deposition_is_smooth_at_dx_over_dp_1_15(conservation_run: tuple[Path, S
     assert bed.min() > 0.45, f"min voidfraction {bed.min()}"
 
 
+@pytest.mark.timeout(900)
 def test_check6_momentum_exchange(conservation_run: tuple[Path, SolverCase]) -> None:
     folder, _ = conservation_run
-    header, rows = read_csv(folder / "monitors/conservation.csv")
-    assert header[3:] == ["fluid_force_x", "fluid_force_y", "fluid_force_z",
-                          "gas_source_x", "gas_source_y", "gas_source_z"]
-    for row in rows:
-        force = np.array(row[3:6])
-        source = np.array(row[6:9])
-        assert np.linalg.norm(force) > 0, f"t = {row[0]}: no fluid force on the particles"
-        mismatch = np.linalg.norm(force + source) / np.linalg.norm(force)
-        assert mismatch <= 1e-8, f"t = {row[0]}: |F + S|/|F| = {mismatch:.3e}"
+    log = pd.read_csv(folder / "monitors/conservation.csv")
+    assert list(log.columns[3:]) == [
+        "fluid_force_x", "fluid_force_y", "fluid_force_z",
+        "particle_impulse_x", "particle_impulse_y", "particle_impulse_z",
+        "gas_impulse_x", "gas_impulse_y", "gas_impulse_z"]
+    time, particle_impulse, gas_impulse = impulses(log)
+    assert (np.linalg.norm(particle_impulse[1:], axis=1) > 0).all(), "no fluid impulse on the particles"
+    gap = exchange_force_gap(time, particle_impulse, gas_impulse)
+    worst = int(gap.argmax())
+    assert gap.max() <= GAP_TOL, (
+        f"t = {time[worst + 2]}: |F_p(n+1) + F_g(n)| / mean|F_p| = {gap.max():.3e} > {GAP_TOL} "
+        f"(median {np.median(gap):.2e})")
+
+
+@pytest.mark.timeout(900)
+def test_check6_gap_is_the_substep_drag(conservation_run: tuple[Path, SolverCase]) -> None:
+    """Split of the check-6 gap, pairs as there. Gas side: the impulse assembled in step n
+    against the force the particles were handed at its end (same K_p, u_p, v_p(t_n); the
+    pressure parts differ only by face vs cell eps, which cancels in the domain sum on a
+    uniform mesh with linear interpolation, not on the three-block grid). Particle side: the substep sum of step n + 1
+    against that handed force, the frozen vs per-substep drag, which carries the gap."""
+    folder, case = conservation_run
+    log = pd.read_csv(folder / "monitors/conservation.csv")
+    time, particle_impulse, gas_impulse = impulses(log)
+    step = np.diff(time)[:, None]
+    handed = log[["fluid_force_x", "fluid_force_y", "fluid_force_z"]].to_numpy()[1:-1]
+    particle = (particle_impulse[1:] / step)[1:]
+    gas = (gas_impulse[1:] / step)[:-1]
+    scale = np.linalg.norm(particle_impulse[1:] / step, axis=1).mean()
+    gas_side = np.linalg.norm(gas + handed, axis=1) / scale
+    substeps = np.linalg.norm(particle - handed, axis=1) / scale
+    tol = GAS_SIDE_TOL["xblocks" if case.x_blocks else "uniform"]
+    assert gas_side.max() <= tol, f"|F_g(n) + F(n)| / mean|F_p| = {gas_side.max():.3e} > {tol}"
+    assert substeps.max() <= GAP_TOL, f"|F_p(n+1) - F(n)| / mean|F_p| = {substeps.max():.3e}"
