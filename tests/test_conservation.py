@@ -44,7 +44,8 @@ DX = 1.38e-3
 D_P = 1.2e-3
 WALL_OVERLAP = 0.04e-3
 LINK_LIKE_X_BLOCKS = ((3, DX * 13 / 12), (2, DX), (3, DX * 13 / 12))
-# check 6 (the gap): measured max 2.6e-2 (np1, first 0.6 ms); 2x margin. A one-sided
+# check 6 (the gap): measured max 2.6e-2 (2.7e-2 xblocks; np1 = np2), in the first
+# 0.6 ms; 1.8x margin. A one-sided
 # K x 0.9 in UEqn.H gives 9.8e-2, a flipped KslUp 0.74 (coupling/README.md)
 GAP_TOL = 5e-2
 # its gas side alone: measured 1.3e-15 on the uniform mesh (face and cell eps sums equal),
