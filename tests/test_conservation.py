@@ -18,8 +18,8 @@ check 6: the particle impulse summed per DEM substep by the drag fix against the
          solved U, face pressure force), as mean forces, relative to the run's mean
          particle force (harness/verification/conservation.py, coupling/README.md
          "Exchange balance"). Measured at most 2.6e-2, in the first 0.6 ms while the
-         lattice settles and the net force changes sign (median 1.4e-3, 1 rank);
-         tolerance GAP_TOL. Its gas side alone (assembled impulse against the force
+         lattice settles and the net force changes sign, and its median 1.4e-3;
+         tolerances GAP_TOL and GAP_MEDIAN_TOL. Its gas side alone (assembled impulse against the force
          handed to the particles) to GAS_SIDE_TOL.
 """
 
@@ -45,9 +45,11 @@ D_P = 1.2e-3
 WALL_OVERLAP = 0.04e-3
 LINK_LIKE_X_BLOCKS = ((3, DX * 13 / 12), (2, DX), (3, DX * 13 / 12))
 # check 6 (the gap): measured max 2.6e-2 (2.7e-2 xblocks; np1 = np2), in the first
-# 0.6 ms; 1.8x margin. A one-sided
-# K x 0.9 in UEqn.H gives 9.8e-2, a flipped KslUp 0.74 (coupling/README.md)
+# 0.6 ms; 1.8x margin. Median over the steps 1.4e-3 (1.8e-3 xblocks); 5x margin.
+# One-sided mutations (coupling/README.md), max / median: K x 0.9 in UEqn.H 9.8e-2 /
+# 7.5e-2, flipped KslUp in UEqn.H 0.74 / 0.57, K x 0.9 handed to LIGGGHTS 5.9e-2 / 4.0e-2
 GAP_TOL = 5e-2
+GAP_MEDIAN_TOL = 1e-2
 # its gas side alone: measured 1.3e-15 on the uniform mesh (face and cell eps sums equal),
 # 1.4e-3 on the three-block grid (they are not); the same mutations give 8.7e-2 and 0.74
 GAS_SIDE_TOL = {"uniform": 1e-8, "xblocks": 5e-3}
@@ -138,6 +140,8 @@ def test_check6_momentum_exchange(conservation_run: tuple[Path, SolverCase]) -> 
     assert gap.max() <= GAP_TOL, (
         f"t = {time[worst + 2]}: |F_p(n+1) + F_g(n)| / mean|F_p| = {gap.max():.3e} > {GAP_TOL} "
         f"(median {np.median(gap):.2e})")
+    # the max bounds the settling transient, the median the steps after it
+    assert np.median(gap) <= GAP_MEDIAN_TOL, f"median gap {np.median(gap):.3e} > {GAP_MEDIAN_TOL}"
 
 
 @pytest.mark.timeout(900)

@@ -20,8 +20,8 @@ short Muller-like run at dx/d_p = 1.15 with particles touching the walls.
    the coupling, the particles feel it at their current velocity (the gas side alone
    equals the force handed to the particles to 4e-14 on this uniform mesh). Measured on
    this case: 8.4e-4 (max over 40 steps, 1 rank); the tolerance is 5e-3. Flipping the
-   sign of KslUp in UEqn.H gives 0.12; scaling the gas' Ksl by 0.9 gives 7.2e-2
-   (coupling/README.md, "Exchange balance").
+   sign of KslUp in UEqn.H gives 0.12; scaling the gas' Ksl by 0.9 gives 7.2e-2, the
+   particles' K_p by 0.9 7.8e-2 (coupling/README.md, "Exchange balance").
    Reported, not checked: the impulse gap over the run, |sum J_p + sum J_g| / sum |J_p|,
    which also holds the scheme's own imbalance when the gas step changes (the particles
    get F_g(n) over step n + 1, the gas over step n): 1.4e-2 here, mostly from the
