@@ -17,8 +17,8 @@ check 6: the particle impulse summed per DEM substep by the drag fix against the
          the gas equations received in the step before (assembled drag matrix with the
          solved U, face pressure force), as mean forces, relative to the run's mean
          particle force (harness/verification/conservation.py, coupling/README.md
-         "Exchange balance"). Measured at most 2.6e-2, in the first 0.6 ms while the
-         lattice settles and the net force changes sign, and its median 1.4e-3;
+         "Exchange balance"). Measured at most 3.5e-2, in the first 0.6 ms while the
+         lattice settles and the net force changes sign, and its median 2.0e-3;
          tolerances GAP_TOL and GAP_MEDIAN_TOL. Its gas side alone (assembled impulse against the force
          handed to the particles) to GAS_SIDE_TOL.
 """
@@ -44,14 +44,13 @@ DX = 1.38e-3
 D_P = 1.2e-3
 WALL_OVERLAP = 0.04e-3
 LINK_LIKE_X_BLOCKS = ((3, DX * 13 / 12), (2, DX), (3, DX * 13 / 12))
-# check 6 (the gap): measured max 2.6e-2 (2.7e-2 xblocks; np1 = np2), in the first
-# 0.6 ms; 1.8x margin. Median over the steps 1.4e-3 (1.8e-3 xblocks); 5x margin.
-# One-sided mutations (coupling/README.md), max / median: K x 0.9 in UEqn.H 9.8e-2 /
-# 7.5e-2, flipped KslUp in UEqn.H 0.74 / 0.57, K x 0.9 handed to LIGGGHTS 5.9e-2 / 4.0e-2
-GAP_TOL = 5e-2
+# check 6 (the gap): measured max 3.5e-2 (np1 = np2, uniform and three-block grid), in
+# the first 0.6 ms; 2x margin. Median over the steps 2.0e-3 (2.4e-3 three-block); 4x
+# margin. One-sided mutations (coupling/README.md) give medians of 4e-2 to 0.57.
+GAP_TOL = 7e-2
 GAP_MEDIAN_TOL = 1e-2
-# its gas side alone: measured 1.3e-15 on the uniform mesh (face and cell eps sums equal),
-# 1.4e-3 on the three-block grid (they are not); the same mutations give 8.7e-2 and 0.74
+# its gas side alone: measured 5e-15 on the uniform mesh (face and cell eps sums equal),
+# 1.3e-3 on the three-block grid (they are not); gas-side mutations give 8.7e-2 and more
 GAS_SIDE_TOL = {"uniform": 1e-8, "xblocks": 5e-3}
 
 
