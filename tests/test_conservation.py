@@ -46,7 +46,7 @@ WALL_OVERLAP = 0.04e-3
 LINK_LIKE_X_BLOCKS = ((3, DX * 13 / 12), (2, DX), (3, DX * 13 / 12))
 # check 6 (the gap): measured max 3.5e-2 (np1 = np2, uniform and three-block grid), in
 # the first 0.6 ms; 2x margin. Median over the steps 2.0e-3 (2.4e-3 three-block); 4x
-# margin. One-sided mutations (coupling/README.md) give medians of 4e-2 to 0.57.
+# margin. One-sided mutations (coupling/README.md) give medians of 4.5e-2 to 0.59.
 GAP_TOL = 7e-2
 GAP_MEDIAN_TOL = 1e-2
 # its gas side alone: measured 5e-15 on the uniform mesh (face and cell eps sums equal),
