@@ -7,6 +7,8 @@ import re
 from pathlib import Path
 from typing import Any
 
+import sys
+
 import numpy as np
 from tqdm import tqdm
 
@@ -121,7 +123,8 @@ def campaign_results(campaign_dir: Path, data_root: Path | None = None, progress
     manifest = read_campaign_manifest(campaign_dir)
     by_run = _manifest_runs(manifest)
     runs, failures = [], []
-    for run_dir in tqdm(find_run_dirs(campaign_dir), desc="postproc", unit="run", disable=not progress):
+    for run_dir in tqdm(find_run_dirs(campaign_dir), desc="postproc", unit="run",
+                        disable=not (progress and sys.stderr.isatty())):  # no cursor codes in logs
         try:
             result = run_results(run_dir, data_root)
         except (OSError, ValueError) as err:

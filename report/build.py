@@ -6,6 +6,7 @@ import datetime as _dt
 import shutil
 from dataclasses import dataclass
 from pathlib import Path
+import sys
 from typing import Any
 
 from tqdm import tqdm
@@ -68,7 +69,8 @@ def _chapter(campaign: Campaign, case: str, number: int, out_dir: Path) -> Chapt
 def report_context(campaign: Campaign, out_dir: Path) -> dict[str, Any]:
     chapters = []
     cases = campaign.cases()
-    for i, case in enumerate(tqdm(cases, desc="report: figures", unit="case", leave=False), start=1):
+    for i, case in enumerate(tqdm(cases, desc="report: figures", unit="case", leave=False,
+                                          disable=not sys.stderr.isatty()), start=1):
         chapters.append(_chapter(campaign, case, i, out_dir))
     problems = [f"{name} not found in the campaign folder: the tables that need it say 'not recorded'."
                 for name in campaign.missing]

@@ -24,7 +24,7 @@ fi
 echo "== $tier campaign ($scheduler) in $campaign"
 if [ "$scheduler" = slurm ]; then
     "$harness" submit --scheduler slurm --tier "$tier" --campaign "$campaign" \
-        && "$python" -m report.wait "$campaign"
+        && "$python" -m harness.execution.wait "$campaign"
     run_status=$?
 elif [ "$scheduler" = local ]; then
     "$harness" run --tier "$tier" --campaign "$campaign"

@@ -1,6 +1,6 @@
 """Wait for a submitted campaign to finish (used by `make report SCHEDULER=slurm`).
 
-    python -m report.wait CAMPAIGN_DIR [--timeout SECONDS] [--poll SECONDS]
+    python -m harness.execution.wait CAMPAIGN_DIR [--timeout SECONDS] [--poll SECONDS]
 
 Polls `harness status --campaign DIR --json` (states from the run folders and from
 squeue/sacct) until no run is pending or running. Exit 0 when every run finished,
@@ -16,7 +16,7 @@ import sys
 import time
 from pathlib import Path
 
-from tqdm import tqdm
+from harness.progress import Progress
 
 DONE = frozenset({"finished"})
 FAILED = frozenset({"failed"})
@@ -36,28 +36,31 @@ def settled(row: dict[str, object]) -> bool:
 
 
 def main(argv: list[str] | None = None) -> int:
-    parser = argparse.ArgumentParser(prog="python -m report.wait", description=__doc__.splitlines()[0])
+    parser = argparse.ArgumentParser(prog="python -m harness.execution.wait", description=__doc__.splitlines()[0])
     parser.add_argument("campaign", type=Path)
     parser.add_argument("--timeout", type=float, default=7 * 24 * 3600.0)
     parser.add_argument("--poll", type=float, default=30.0)
     args = parser.parse_args(argv)
     start = time.monotonic()
     rows = snapshot(args.campaign)
-    with tqdm(total=len(rows), desc=f"waiting for {args.campaign}", unit="run") as bar:
+    # A bar on a terminal, plain periodic lines in a log (harness.progress)
+    bar = Progress(total=len(rows), desc=f"waiting for {args.campaign}", unit="runs settled")
+    try:
         while True:
             n_settled = sum(settled(r) for r in rows)
-            bar.n = n_settled
-            bar.refresh()
+            bar.advance_to(n_settled)
             if rows and n_settled == len(rows):
                 break
             if time.monotonic() - start > args.timeout:
-                print(f"report.wait: timeout after {args.timeout:.0f} s", file=sys.stderr)
+                print(f"harness wait: timeout after {args.timeout:.0f} s", file=sys.stderr)
                 return 124
             time.sleep(args.poll)
             rows = snapshot(args.campaign)
+    finally:
+        bar.close()
     failed = [str(r.get("run")) for r in rows if str(r.get("state")) in FAILED]
     if failed:
-        print(f"report.wait: failed runs: {', '.join(failed)}", file=sys.stderr)
+        print(f"harness wait: failed runs: {', '.join(failed)}", file=sys.stderr)
     return 1 if failed else 0
 
 
