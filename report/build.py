@@ -14,8 +14,10 @@ from tqdm import tqdm
 from report import tables
 from report.campaign import Campaign, load_campaign
 from report.figures import Figure, case_figures
+from report.history import TREND_NIGHTS, History, locate_history, read_history
 from report.paths import data_dir, default_out_dir
 from report.render import compile_pdf, render_html, render_tex
+from report.trends import trend_figures
 
 
 @dataclass(frozen=True)
@@ -66,7 +68,40 @@ def _chapter(campaign: Campaign, case: str, number: int, out_dir: Path) -> Chapt
     )
 
 
-def report_context(campaign: Campaign, out_dir: Path) -> dict[str, Any]:
+@dataclass(frozen=True)
+class HistorySection:
+    """The regression chapter's trends: the last nights of the nightly history, or why none."""
+
+    path: str  # the history file read ("" when none)
+    no_history: str  # why there is no history ("" when there is one)
+    n_total: int
+    n_shown: int
+    first: str
+    last: str
+    flagged: list[str]  # labels of the flagged nights in the window
+    problems: list[str]
+    table: tables.Table | None
+    figures: list[Figure]
+
+
+def history_section(campaign: Campaign, out_dir: Path, history_file: Path | None) -> HistorySection:
+    path = locate_history(campaign.folder, history_file)
+    if path is None:
+        return HistorySection("", f"this campaign is not a nightly one: there is no history.jsonl beside it "
+                                  f"({campaign.folder.parent}), so there is no history of earlier nights to show "
+                                  f"(a nightly campaign lives in the nightly root; `harness report --history FILE` "
+                                  f"names another).", 0, 0, "", "", [], [], None, [])
+    history: History = read_history(path, TREND_NIGHTS)
+    nights = history.nights
+    if not nights:
+        return HistorySection(str(path), f"{path} holds no readable night.", history.n_total, 0, "", "", [],
+                              history.problems, None, [])
+    return HistorySection(str(path), "", history.n_total, len(nights), nights[0].date, nights[-1].date,
+                          [n.label for n in history.flagged], history.problems, tables.history_table(history),
+                          trend_figures(history, out_dir))
+
+
+def report_context(campaign: Campaign, out_dir: Path, history_file: Path | None = None) -> dict[str, Any]:
     chapters = []
     cases = campaign.cases()
     for i, case in enumerate(tqdm(cases, desc="report: figures", unit="case", leave=False,
@@ -92,6 +127,8 @@ def report_context(campaign: Campaign, out_dir: Path) -> dict[str, Any]:
         "comparison_table": tables.comparison_table(campaign.comparison) if campaign.comparison else None,
         "tolerance_table": tables.tolerance_table(campaign.comparison) if campaign.comparison else None,
         "no_comparison_reason": reason,
+        "history": history_section(campaign, out_dir, history_file),
+        "trend_nights": TREND_NIGHTS,
         "verification": tables.verification_table(campaign.verification) if campaign.verification else None,
         "performance": tables.performance_table(campaign),
         "provenance": tables.provenance_table(campaign),
@@ -100,14 +137,16 @@ def report_context(campaign: Campaign, out_dir: Path) -> dict[str, Any]:
     }
 
 
-def build_report(campaign_dir: Path, out_dir: Path | None = None, pdf: bool = True) -> ReportOutput:
+def build_report(campaign_dir: Path, out_dir: Path | None = None, pdf: bool = True,
+                 history_file: Path | None = None) -> ReportOutput:
+    """``history_file``: the nightly history to plot (default: history.jsonl beside the campaign)."""
     campaign = load_campaign(campaign_dir)
     out = (out_dir or default_out_dir(campaign.folder.name)).resolve()
     # Start clean so no figure of an earlier run of the report survives.
     if (out / "figures").is_dir():
         shutil.rmtree(out / "figures")
     out.mkdir(parents=True, exist_ok=True)
-    context = report_context(campaign, out)
+    context = report_context(campaign, out, history_file)
     html = render_html(context, out)
     messages = [f"wrote {html}"]
     pdf_path: Path | None = None

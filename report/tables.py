@@ -12,6 +12,7 @@ from dataclasses import dataclass, field
 from typing import Any
 
 from report.campaign import CASE_ORDER, Campaign, Run, Spec
+from report.history import History
 from report.regression import verdict_lookup
 
 DASH = "–"
@@ -380,6 +381,17 @@ def tolerance_table(comparison: dict[str, Any]) -> Table:
     table = Table(["quantity", "absolute", "relative", "meaning"])
     for name, tol in (comparison.get("tolerances") or {}).items():
         table.add([name, fmt(tol.get("absolute")), fmt(tol.get("relative")), str(tol.get("why") or "")])
+    return table
+
+
+def history_table(history: History) -> Table:
+    """The nights of the trend window, one row each; flagged nights carry status "fail"."""
+    table = Table(["night", "commit", "host", "verdict", "flagged items", "calibration"])
+    for n in history.nights:
+        table.add([n.date, n.commit or "not recorded", n.host or "not recorded", n.verdict or "not recorded",
+                   fmt(n.n_flagged) if n.n_flagged is not None else "not recorded",
+                   fmt_seconds(n.calibration_s) if n.calibration_s is not None else "not recorded"],
+                  "fail" if n.flagged else "pass" if n.verdict == "pass" else "")
     return table
 
 

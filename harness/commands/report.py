@@ -13,6 +13,8 @@ def add_arguments(parser: argparse.ArgumentParser) -> None:
     parser.add_argument("--campaign", required=True, help="campaign folder")
     parser.add_argument("--out", help="output folder (default: report/out/<campaign name>)")
     parser.add_argument("--no-pdf", action="store_true", help="write the HTML only")
+    parser.add_argument("--history", metavar="FILE",
+                        help="nightly history.jsonl for the trend plots (default: the one beside the campaign folder)")
 
 
 def run(args: argparse.Namespace) -> int:
@@ -24,7 +26,8 @@ def run(args: argparse.Namespace) -> int:
     try:
         if Path(args.campaign).is_dir():  # before the post-processing writes results.json
             check_campaign_state(Path(args.campaign), harness_schema=False)
-        result = build_report(Path(args.campaign), Path(args.out) if args.out else None, pdf=not args.no_pdf)
+        result = build_report(Path(args.campaign), Path(args.out) if args.out else None, pdf=not args.no_pdf,
+                              history_file=Path(args.history) if args.history else None)
     except (CampaignError, CampaignStateError) as err:
         print(f"harness report: {err}", file=sys.stderr)
         return 2
