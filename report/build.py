@@ -79,6 +79,7 @@ class HistorySection:
     first: str
     last: str
     flagged: list[str]  # labels of the flagged nights in the window
+    this_night: str  # the label of this campaign's night in the window ("" when not in it)
     problems: list[str]
     table: tables.Table | None
     figures: list[Figure]
@@ -86,19 +87,25 @@ class HistorySection:
 
 def history_section(campaign: Campaign, out_dir: Path, history_file: Path | None) -> HistorySection:
     path = locate_history(campaign.folder, history_file)
+    empty: dict[str, Any] = {"n_total": 0, "n_shown": 0, "first": "", "last": "", "flagged": [], "this_night": "",
+                             "problems": [], "table": None, "figures": []}
     if path is None:
-        return HistorySection("", f"this campaign is not a nightly one: there is no history.jsonl beside it "
-                                  f"({campaign.folder.parent}), so there is no history of earlier nights to show "
-                                  f"(a nightly campaign lives in the nightly root; `harness report --history FILE` "
-                                  f"names another).", 0, 0, "", "", [], [], None, [])
+        return HistorySection(**{**empty, "path": "", "no_history": (
+            f"this campaign is not a nightly one: there is no history.jsonl beside it ({campaign.folder.parent}), "
+            f"so there is no history of earlier nights to show (a nightly campaign lives in the nightly root; "
+            f"`harness report --history FILE` names another).")})
     history: History = read_history(path, TREND_NIGHTS)
     nights = history.nights
     if not nights:
-        return HistorySection(str(path), f"{path} holds no readable night.", history.n_total, 0, "", "", [],
-                              history.problems, None, [])
-    return HistorySection(str(path), "", history.n_total, len(nights), nights[0].date, nights[-1].date,
-                          [n.label for n in history.flagged], history.problems, tables.history_table(history),
-                          trend_figures(history, out_dir))
+        return HistorySection(**{**empty, "path": str(path), "n_total": history.n_total,
+                                 "problems": history.problems, "no_history": f"{path} holds no readable night."})
+    this_night = history.night_of(campaign.folder)
+    return HistorySection(
+        path=str(path), no_history="", n_total=history.n_total, n_shown=len(nights), first=nights[0].date,
+        last=nights[-1].date, flagged=[n.label for n in history.flagged],
+        this_night=this_night.label if this_night else "", problems=history.problems,
+        table=tables.history_table(history), figures=trend_figures(history, out_dir),
+    )
 
 
 def report_context(campaign: Campaign, out_dir: Path, history_file: Path | None = None) -> dict[str, Any]:

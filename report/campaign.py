@@ -2,7 +2,8 @@
 
 The report reads (postproc/RESULTS.md): ``<campaign>/results.json``, the campaign
 manifest ``campaign.json``, each run's ``run.json`` and ``timing.json``, the spec
-files named in run.json, ``verification.json`` and ``comparison.json``. Any of
+files named in run.json, ``verification.json`` and ``comparison.json`` (and, for the
+trend plots, the nightly ``history.jsonl`` beside the folder: report/history.py). Any of
 them may be missing; the loaded :class:`Campaign` says what was missing so the
 report can say so instead of inventing values.
 """

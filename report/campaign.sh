@@ -52,6 +52,16 @@ else
     echo "== no baseline $baseline: no regression comparison"
 fi
 
+if [ "$tier" = nightly ]; then
+    # Tonight goes into the history before the report, so the report's trend plots
+    # (regression chapter, last 30 nights of history.jsonl) end with this night.
+    # (postproc's status 1 only says some run could not be post-processed: the night
+    # is recorded all the same, and the report lists those runs.)
+    "$python" -m postproc "$campaign"
+    "$python" -m harness.pipeline.history "$campaign" --verdict-status "$verdict" \
+        || echo "== the night could not be added to the history" >&2
+fi
+
 echo "== harness report"
 "$harness" report --campaign "$campaign" || { echo "== the report could not be written" >&2; exit 2; }
 echo "== report: $here/report/out/$(basename "$campaign")/index.html (and report.pdf)"
@@ -60,10 +70,6 @@ case $verdict in
     1) echo "== regression verdict: FAIL (see the report's regression chapter)" ;;
     *) echo "== regression verdict: none (no baseline or bad input)" ;;
 esac
-if [ "$tier" = nightly ]; then
-    "$python" -m harness.pipeline.history "$campaign" --verdict-status "$verdict" \
-        || echo "== the night could not be added to the history" >&2
-fi
 if [ "$verdict_mode" = exit ]; then exit $verdict; fi
 if [ "$verdict_mode" = exit-if-baseline ] && [ -f "$baseline" ]; then exit $verdict; fi
 exit 0

@@ -32,6 +32,7 @@ DATE = re.compile(r"^\d{4}-\d{2}-\d{2}$")
 @dataclass(frozen=True)
 class TrendHeadline:
     name: str
+    quantity: str | None  # canonical quantity name (axis label); None: not recorded
     unit: str | None
     reduction: str | None
     mean: float | None  # None: not recorded that night
@@ -83,6 +84,12 @@ class History:
     def flagged(self) -> list[Night]:
         return [n for n in self.nights if n.flagged]
 
+    def night_of(self, campaign_dir: Path) -> Night | None:
+        """The last night of the window recorded for ``campaign_dir`` (by its folder path)."""
+        target = campaign_dir.resolve()
+        return next((n for n in reversed(self.nights)
+                     if n.campaign is not None and Path(n.campaign).resolve() == target), None)
+
 
 def _number(value: Any) -> float | None:
     if isinstance(value, bool) or not isinstance(value, (int, float)):
@@ -97,7 +104,7 @@ def _text(value: Any) -> str | None:
 def _headline(data: Any) -> TrendHeadline | None:
     if not isinstance(data, dict) or _text(data.get("name")) is None:
         return None
-    return TrendHeadline(name=data["name"], unit=_text(data.get("unit")), reduction=_text(data.get("reduction")),
+    return TrendHeadline(name=data["name"], quantity=_text(data.get("quantity")), unit=_text(data.get("unit")), reduction=_text(data.get("reduction")),
                          mean=_number(data.get("mean")), ci95=_number(data.get("ci95")))
 
 

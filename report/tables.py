@@ -386,11 +386,11 @@ def tolerance_table(comparison: dict[str, Any]) -> Table:
 
 def history_table(history: History) -> Table:
     """The nights of the trend window, one row each; flagged nights carry status "fail"."""
-    table = Table(["night", "commit", "host", "verdict", "flagged items", "calibration"])
+    table = Table(["night", "commit", "host", "calibration", "flagged items", "verdict"])
     for n in history.nights:
-        table.add([n.date, n.commit or "not recorded", n.host or "not recorded", n.verdict or "not recorded",
-                   fmt(n.n_flagged) if n.n_flagged is not None else "not recorded",
-                   fmt_seconds(n.calibration_s) if n.calibration_s is not None else "not recorded"],
+        table.add([n.date, n.commit or "not recorded", n.host or "not recorded",
+                   fmt_seconds(n.calibration_s) if n.calibration_s is not None else "not recorded",
+                   fmt(n.n_flagged) if n.n_flagged is not None else "not recorded", n.verdict or "not recorded"],
                   "fail" if n.flagged else "pass" if n.verdict == "pass" else "")
     return table
 

@@ -71,11 +71,12 @@ def _draw(ax: plt.Axes, series: list[Series], flagged: np.ndarray) -> None:
         ax.plot([], [], label="flagged night", **FLAG_STYLE)
 
 
-def _headline_series(history: History, case: str) -> dict[str, tuple[str | None, list[Series]]]:
-    """Per headline quantity name: its unit and one series per run of the case."""
+def _headline_series(history: History, case: str) -> dict[str, tuple[str, str | None, list[Series]]]:
+    """Per headline quantity name: its quantity (axis label), unit and one series per run of the case."""
     runs = sorted({r.run_id for n in history.nights for r in n.runs if r.case == case})
     names: list[str] = []
     units: dict[str, str | None] = {}
+    labels: dict[str, str] = {}
     for n in history.nights:
         for r in n.runs:
             if r.case == case:
@@ -83,7 +84,8 @@ def _headline_series(history: History, case: str) -> dict[str, tuple[str | None,
                     if h.name not in units:
                         names.append(h.name)
                     units[h.name] = units.get(h.name) or h.unit
-    out: dict[str, tuple[str | None, list[Series]]] = {}
+                    labels[h.name] = labels.get(h.name) or h.quantity or h.name
+    out: dict[str, tuple[str, str | None, list[Series]]] = {}
     for name in names:
         series = []
         for run_id in runs:
@@ -97,7 +99,7 @@ def _headline_series(history: History, case: str) -> dict[str, tuple[str | None,
                     missing.append(n.label)
             if len(missing) < len(history.nights):  # a run that never had this quantity is no series
                 series.append(Series(run_id, np.asarray(mean), np.asarray(ci), missing))
-        out[name] = (units[name], series)
+        out[name] = (labels[name], units[name], series)
     return out
 
 
@@ -106,16 +108,16 @@ def headline_trend_figure(history: History, case: str, out_dir: Path) -> Figure:
     labels = _dates(history.nights)
     flagged = np.asarray([n.flagged for n in history.nights])
     fig, axes = _grid(max(len(quantities), 1))
-    for ax, (name, (unit, series)) in zip(axes, quantities.items()):
+    for ax, (name, (quantity, unit, series)) in zip(axes, quantities.items()):
         _draw(ax, series, flagged)
         _x_axis(ax, labels)
         ax.set_title(name, fontsize=9)
-        ax.set_ylabel(f"{_words(name)} [{unit}]" if unit and unit != "-" else _words(name), fontsize=8)
+        ax.set_ylabel(f"{_words(quantity)} [{unit}]" if unit and unit != "-" else _words(quantity), fontsize=8)
         ax.legend(fontsize=6, loc="best")
     fig.suptitle(f"{case}: headline quantities over the last {len(history.nights)} nights", fontsize=11)
     fig.tight_layout()
     rel = _save(fig, out_dir, f"trend_{case}_headlines")
-    missing = "".join(_missing_note(ss, name) for name, (_, ss) in quantities.items())
+    missing = "".join(_missing_note(ss, name) for name, (_, _, ss) in quantities.items())
     return Figure(rel, f"{case}: each run's headline quantities per night (mean with 95% CI error bars; a profile "
                        f"as the mean over its points, a curve as its last sample), {_flag_list(history.nights)}"
                        f"{missing}.")

@@ -100,6 +100,7 @@ def test_regression_chapter_shows_the_last_30_nights_with_the_flagged_one(nightl
     assert f"The last 30 of {N_NIGHTS} nights ({_date(5)} to {_date(N_NIGHTS - 1)}" in chapter
     for i in range(5):  # the five oldest nights are outside the window
         assert _date(i) not in chapter, _date(i)
+    assert f"This campaign is the night of {_date(N_NIGHTS - 1)} (c{N_NIGHTS - 1:04d})." in chapter
     flagged = re.search(r'<strong class="flagged-nights">([^<]*)</strong>', chapter)
     assert flagged and flagged.group(1) == f"{_date(FLAGGED)} (c{FLAGGED:04d})"
     sources = re.findall(r'<img src="([^"]+)" alt="([^"]*)"', chapter)
@@ -130,10 +131,20 @@ def test_explicit_history_file_and_campaign_without_history(tmp_path: Path) -> N
     assert proc.returncode == 0, proc.stderr
     chapter = _regression((tmp_path / "named" / "index.html").read_text())
     assert f"from <code>{history}</code>" in chapter and _date(FLAGGED) in chapter
+    assert "This campaign is not among these nights" in chapter
     proc = subprocess.run([sys.executable, "-m", "harness", "report", "--campaign", str(campaign), "--no-pdf",
                            "--out", str(tmp_path / "bad"), "--history", str(tmp_path / "absent.jsonl")],
                           capture_output=True, text=True, timeout=300)
     assert proc.returncode == 2 and "absent.jsonl does not exist" in proc.stderr
+
+
+def test_history_without_a_readable_night_says_so(tmp_path: Path) -> None:
+    campaign = _campaign(tmp_path / "nightly" / "2026-12-01-abc")
+    (tmp_path / "nightly" / "history.jsonl").write_text('{"commit": "abc"}\n[1, 2]\n')
+    chapter = _regression(build_report(campaign, tmp_path / "out", pdf=False).html.read_text())
+    assert f"No history: {tmp_path / 'nightly' / 'history.jsonl'} holds no readable night." in chapter
+    assert "history.jsonl:1: no date (YYYY-MM-DD); line left out" in chapter
+    assert "history.jsonl:2: not a JSON object; line left out" in chapter
 
 
 @pytest.mark.integration  # compiles the PDF: LaTeX, pdftotext
@@ -149,3 +160,28 @@ def test_pdf_has_the_history_chapter(nightly: Path, tmp_path: Path) -> None:
     assert f"Flagged nights: {_date(FLAGGED)} (c{FLAGGED:04d})" in words
     assert f"The last 30 of {N_NIGHTS} nights" in words
     assert _date(0) not in words
+
+
+@pytest.mark.timeout(120)
+def test_nightly_pipeline_appends_the_night_before_its_report(tmp_path: Path) -> None:
+    """report/campaign.sh run against logging stand-ins of the venv's commands: the
+    night is post-processed and appended to the history before `harness report`, so
+    its own report's trends end with it."""
+    repo = tmp_path / "repo"
+    (repo / "report").mkdir(parents=True)
+    shutil.copy(Path(__file__).resolve().parent.parent / "report" / "campaign.sh", repo / "report" / "campaign.sh")
+    bin_dir = repo / ".venv" / "bin"
+    bin_dir.mkdir(parents=True)
+    log = tmp_path / "calls.log"
+    for name in ("harness", "python"):
+        stub = bin_dir / name
+        stub.write_text(f'#!/bin/sh\necho "{name} $*" >> "{log}"\nexit 0\n')
+        stub.chmod(0o755)
+    proc = subprocess.run(["bash", str(repo / "report" / "campaign.sh"), "nightly", "local", "print"],
+                          capture_output=True, text=True, timeout=60, cwd=repo,
+                          env={"PATH": "/usr/bin:/bin", "VERIFY": "0", "NIGHTLY_ROOT": str(tmp_path / "nightly")})
+    assert proc.returncode == 0, proc.stderr
+    calls = [line.split()[:3] for line in log.read_text().splitlines()]
+    order = [c if c[0] == "python" else c[:2] for c in calls]
+    assert order == [["harness", "run"], ["python", "-m", "postproc"],
+                     ["python", "-m", "harness.pipeline.history"], ["harness", "report"]], calls

@@ -1,8 +1,8 @@
 """The nightly history index: one JSON line per night.
 
 Each night's campaign is kept in its own folder ``<root>/<YYYY-MM-DD>-<commit>/``
-(root: ``$NIGHTLY_ROOT``, default ``campaigns/nightly``) and, once its report is
-written, summarised in ``<root>/history.jsonl``:
+(root: ``$NIGHTLY_ROOT``, default ``campaigns/nightly``) and, once it is post-processed
+(before its report, whose trend plots end with it), summarised in ``<root>/history.jsonl``:
 
 * when and what: date, commit, host, tier, campaign folder;
 * the machine's calibration (``calibration.json`` of the campaign, when present)
