@@ -93,7 +93,7 @@ def history_section(campaign: Campaign, out_dir: Path, history_file: Path | None
         return HistorySection(**{**empty, "path": "", "no_history": (
             f"this campaign is not a nightly one: there is no history.jsonl beside it ({campaign.folder.parent}), "
             f"so there is no history of earlier nights to show (a nightly campaign lives in the nightly root; "
-            f"`harness report --history FILE` names another).")})
+            f"the option --history FILE of harness report names another).")})
     history: History = read_history(path, TREND_NIGHTS)
     nights = history.nights
     if not nights:

@@ -30,8 +30,11 @@ LATIN_OK = re.compile(r"[À-ÿ]")
 
 def tex_escape(value: Any) -> str:
     out: list[str] = []
-    for ch in str(value):
-        if ch in TEX_SPECIAL:
+    text = str(value)
+    for i, ch in enumerate(text):
+        if ch == "-" and text[i + 1:i + 2] == "-":  # an option such as --history, not an en dash
+            out.append("-{}")
+        elif ch in TEX_SPECIAL:
             out.append(TEX_SPECIAL[ch])
             if ch == "_":
                 out.append(r"\allowbreak{}")

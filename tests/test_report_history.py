@@ -149,7 +149,7 @@ def test_history_without_a_readable_night_says_so(tmp_path: Path) -> None:
 
 @pytest.mark.integration  # compiles the PDF: LaTeX, pdftotext
 @pytest.mark.timeout(900)
-def test_pdf_has_the_history_chapter(nightly: Path, tmp_path: Path) -> None:
+def test_pdf_has_the_history_chapter_or_says_there_is_none(nightly: Path, tmp_path: Path) -> None:
     assert shutil.which("pdflatex"), "pdflatex missing: make setup installs texlive-latex-recommended"
     result = build_report(nightly, tmp_path / "out", pdf=True)
     assert result.pdf is not None, result.messages
@@ -160,6 +160,11 @@ def test_pdf_has_the_history_chapter(nightly: Path, tmp_path: Path) -> None:
     assert f"Flagged nights: {_date(FLAGGED)} (c{FLAGGED:04d})" in words
     assert f"The last 30 of {N_NIGHTS} nights" in words
     assert _date(0) not in words
+    plain = build_report(_campaign(tmp_path / "campaigns" / "smoke"), tmp_path / "plain", pdf=True)
+    assert plain.pdf is not None, plain.messages
+    words = " ".join(subprocess.run(["pdftotext", str(plain.pdf), "-"], capture_output=True, text=True,
+                                    check=True, timeout=120).stdout.split())
+    assert "No history: this campaign is not a nightly one" in words and "the option --history FILE" in words
 
 
 @pytest.mark.timeout(120)
