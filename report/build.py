@@ -14,8 +14,10 @@ from tqdm import tqdm
 from report import tables
 from report.campaign import Campaign, load_campaign
 from report.figures import Figure, case_figures
+from report.history import TREND_NIGHTS, History, locate_history, read_history
 from report.paths import data_dir, default_out_dir
 from report.render import compile_pdf, render_html, render_tex
+from report.trends import trend_figures
 
 
 @dataclass(frozen=True)
@@ -66,7 +68,47 @@ def _chapter(campaign: Campaign, case: str, number: int, out_dir: Path) -> Chapt
     )
 
 
-def report_context(campaign: Campaign, out_dir: Path) -> dict[str, Any]:
+@dataclass(frozen=True)
+class HistorySection:
+    """The regression chapter's trends: the last nights of the nightly history, or why none."""
+
+    path: str  # the history file read ("" when none)
+    no_history: str  # why there is no history ("" when there is one)
+    n_total: int
+    n_shown: int
+    first: str
+    last: str
+    flagged: list[str]  # labels of the flagged nights in the window
+    this_night: str  # the label of this campaign's night in the window ("" when not in it)
+    problems: list[str]
+    table: tables.Table | None
+    figures: list[Figure]
+
+
+def history_section(campaign: Campaign, out_dir: Path, history_file: Path | None) -> HistorySection:
+    path = locate_history(campaign.folder, history_file)
+    empty: dict[str, Any] = {"n_total": 0, "n_shown": 0, "first": "", "last": "", "flagged": [], "this_night": "",
+                             "problems": [], "table": None, "figures": []}
+    if path is None:
+        return HistorySection(**{**empty, "path": "", "no_history": (
+            f"this campaign is not a nightly one: there is no history.jsonl beside it ({campaign.folder.parent}), "
+            f"so there is no history of earlier nights to show (a nightly campaign lives in the nightly root; "
+            f"the option --history FILE of harness report names another).")})
+    history: History = read_history(path, TREND_NIGHTS)
+    nights = history.nights
+    if not nights:
+        return HistorySection(**{**empty, "path": str(path), "n_total": history.n_total,
+                                 "problems": history.problems, "no_history": f"{path} holds no readable night."})
+    this_night = history.night_of(campaign.folder)
+    return HistorySection(
+        path=str(path), no_history="", n_total=history.n_total, n_shown=len(nights), first=nights[0].date,
+        last=nights[-1].date, flagged=[n.label for n in history.flagged],
+        this_night=this_night.label if this_night else "", problems=history.problems,
+        table=tables.history_table(history), figures=trend_figures(history, out_dir),
+    )
+
+
+def report_context(campaign: Campaign, out_dir: Path, history_file: Path | None = None) -> dict[str, Any]:
     chapters = []
     cases = campaign.cases()
     for i, case in enumerate(tqdm(cases, desc="report: figures", unit="case", leave=False,
@@ -92,6 +134,8 @@ def report_context(campaign: Campaign, out_dir: Path) -> dict[str, Any]:
         "comparison_table": tables.comparison_table(campaign.comparison) if campaign.comparison else None,
         "tolerance_table": tables.tolerance_table(campaign.comparison) if campaign.comparison else None,
         "no_comparison_reason": reason,
+        "history": history_section(campaign, out_dir, history_file),
+        "trend_nights": TREND_NIGHTS,
         "verification": tables.verification_table(campaign.verification) if campaign.verification else None,
         "performance": tables.performance_table(campaign),
         "provenance": tables.provenance_table(campaign),
@@ -100,14 +144,16 @@ def report_context(campaign: Campaign, out_dir: Path) -> dict[str, Any]:
     }
 
 
-def build_report(campaign_dir: Path, out_dir: Path | None = None, pdf: bool = True) -> ReportOutput:
+def build_report(campaign_dir: Path, out_dir: Path | None = None, pdf: bool = True,
+                 history_file: Path | None = None) -> ReportOutput:
+    """``history_file``: the nightly history to plot (default: history.jsonl beside the campaign)."""
     campaign = load_campaign(campaign_dir)
     out = (out_dir or default_out_dir(campaign.folder.name)).resolve()
     # Start clean so no figure of an earlier run of the report survives.
     if (out / "figures").is_dir():
         shutil.rmtree(out / "figures")
     out.mkdir(parents=True, exist_ok=True)
-    context = report_context(campaign, out)
+    context = report_context(campaign, out, history_file)
     html = render_html(context, out)
     messages = [f"wrote {html}"]
     pdf_path: Path | None = None
