@@ -3,8 +3,8 @@
 A wall time means something only next to the speed of the machine (and its load)
 that produced it. Every campaign therefore times a short, FIXED workload on each
 host that runs it and keeps the result in ``<campaign>/calibration.json``;
-``report.regression`` compares ``wall_time_s / calibration_s`` of a run with the
-same ratio of the baseline, never raw wall times.
+``harness.regression.comparison`` compares ``wall_time_s / calibration_s`` of a run with
+the same ratio of the baseline, never raw wall times.
 
 The workload is independent of this project's code, specs and generators, so that
 a slowdown of our solver cannot slow the yardstick as well: Debian's ``liggghts``

@@ -110,7 +110,7 @@ def run_manifest(r: ResolvedRun, spec_file: Path, np_: int) -> dict[str, Any]:
         "solver": solver,
         "end_time": r.end_time,
         "commands": commands,
-        "_commands_note": "run in the run folder with harness.foam.foam_environment(); prepare once, solve again to resume",
+        "_commands_note": "run in the run folder with harness.toolchain_env.foam_environment(); prepare once, solve again to resume",
         "averaging": {"method": a.method, "discard": a.discard, "batch_length": a.batch_length, "n_batches": a.n_batches},
         "monitors": monitors,
         "particle_types": [

@@ -3,8 +3,9 @@
 The report reads (postproc/RESULTS.md): ``<campaign>/results.json``, the campaign
 manifest ``campaign.json``, each run's ``run.json`` and ``timing.json``, the spec
 files named in run.json, ``verification.json`` and ``comparison.json``. Any of
-them may be missing; the loaded :class:`Campaign` says what was missing so the
-report can say so instead of inventing values.
+them except results.json may be missing; the loaded :class:`Campaign` says what was
+missing so the report can say so instead of inventing values. The report never runs
+the post-processing: without results.json it stops (`harness report` makes it first).
 """
 
 from __future__ import annotations
@@ -115,26 +116,6 @@ def read_json(path: Path) -> Any:
         raise CampaignError(f"{path}: not valid JSON ({err})") from err
 
 
-def ensure_results(campaign_dir: Path) -> Path:
-    """The campaign's results.json; runs the post-processing first when it is absent."""
-    results_file = campaign_dir / "results.json"
-    if results_file.is_file():
-        return results_file
-    try:
-        # lazy: the statistics stage is a separate package; import the module itself so
-        # an environment installed before postproc/__init__.py existed still finds it
-        from postproc.campaign_results import campaign_results
-    except ImportError as err:
-        raise CampaignError(
-            f"{results_file} does not exist and the post-processing (postproc.campaign_results) "
-            f"cannot be imported ({err}); run the statistics first"
-        ) from err
-    campaign_results(campaign_dir)
-    if not results_file.is_file():
-        raise CampaignError(f"postproc.campaign_results did not write {results_file}")
-    return results_file
-
-
 def campaign_run_states(manifest: dict[str, Any]) -> dict[str, dict[str, Any]]:
     """Per-run entries of campaign.json keyed "case/run_id", whatever the layout:
     a list of objects with case/run_id, or a mapping keyed by "case/run_id" or by
@@ -186,7 +167,7 @@ def read_spec(spec_file: str, campaign_dir: Path) -> Spec:
     return Spec(path=path, data=data)
 
 
-def load_campaign(campaign_dir: Path, run_postproc: bool = True) -> Campaign:
+def load_campaign(campaign_dir: Path) -> Campaign:
     campaign_dir = campaign_dir.resolve()
     if not campaign_dir.is_dir():
         raise CampaignError(f"campaign folder {campaign_dir} does not exist")
@@ -197,12 +178,13 @@ def load_campaign(campaign_dir: Path, run_postproc: bool = True) -> Campaign:
     if not manifest:
         missing.append("campaign.json")
 
-    if run_postproc:
-        results_file = ensure_results(campaign_dir)
-    else:
-        results_file = campaign_dir / "results.json"
-        if not results_file.is_file():
-            raise CampaignError(f"{results_file} does not exist")
+    results_file = campaign_dir / "results.json"
+    if not results_file.is_file():
+        # The report never runs the statistics stage; `harness report` does, first.
+        raise CampaignError(
+            f"{results_file} does not exist: post-process the campaign first "
+            "(`harness report` does, or python -m postproc)"
+        )
     results = read_json(results_file)
     if not isinstance(results, dict) or not isinstance(results.get("runs"), list):
         raise CampaignError(f"{results_file}: expected an object with a 'runs' list")

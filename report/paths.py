@@ -1,4 +1,4 @@
-"""Where the report stage finds things: repository, data directory, outputs, baselines."""
+"""Where the report stage finds things: repository, data directory, outputs, spec files."""
 
 from __future__ import annotations
 
@@ -24,11 +24,6 @@ def data_dir() -> Path | None:
 
 def default_out_dir(campaign_name: str) -> Path:
     return REPO_ROOT / "report" / "out" / campaign_name
-
-
-def baseline_results(tier: str) -> Path:
-    """The committed baseline of a tier (DESIGN.md section 8)."""
-    return REPO_ROOT / "cases" / "baselines" / tier / "results.json"
 
 
 def resolve_spec_file(spec_file: str, campaign_dir: Path) -> Path:

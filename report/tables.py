@@ -12,9 +12,18 @@ from dataclasses import dataclass, field
 from typing import Any
 
 from report.campaign import CASE_ORDER, Campaign, Run, Spec
-from report.regression import verdict_lookup
 
 DASH = "–"
+
+
+def verdict_lookup(comparison: dict[str, Any] | None) -> dict[tuple[str, str, str], str]:
+    """(case, run_id, quantity name) -> verdict of comparison.json, for the summary tables."""
+    if not comparison:
+        return {}
+    return {
+        (str(q.get("case")), str(q.get("run_id")), str(q.get("name"))): str(q.get("verdict"))
+        for q in comparison.get("quantities", [])
+    }
 
 
 @dataclass

@@ -13,7 +13,7 @@ import pytest
 
 import postproc
 from postproc.agreement import AGREEMENT_METRICS, agreement_metrics, read_experiment_csv
-from report.synthetic import write_campaign
+from fixtures.synthetic_campaign import write_campaign
 
 REPO = Path(__file__).resolve().parents[1]
 PIPELINE_TIERS = ("smoke", "nightly")

@@ -10,8 +10,9 @@ from pathlib import Path
 import pytest
 
 from report.browser import chromium, dump_dom, screenshot, serve
+from harness.postprocess import ensure_results
 from report.build import build_report
-from report.synthetic import write_campaign
+from fixtures.synthetic_campaign import write_campaign
 
 pytestmark = [
     pytest.mark.integration,  # a real headless Chromium
@@ -50,6 +51,7 @@ class _Dom(HTMLParser):
 def report_dir(tmp_path_factory: pytest.TempPathFactory) -> Path:
     root = tmp_path_factory.mktemp("browser")
     campaign = write_campaign(root / "smoke")
+    ensure_results(campaign)  # as `harness report` does: the report only reads files
     return build_report(campaign, root / "out", pdf=False).html.parent
 
 

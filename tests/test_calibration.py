@@ -5,7 +5,7 @@ Two Müller smoke campaigns with the real solver: one on the machine as it is, o
 while a CPU hog keeps both cores busy throughout (calibration and runs). Their raw
 wall times differ by the load; the campaign under load, compared with the other as
 its baseline, must pass, performance included: its calibrated wall times stay
-within report.regression.PERFORMANCE_FACTOR of the baseline's.
+within harness.regression.comparison.PERFORMANCE_FACTOR of the baseline's.
 """
 
 from __future__ import annotations
@@ -21,8 +21,8 @@ from pathlib import Path
 import pytest
 
 import postproc
-from harness.foam import REPO_ROOT
-from report.regression import PERFORMANCE_FACTOR
+from harness.toolchain_env import REPO_ROOT
+from harness.regression.comparison import PERFORMANCE_FACTOR
 
 HARNESS = [sys.executable, "-m", "harness"]
 HOG = "while True:\n    pass\n"

@@ -1,6 +1,6 @@
 """`harness compare`: regression of a campaign against a baseline (DESIGN.md section 8).
 
-The campaigns are synthetic (report.synthetic writes run folders per
+The campaigns are synthetic (tests/fixtures/synthetic_campaign.py writes run folders per
 harness/RUN_FOLDER.md), post-processed by the real postproc into results.json; the
 command is run for real as a subprocess.
 """
@@ -16,9 +16,10 @@ from typing import Any
 
 import pytest
 
-from report.regression import compare_quantity, compare_results, tolerance_for
+from harness.regression.baseline import BaselineError, run_compare
+from harness.regression.comparison import compare_quantity, compare_results, tolerance_for
 import postproc
-from report.synthetic import write_campaign
+from fixtures.synthetic_campaign import write_campaign
 
 
 @pytest.fixture(scope="module")
@@ -219,3 +220,20 @@ def test_both_sides_empty_point_is_not_a_regression() -> None:
     assert compare_quantity(_profile([nan, 0.6], [nan, 0.01]), base, True)["verdict"] == "pass"
     assert compare_quantity(_profile([0.5, 0.6], [0.01, 0.01]), base, True)["verdict"] == "fail"
 
+
+
+def test_compare_post_processes_a_campaign_without_results(campaign: Path, tmp_path: Path) -> None:
+    # the regression reads results.json only; `harness compare` (the orchestration) makes it first
+    fresh = write_campaign(tmp_path / "smoke")
+    assert not (fresh / "results.json").exists()
+    folder, data = _baseline_copy(campaign, tmp_path)
+    proc = _compare(fresh, _write(folder, data))
+    assert (fresh / "results.json").is_file(), proc.stderr
+    assert proc.returncode == 0, proc.stdout + proc.stderr  # same synthetic seed: same numbers
+
+
+def test_regression_without_results_json_says_so(tmp_path: Path) -> None:
+    fresh = write_campaign(tmp_path / "smoke")
+    with pytest.raises(BaselineError, match="results.json does not exist"):
+        run_compare(fresh, None)
+    assert not (fresh / "results.json").exists()

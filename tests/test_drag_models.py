@@ -11,7 +11,7 @@ import subprocess
 
 import pytest
 
-from harness.foam import foam_environment, user_appbin
+from harness.toolchain_env import foam_environment, user_appbin
 from harness.verification import references as ref
 
 pytestmark = pytest.mark.toolchain

@@ -15,7 +15,7 @@ import numpy as np
 import pytest
 import yaml
 
-from harness.foam import foam_environment
+from harness.toolchain_env import foam_environment
 from harness.generate import generate_campaign, initial_bed, tier_runs, write_run_folder
 from harness.seeding import even_layer_sites, lattice_bed, min_gap, random_bed
 from harness.specs import CASES_DIR, CASE_NAMES, TIERS, load_all_specs

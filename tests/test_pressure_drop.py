@@ -237,7 +237,7 @@ RHO_END = 0.03
 def ideal_gas_column(tmp_path_factory: pytest.TempPathFactory) -> tuple[Path, float]:
     from dataclasses import replace
 
-    from harness.foam import user_appbin
+    from harness.toolchain_env import user_appbin
     from harness.verification import thermal
 
     if not (user_appbin() / thermal.SOLVER).is_file():

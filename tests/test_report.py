@@ -13,9 +13,11 @@ from pathlib import Path
 
 import pytest
 
+from harness.postprocess import ensure_results
 from report.build import build_report
+from report.campaign import CampaignError
 from report.paths import data_dir
-from report.synthetic import write_campaign
+from fixtures.synthetic_campaign import write_campaign
 
 CASES = ("muller", "link", "goldschmidt", "patil", "li_janssen")
 
@@ -28,7 +30,7 @@ def _harness(*args: str) -> subprocess.CompletedProcess[str]:
 def built(tmp_path_factory: pytest.TempPathFactory) -> tuple[Path, Path, subprocess.CompletedProcess[str]]:
     root = tmp_path_factory.mktemp("rep")
     campaign = write_campaign(root / "smoke")
-    assert not (campaign / "results.json").exists()  # the report must run the post-processing
+    assert not (campaign / "results.json").exists()  # `harness report` must run the post-processing
     proc = _harness("report", "--campaign", str(campaign), "--out", str(root / "out"))
     return campaign, root / "out", proc
 
@@ -84,11 +86,20 @@ def test_chapters_carry_spec_parameters_notes_and_metrics(built: tuple[Path, Pat
         assert "No experimental data for this case" in chapters[case], case
 
 
+def test_report_reads_files_and_never_runs_the_post_processing(tmp_path: Path) -> None:
+    campaign = write_campaign(tmp_path / "smoke")
+    with pytest.raises(CampaignError, match="results.json does not exist"):
+        build_report(campaign, tmp_path / "out", pdf=False)
+    assert not (campaign / "results.json").exists()
+    assert not (tmp_path / "out").exists()
+
+
 def test_muller_figures_show_the_experimental_points(tmp_path: Path) -> None:
     root = data_dir()
     if root is None or not (root / "muller").is_dir():
         pytest.skip("no Muller data in the data directory ($HARNESS_DATA_DIR or ../shared/validation-data)")
     campaign = write_campaign(tmp_path / "smoke")
+    ensure_results(campaign)  # as `harness report` does: the report only reads files
     result = build_report(campaign, tmp_path / "out", pdf=False)
     muller = next(ch for ch in result.chapters if ch.case == "muller")
     by_file = {Path(f.file).stem: f for f in muller.figures}
@@ -107,6 +118,7 @@ def test_muller_figures_show_the_experimental_points(tmp_path: Path) -> None:
 def test_missing_spec_verification_and_comparison_are_stated(tmp_path: Path) -> None:
     campaign = write_campaign(tmp_path / "smoke")
     shutil.rmtree(campaign / "_specs" / "patil")
+    ensure_results(campaign)  # as `harness report` does: the report only reads files
     result = build_report(campaign, tmp_path / "out", pdf=False)
     html = result.html.read_text()
     patil = _chapters(html)["patil"]
@@ -129,6 +141,7 @@ def test_verification_and_comparison_appear(tmp_path: Path) -> None:
     baseline.mkdir()
     shutil.copy(campaign / "results.json", baseline / "results.json")
     assert _harness("compare", "--campaign", str(campaign), "--baseline", str(baseline)).returncode == 0
+    ensure_results(campaign)  # as `harness report` does: the report only reads files
     html = build_report(campaign, tmp_path / "out", pdf=False).html.read_text()
     section = html.split('<section id="verification">')[1].split("</section>")[0]
     assert "binary_collision_restitution" in section and "ergun_pressure_drop" in section
@@ -177,6 +190,7 @@ def _muller_data(root: Path) -> Path:
 def test_summary_opens_with_one_compact_table_per_case(tmp_path: Path, monkeypatch: pytest.MonkeyPatch, tier: str) -> None:
     monkeypatch.setenv("HARNESS_DATA_DIR", str(_muller_data(tmp_path)))
     campaign = _comparable_campaign(tmp_path, tier)
+    ensure_results(campaign)  # as `harness report` does: the report only reads files
     summary = _summary(build_report(campaign, tmp_path / "out", pdf=False).html.read_text())
     captions = re.findall(r"<caption>([^<]+)</caption>", summary)
     assert len(captions) == 5 and summary.index("<caption>") < summary.index("Every quantity")

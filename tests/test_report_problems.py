@@ -11,8 +11,9 @@ from pathlib import Path
 
 import pytest
 
+from harness.postprocess import ensure_results
 from report.build import build_report
-from report.synthetic import write_campaign
+from fixtures.synthetic_campaign import write_campaign
 
 MISSING = "monitors/voidfraction_y16.5.csv"
 
@@ -37,6 +38,7 @@ def broken(tmp_path_factory: pytest.TempPathFactory) -> tuple[Path, Path]:
     fields[1] = "abc"  # file line 8, column n_0
     lines[7] = ",".join(fields)
     velocity.write_text("\n".join(lines) + "\n")
+    ensure_results(campaign)  # as `harness report` does: the report only reads files
     result = build_report(campaign, root / "out", pdf=True)
     assert result.pdf is not None, result.messages
     return campaign, root / "out"
@@ -86,6 +88,7 @@ def test_pdf_names_the_missing_monitor(broken: tuple[Path, Path]) -> None:
 
 def test_clean_campaign_says_no_problem(tmp_path: Path) -> None:
     campaign = write_campaign(tmp_path / "smoke")
+    ensure_results(campaign)  # as `harness report` does: the report only reads files
     html = build_report(campaign, tmp_path / "out", pdf=False).html.read_text()
     assert "No run recorded a problem" in _section(html, "summary")
     assert "recorded-problems" not in html.split("<style>")[0] + html.split("</style>")[1]

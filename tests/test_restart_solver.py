@@ -42,7 +42,7 @@ import pandas as pd
 import pytest
 
 from harness.execution.runfolder import gas_roots, latest_written_time, load_run_state, written_times
-from harness.foam import foam_environment, user_appbin
+from harness.toolchain_env import foam_environment, user_appbin
 from harness.verification import thermal
 from harness.verification.liggghts import ContactSpec, ParticleType
 from harness.verification.runfolder import Box, VerificationCase, lattice_positions, write_run_folder

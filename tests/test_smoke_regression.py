@@ -3,7 +3,7 @@
 The Müller smoke runs are rerun with the solver built here and compared with
 cases/baselines/smoke/results.json: an unchanged tree passes; a baseline quantity
 edited to disagree fails, and exactly that quantity is flagged. Wall times count
-only as multiples of each machine's calibration (report/regression.py), so a
+only as multiples of each machine's calibration (harness/regression/comparison.py), so a
 slower or busier machine than the baseline's does not fail."""
 
 from __future__ import annotations
@@ -15,7 +15,7 @@ from pathlib import Path
 
 import pytest
 
-from harness.foam import REPO_ROOT
+from harness.toolchain_env import REPO_ROOT
 
 pytestmark = pytest.mark.integration
 

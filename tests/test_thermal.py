@@ -12,7 +12,7 @@ import numpy as np
 import pandas as pd
 import pytest
 
-from harness.foam import ToolchainError, foam_environment, user_appbin
+from harness.toolchain_env import ToolchainError, foam_environment, user_appbin
 from harness.verification import thermal
 
 REPO = Path(__file__).resolve().parents[1]

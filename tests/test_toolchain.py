@@ -11,7 +11,7 @@ from pathlib import Path
 
 import pytest
 
-from harness.foam import foam_environment, user_appbin
+from harness.toolchain_env import foam_environment, user_appbin
 
 pytestmark = pytest.mark.toolchain
 

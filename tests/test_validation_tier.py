@@ -13,7 +13,7 @@ from pathlib import Path
 import pytest
 
 from harness.derived import ResolvedRun, runs_of_tier
-from harness.foam import foam_environment
+from harness.toolchain_env import foam_environment
 from harness.generate import generate_campaign
 from harness.specs import CASE_NAMES, CaseSpec, SpecError, load_all_specs, parse_spec
 

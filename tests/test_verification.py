@@ -105,7 +105,7 @@ def test_verification_run_folders_are_readable(module: str, tmp_path: Path) -> N
 
     import numpy as np
 
-    from harness.foam import foam_environment
+    from harness.toolchain_env import foam_environment
     from harness.verification.liggghts import run_liggghts
     from harness.verification.runfolder import write_run_folder
 

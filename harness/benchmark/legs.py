@@ -21,7 +21,7 @@ import numpy as np
 
 from harness.benchmark import muller as bed
 from harness.benchmark.dpmfoam import write_dpmfoam_case
-from harness.foam import foam_environment
+from harness.toolchain_env import foam_environment
 from harness.verification.liggghts import run_liggghts
 from harness.verification.runfolder import write_run_folder
 from harness.verification.solver import _run_logged, solver_path

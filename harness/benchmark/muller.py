@@ -14,7 +14,7 @@ from pathlib import Path
 
 import numpy as np
 
-from harness.foam import REPO_ROOT
+from harness.toolchain_env import REPO_ROOT
 from harness.verification.liggghts import ContactSpec, ParticleType, material_block, run_liggghts
 from harness.verification.runfolder import Box, VerificationCase, write_run_folder
 

@@ -7,7 +7,7 @@ import json
 import sys
 from pathlib import Path
 
-from harness.foam import REPO_ROOT
+from harness.toolchain_env import REPO_ROOT
 
 HELP = "performance benchmark of the coupled solver on the Muller bed"
 

@@ -25,18 +25,19 @@ def add_arguments(parser: argparse.ArgumentParser) -> None:
 
 
 def run(args: argparse.Namespace) -> int:
-    from report.campaign import CampaignError
-    from report.regression_cli import BaselineError, run_compare
-
     from harness.execution.integrity import CampaignStateError, check_campaign_state
+    from harness.postprocess import ResultsError, ensure_results
+    from harness.regression.baseline import BaselineError, run_compare
 
     try:
         if Path(args.campaign).is_dir():  # before the post-processing writes results.json
             check_campaign_state(Path(args.campaign), harness_schema=False)
+        # The regression reads results.json only: make it here, in the orchestration.
+        ensure_results(Path(args.campaign))
         comparison, written = run_compare(
             Path(args.campaign), Path(args.baseline) if args.baseline else None, args.case
         )
-    except (BaselineError, CampaignError, CampaignStateError) as err:
+    except (BaselineError, ResultsError, CampaignStateError) as err:
         print(f"harness compare: {err}", file=sys.stderr)
         return EXIT_BAD_INPUT
     print(f"harness compare: wrote {written}")

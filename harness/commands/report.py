@@ -20,12 +20,15 @@ def run(args: argparse.Namespace) -> int:
     from report.campaign import CampaignError
 
     from harness.execution.integrity import CampaignStateError, check_campaign_state
+    from harness.postprocess import ResultsError, ensure_results
 
     try:
         if Path(args.campaign).is_dir():  # before the post-processing writes results.json
             check_campaign_state(Path(args.campaign), harness_schema=False)
+        # The report reads results.json only: the statistics stage runs here, first.
+        ensure_results(Path(args.campaign))
         result = build_report(Path(args.campaign), Path(args.out) if args.out else None, pdf=not args.no_pdf)
-    except (CampaignError, CampaignStateError) as err:
+    except (CampaignError, CampaignStateError, ResultsError) as err:
         print(f"harness report: {err}", file=sys.stderr)
         return 2
     for message in result.messages:

@@ -37,7 +37,7 @@ from harness.execution.runfolder import (
     solver_log_path,
     task_is_alive,
 )
-from harness.foam import REPO_ROOT
+from harness.toolchain_env import REPO_ROOT
 
 POLL_S = 0.5
 TASK_LOG = "log.harness"

@@ -121,7 +121,7 @@ class RunExecutor:
     def _environment(self) -> dict[str, str]:
         if self._env is not None:
             return dict(self._env)
-        from harness.foam import foam_environment
+        from harness.toolchain_env import foam_environment
 
         return foam_environment()
 

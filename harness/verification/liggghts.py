@@ -13,7 +13,7 @@ from pathlib import Path
 import numpy as np
 
 from harness import contact_lines
-from harness.foam import foam_environment
+from harness.toolchain_env import foam_environment
 from harness.verification import references as ref
 
 

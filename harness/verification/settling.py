@@ -27,7 +27,7 @@ from harness.verification.runfolder import Box, VerificationCase, write_run_fold
 from harness.verification.solver import (
     SolverFailed, SolverMissing, block_cell_index, read_internal_field, read_monitor, run_case,
 )
-from harness.foam import foam_environment  # noqa: F401  (environment for the run)
+from harness.toolchain_env import foam_environment  # noqa: F401  (environment for the run)
 
 NAME = "settling_terminal_velocity"
 TOL = 0.02

@@ -11,7 +11,7 @@ from pathlib import Path
 import numpy as np
 import pandas as pd
 
-from harness.foam import foam_environment, user_appbin
+from harness.toolchain_env import foam_environment, user_appbin
 from harness.progress import Progress
 
 SOLVER = "cfdDemFoam"

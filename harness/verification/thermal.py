@@ -31,7 +31,7 @@ from harness.verification.liggghts import ContactSpec, ParticleType
 from harness.verification.result import CheckResult, compare, not_run
 from harness.verification.runfolder import Box, VerificationCase, _foam, write_run_folder
 from harness.verification.solver import SolverFailed, SolverMissing, read_internal_field, read_monitor, run_case
-from harness.foam import user_appbin
+from harness.toolchain_env import user_appbin
 
 SOLVER = "cfdDemRhoFoam"
 R_GAS = 8.314462  # J/mol/K, as OpenFOAM's RR / 1000

@@ -1,4 +1,9 @@
-"""File handling and the printed table of `harness compare` (the logic is in regression.py)."""
+"""A campaign's results.json against its tier's baseline: find the baseline, compare
+(harness/regression/comparison.py), print the table, write ``<campaign>/comparison.json``.
+
+Reads two results.json files and nothing else; it never runs the post-processing
+(`harness compare` makes results.json first when it is missing).
+"""
 
 from __future__ import annotations
 
@@ -7,13 +12,25 @@ import os
 from pathlib import Path
 from typing import Any
 
-from report.campaign import ensure_results, read_json
-from report.paths import REPO_ROOT, baseline_results
-from report.regression import compare_results
+from harness.regression.comparison import compare_results
+
+REPO_ROOT = Path(__file__).resolve().parents[2]
 
 
 class BaselineError(RuntimeError):
-    """No usable baseline (exit status 2 of `harness compare`)."""
+    """No usable baseline, or an unreadable results.json (exit status 2 of `harness compare`)."""
+
+
+def baseline_results(tier: str) -> Path:
+    """The committed baseline of a tier (cases/baselines/README.md)."""
+    return REPO_ROOT / "cases" / "baselines" / tier / "results.json"
+
+
+def read_json(path: Path) -> Any:
+    try:
+        return json.loads(path.read_text())
+    except json.JSONDecodeError as err:
+        raise BaselineError(f"{path}: not valid JSON ({err})") from err
 
 
 def locate_baseline(baseline: Path | None, tier: str) -> Path:
@@ -91,7 +108,12 @@ def run_compare(
     campaign_dir: Path, baseline: Path | None, cases: list[str] | None = None
 ) -> tuple[dict[str, Any], Path]:
     """Compare, print the table, write <campaign>/comparison.json."""
-    current = read_json(ensure_results(campaign_dir))
+    if not campaign_dir.is_dir():
+        raise BaselineError(f"campaign folder {campaign_dir} does not exist")
+    results_file = campaign_dir / "results.json"
+    if not results_file.is_file():
+        raise BaselineError(f"{results_file} does not exist: post-process the campaign first (python -m postproc)")
+    current = read_json(results_file)
     tier = str(current.get("tier") or "")
     baseline_file = locate_baseline(baseline, tier)
     base = read_json(baseline_file)

@@ -1,4 +1,4 @@
-"""Regression of a campaign against a baseline (DESIGN.md section 8).
+"""Regression of a campaign against a baseline: pure functions of two results.json dicts.
 
 A baseline is a campaign ``results.json`` (postproc/RESULTS.md) that was accepted.
 Quantities are matched by (case, run_id, name) and point index. A point is flagged
@@ -300,14 +300,4 @@ def compare_results(current: dict[str, Any], baseline: dict[str, Any]) -> dict[s
         "quantities": quantities,
         "performance": performance,
         "runs_not_in_baseline": new_runs,
-    }
-
-
-def verdict_lookup(comparison: dict[str, Any] | None) -> dict[tuple[str, str, str], str]:
-    """(case, run_id, quantity name) -> verdict, for the report's summary table."""
-    if not comparison:
-        return {}
-    return {
-        (str(q.get("case")), str(q.get("run_id")), str(q.get("name"))): str(q.get("verdict"))
-        for q in comparison.get("quantities", [])
     }
