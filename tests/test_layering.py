@@ -1,0 +1,132 @@
+"""Data flows one way (README "Layout"): no import cycle, and no stage imports a later one.
+
+postproc (monitor files -> results.json) imports nothing from harness or report;
+report (results.json, manifests -> document) imports nothing from harness or
+postproc; the regression (harness/regression: two results.json -> comparison.json)
+imports nothing from postproc, report or the rest of harness. harness orchestrates
+and may import the stages it runs. Imports are read with ``ast``, so an import
+inside a function (a lazy import) counts as much as one at the top of a module.
+"""
+
+from __future__ import annotations
+
+import ast
+import subprocess
+import sys
+from pathlib import Path
+
+import pytest
+
+REPO = Path(__file__).resolve().parent.parent
+PACKAGES = ("harness", "postproc", "report")
+
+# Modules that run a program when imported (``python -m PACKAGE``): not imported alone.
+ENTRY_POINTS = frozenset({"harness.__main__", "postproc.__main__"})
+
+# package (or subpackage) -> top-level packages it must not import, and the
+# subpackages of those it may import all the same. Nothing is allowed today.
+FORBIDDEN: dict[str, tuple[set[str], set[str]]] = {
+    "postproc": ({"harness", "report"}, set()),
+    "report": ({"harness", "postproc"}, set()),
+    "harness.regression": ({"harness", "postproc", "report"}, {"harness.regression"}),
+}
+
+
+def module_name(path: Path, root: Path = REPO) -> str:
+    parts = list(path.relative_to(root).with_suffix("").parts)
+    if parts[-1] == "__init__":
+        parts.pop()
+    return ".".join(parts)
+
+
+def package_modules(package: str) -> list[str]:
+    """Every module of a package folder that is importable (folders with __init__.py)."""
+    names = []
+    for path in sorted((REPO / package).rglob("*.py")):
+        folders = path.relative_to(REPO).parent.parts
+        if all((REPO.joinpath(*folders[: i + 1]) / "__init__.py").is_file() for i in range(len(folders))):
+            names.append(module_name(path))
+    return names
+
+
+def imported_modules(path: Path, root: Path = REPO) -> set[str]:
+    """Absolute names of every module a file imports (relative imports resolved)."""
+    name = module_name(path, root)
+    package = name if path.name == "__init__.py" else name.rpartition(".")[0]
+    found: set[str] = set()
+    for node in ast.walk(ast.parse(path.read_text(), str(path))):
+        if isinstance(node, ast.Import):
+            found.update(alias.name for alias in node.names)
+        elif isinstance(node, ast.ImportFrom):
+            if node.level:
+                base = ".".join(package.split(".")[: len(package.split(".")) - node.level + 1])
+                target = f"{base}.{node.module}" if node.module else base
+            else:
+                target = node.module or ""
+            found.add(target)
+            found.update(f"{target}.{alias.name}" for alias in node.names)
+    return found
+
+
+def violations(owner: str, root: Path = REPO) -> list[str]:
+    forbidden, allowed = FORBIDDEN[owner]
+    folder = root.joinpath(*owner.split("."))
+    bad = []
+    for path in sorted(folder.rglob("*.py")):
+        targets = {
+            t for t in imported_modules(path, root)
+            if t.split(".")[0] in forbidden and not any(t == a or t.startswith(a + ".") for a in allowed)
+        }
+        # `from m import n` yields m and m.n: name the module once
+        bad += [f"{path.relative_to(root)} imports {t}" for t in sorted(targets) if t.rpartition(".")[0] not in targets]
+    return bad
+
+
+@pytest.mark.parametrize("owner", sorted(FORBIDDEN))
+def test_stage_imports_no_later_stage(owner: str) -> None:
+    assert violations(owner) == []
+
+
+def test_the_import_check_sees_lazy_and_relative_imports(tmp_path: Path) -> None:
+    # the check itself: a function-level import and a relative one are both found
+    sample = REPO / "report" / "campaign.py"
+    assert "report.paths.resolve_spec_file" in imported_modules(sample)
+    source = REPO / "harness" / "commands" / "report.py"
+    assert "report.build" in imported_modules(source)  # imported inside run()
+    (tmp_path / "report" / "sub").mkdir(parents=True)
+    probe = tmp_path / "report" / "sub" / "probe.py"
+    probe.write_text("def f():\n    import postproc.nobm\n    from ..campaign import Run\n")
+    assert {"postproc.nobm", "report.campaign.Run"} <= imported_modules(probe, tmp_path)
+    assert violations("report", tmp_path) == ["report/sub/probe.py imports postproc.nobm"]
+    (tmp_path / "harness" / "regression").mkdir(parents=True)
+    (tmp_path / "harness" / "regression" / "baseline.py").write_text(
+        "from harness.regression.comparison import compare_results\nfrom harness.toolchain_env import REPO_ROOT\n")
+    assert violations("harness.regression", tmp_path) == ["harness/regression/baseline.py imports harness.toolchain_env"]
+
+
+ALONE = """
+import importlib, sys, traceback
+failed = []
+for name in sys.argv[1:]:
+    for loaded in [m for m in sys.modules if m.split(".")[0] in {packages!r}]:
+        del sys.modules[loaded]
+    try:
+        importlib.import_module(name)
+    except Exception:
+        failed.append(name + ":\\n" + traceback.format_exc(limit=3))
+print("\\n".join(failed))
+sys.exit(1 if failed else 0)
+"""
+
+
+@pytest.mark.timeout(600)
+@pytest.mark.parametrize("package", PACKAGES)
+def test_each_module_imports_alone(package: str) -> None:
+    """Each module in a clean sys.modules (of this project): an import cycle fails here."""
+    modules = [m for m in package_modules(package) if m not in ENTRY_POINTS]
+    assert len(modules) > 3
+    proc = subprocess.run(
+        [sys.executable, "-c", ALONE.format(packages=set(PACKAGES)), *modules],
+        capture_output=True, text=True, cwd=REPO, timeout=540,
+    )
+    assert proc.returncode == 0, proc.stdout + proc.stderr
