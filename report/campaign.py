@@ -3,9 +3,8 @@
 The report reads (postproc/RESULTS.md): ``<campaign>/results.json``, the campaign
 manifest ``campaign.json``, each run's ``run.json`` and ``timing.json``, the spec
 files named in run.json, ``verification.json`` and ``comparison.json``. Any of
-them except results.json may be missing; the loaded :class:`Campaign` says what was
-missing so the report can say so instead of inventing values. The report never runs
-the post-processing: without results.json it stops (`harness report` makes it first).
+them may be missing; the loaded :class:`Campaign` says what was missing so the
+report can say so instead of inventing values.
 """
 
 from __future__ import annotations
@@ -168,6 +167,8 @@ def read_spec(spec_file: str, campaign_dir: Path) -> Spec:
 
 
 def load_campaign(campaign_dir: Path) -> Campaign:
+    """The campaign's files as read; results.json must exist (the report never runs the
+    post-processing: `harness report` makes results.json first)."""
     campaign_dir = campaign_dir.resolve()
     if not campaign_dir.is_dir():
         raise CampaignError(f"campaign folder {campaign_dir} does not exist")
