@@ -13,7 +13,7 @@ from typing import Any
 
 import numpy as np
 
-from harness.specs import CaseSpec, LatticeBed, RandomBed, SpecError, Tier, is_close
+from harness.specs import TIERS, CaseSpec, LatticeBed, RandomBed, SpecError, Tier, is_close
 
 # DEM cost model: seconds per particle per DEM step on one core, coupling included
 # (LIGGGHTS linear spring-dashpot without history + deposition + drag per substep).
@@ -478,8 +478,6 @@ def runs_of_tier(spec: CaseSpec, tier_name: str) -> list[ResolvedRun]:
 
 def check_case(spec: CaseSpec) -> None:
     """Resolve every run of every tier: raises SpecError on a bed or monitor that does not fit."""
-    from harness.specs import TIERS
-
     for tier_name in TIERS:
         runs_of_tier(spec, tier_name)
 

@@ -18,8 +18,9 @@ from harness.progress import iterate
 from harness.foamcase import decomposition, write_foam_case
 from harness.liggghts_input import liggghts_script
 from harness.seeding import Bed, lattice_bed, random_bed, write_particles_data
+from harness.spec_files import load_all_specs, load_spec
 from harness.specs import (CASE_NAMES, REPO_ROOT, TIERS, CaseSpec, LatticeBed, SpecError,
-                           cases_dir_from_env, load_all_specs, load_spec, spec_hash, spec_path)
+                           cases_dir_from_env, spec_hash, spec_path)
 
 RUN_SCHEMA = 1
 

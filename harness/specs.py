@@ -1,4 +1,4 @@
-"""Case specs: pydantic models of `cases/<case>/spec.yaml`, unit parsing, loading.
+"""Case specs: pydantic models of `cases/<case>/spec.yaml`, unit parsing, validation.
 
 Every dimensional value in a spec is a string with its unit (``"1.2 mm"``); it is
 parsed to SI here, and a unit of the wrong kind (``"1.2 kg"`` for a diameter) or a
@@ -17,7 +17,6 @@ import re
 from pathlib import Path
 from typing import Annotated, Any, Literal
 
-import yaml
 from pydantic import BaseModel, BeforeValidator, ConfigDict, Field, ValidationError, field_validator, model_validator
 
 REPO_ROOT = Path(__file__).resolve().parent.parent
@@ -479,12 +478,16 @@ def _reason(err: dict[str, Any]) -> str:
     return msg.removeprefix("Value error, ")
 
 
-def parse_spec(data: Any, file: Path | str) -> CaseSpec:
-    """Validate a spec mapping; raise SpecError for the first problem."""
+def validate_spec(data: Any, file: Path | str) -> CaseSpec:
+    """Validate a spec mapping against the models; raise SpecError for the first problem.
+
+    The checks that need resolved runs (bed and monitors inside the domain, per tier)
+    are harness/spec_files.py's: it loads spec files and runs both.
+    """
     if not isinstance(data, dict):
         raise SpecError(file, "(top level)", "the spec must be a mapping")
     try:
-        spec = CaseSpec.model_validate(data)
+        return CaseSpec.model_validate(data)
     except ValidationError as exc:
         err = exc.errors()[0]
         key, reason = _dotted(tuple(err["loc"])), _reason(err)
@@ -493,41 +496,12 @@ def parse_spec(data: Any, file: Path | str) -> CaseSpec:
         if key == "(top level)" and m:
             key, reason = m.group(1), m.group(2)
         raise SpecError(file, key, reason) from None
-    # Checks that need the whole resolved model (domain, bed, monitors) per tier.
-    from harness.derived import check_case  # local import: derived imports this module
-
-    try:
-        check_case(spec)
-    except SpecError as exc:
-        raise SpecError(file, exc.key, exc.reason) from None
-    return spec
-
-
-def load_spec(path: Path) -> CaseSpec:
-    try:
-        text = path.read_text()
-    except OSError as exc:
-        raise SpecError(path, "(file)", f"cannot read: {exc.strerror}") from None
-    try:
-        data = yaml.safe_load(text)
-    except yaml.YAMLError as exc:
-        raise SpecError(path, "(file)", f"not valid YAML: {str(exc).splitlines()[0]}") from None
-    spec = parse_spec(data, path)
-    if spec.case != path.parent.name:
-        raise SpecError(path, "case", f"{spec.case!r} does not match its folder {path.parent.name!r}")
-    return spec
 
 
 def cases_dir_from_env() -> Path:
     """`$HARNESS_CASES_DIR` (tests point it at a scratch copy) or the repo's cases/."""
     env = os.environ.get("HARNESS_CASES_DIR")
     return Path(env) if env else CASES_DIR
-
-
-def load_all_specs(cases_dir: Path | None = None) -> dict[str, CaseSpec]:
-    """Every case's spec, validated, in the report's chapter order."""
-    root = cases_dir or cases_dir_from_env()
-    return {name: load_spec(spec_path(name, root)) for name in CASE_NAMES}
 
 
 def spec_hash(path: Path) -> str:

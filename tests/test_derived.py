@@ -8,7 +8,8 @@ import pytest
 
 from harness.derived import (collision_time, goldschmidt_counts, lattice_counts, mass_fraction,
                              particle_mass, reduced_mass, runs_of_tier)
-from harness.specs import CaseSpec, load_all_specs
+from harness.spec_files import load_all_specs
+from harness.specs import CaseSpec
 
 
 @pytest.fixture(scope="module")

@@ -18,7 +18,8 @@ import yaml
 from harness.toolchain_env import foam_environment
 from harness.generate import generate_campaign, initial_bed, tier_runs, write_run_folder
 from harness.seeding import even_layer_sites, lattice_bed, min_gap, random_bed
-from harness.specs import CASES_DIR, CASE_NAMES, TIERS, load_all_specs
+from harness.spec_files import load_all_specs
+from harness.specs import CASES_DIR, CASE_NAMES, TIERS
 
 REQUIRED = ["run.json", "in.liggghts", "particles.data", "system/blockMeshDict", "system/controlDict",
             "system/fvSchemes", "system/fvSolution", "system/decomposeParDict", "constant/g",

@@ -5,7 +5,9 @@ report (results.json, manifests -> document) imports nothing from harness or
 postproc; the regression (harness/regression: two results.json -> comparison.json)
 imports nothing from postproc, report or the rest of harness. harness orchestrates
 and may import the stages it runs. Imports are read with ``ast``, so an import
-inside a function (a lazy import) counts as much as one at the top of a module.
+inside a function (a lazy import) counts as much as one at the top of a module, and
+the import graph of all three packages has no cycle, lazy imports included. Each
+module also imports alone in a fresh interpreter.
 """
 
 from __future__ import annotations
@@ -130,3 +132,83 @@ def test_each_module_imports_alone(package: str) -> None:
         capture_output=True, text=True, cwd=REPO, timeout=540,
     )
     assert proc.returncode == 0, proc.stdout + proc.stderr
+
+
+def import_edges(path: Path, modules: set[str], root: Path = REPO) -> set[str]:
+    """Project modules a file imports (lazy imports included). ``from P import m`` with
+    m a module is an edge to P.m, ``from m import name`` an edge to m; the implicit
+    import of a module's own parent packages is not an edge (Python runs P/__init__.py
+    first for any import of P.m, which is not a cycle)."""
+    name = module_name(path, root)
+    package = name if path.name == "__init__.py" else name.rpartition(".")[0]
+    targets: set[str] = set()
+    for node in ast.walk(ast.parse(path.read_text(), str(path))):
+        if isinstance(node, ast.Import):
+            targets.update(alias.name for alias in node.names)
+        elif isinstance(node, ast.ImportFrom):
+            if node.level:
+                base = ".".join(package.split(".")[: len(package.split(".")) - node.level + 1])
+                source = f"{base}.{node.module}" if node.module else base
+            else:
+                source = node.module or ""
+            submodules = [f"{source}.{a.name}" for a in node.names if f"{source}.{a.name}" in modules]
+            targets.update(submodules)
+            if len(submodules) < len(node.names):
+                targets.add(source)
+    edges = set()
+    for target in targets:
+        while target and target not in modules:
+            target = target.rpartition(".")[0]
+        if target and target != name and not name.startswith(target + "."):
+            edges.add(target)
+    return edges
+
+
+def import_graph(root: Path = REPO) -> dict[str, set[str]]:
+    modules = {m for package in PACKAGES for m in package_modules(package)}
+    graph = {}
+    for name in modules:
+        file = root.joinpath(*name.split("."))
+        graph[name] = import_edges(file / "__init__.py" if file.is_dir() else file.with_suffix(".py"), modules, root)
+    return graph
+
+
+def cycles(graph: dict[str, set[str]]) -> list[list[str]]:
+    """Strongly connected components with more than one module (Tarjan)."""
+    index: dict[str, int] = {}
+    low: dict[str, int] = {}
+    stack: list[str] = []
+    found: list[list[str]] = []
+
+    def visit(v: str) -> None:
+        index[v] = low[v] = len(index)
+        stack.append(v)
+        for w in sorted(graph[v]):
+            if w not in index:
+                visit(w)
+                low[v] = min(low[v], low[w])
+            elif w in stack:
+                low[v] = min(low[v], index[w])
+        if low[v] == index[v]:
+            component = []
+            while True:
+                w = stack.pop()
+                component.append(w)
+                if w == v:
+                    break
+            if len(component) > 1:
+                found.append(sorted(component))
+
+    for v in sorted(graph):
+        if v not in index:
+            visit(v)
+    return found
+
+
+def test_no_import_cycle_even_through_lazy_imports() -> None:
+    # harness.specs <-> harness.derived was one (a function-level import in parse_spec);
+    # the spec-file loader now sits above both (harness/spec_files.py)
+    graph = import_graph()
+    assert "harness.derived" not in graph["harness.specs"]
+    assert cycles(graph) == []
+    assert cycles({"a": {"b"}, "b": {"c"}, "c": {"a"}, "d": {"a"}}) == [["a", "b", "c"]]

@@ -15,7 +15,8 @@ import pytest
 from harness.derived import ResolvedRun, runs_of_tier
 from harness.toolchain_env import foam_environment
 from harness.generate import generate_campaign
-from harness.specs import CASE_NAMES, CaseSpec, SpecError, load_all_specs, parse_spec
+from harness.spec_files import load_all_specs, parse_spec
+from harness.specs import CASE_NAMES, CaseSpec, SpecError
 
 COMPARABLE = {"smoke": False, "nightly": False, "validation": True, "release": True}
 NIGHT_S = 10 * 3600  # a night: 10 h of wall time

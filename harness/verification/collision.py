@@ -25,7 +25,8 @@ from pathlib import Path
 
 import numpy as np
 
-from harness.specs import cases_dir_from_env, load_spec, spec_path
+from harness.spec_files import load_spec
+from harness.specs import cases_dir_from_env, spec_path
 from harness.verification import references as ref
 from harness.verification.liggghts import ContactSpec, ParticleType, material_block, run_liggghts, wall_fix
 from harness.verification.result import CheckResult, compare
