@@ -38,9 +38,10 @@ test:
 
 ## test-fast: unit tests only (no toolchain, solvers, Slurm, LaTeX or browser)
 FAST_MARKERS = not toolchain and not verification and not slurm and not integration
+FAST_WORKERS ?= auto
 test-fast:
 	@[ -x $(VENV)/bin/python ] || { echo "make test-fast: run 'make setup' first" >&2; exit 1; }
-	$(VENV)/bin/python -m pytest -m "$(FAST_MARKERS)" $(PYTEST_ARGS)
+	$(VENV)/bin/python -m pytest -m "$(FAST_MARKERS)" -n $(FAST_WORKERS) $(PYTEST_ARGS)
 
 ## report: run the $(TIER) campaign, post-process it and write the report
 report:

@@ -18,7 +18,9 @@ from standin.runs import make_standin_run
 from harness.execution.integrity import CampaignStateError, check_campaign_state
 
 REPO_ROOT = Path(__file__).resolve().parent.parent
-pytestmark = pytest.mark.timeout(900)  # the fixture runs the stand-in solver; slow on a loaded machine
+# The CLI end to end on a stand-in campaign (40 harness subprocesses): integration,
+# not part of `make test-fast`; the fixture runs the stand-in solver, slow on a loaded machine.
+pytestmark = [pytest.mark.integration, pytest.mark.timeout(900)]
 RUN = "muller/U0.6"
 
 

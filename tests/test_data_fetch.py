@@ -20,6 +20,9 @@ import pytest
 
 from harness.data import DataError, load_registry, status, two_column_csv
 
+# downloads from a loopback HTTP server: integration, not part of `make test-fast`
+pytestmark = pytest.mark.integration
+
 REPO = Path(__file__).resolve().parents[1]
 SHARED = REPO.parent / "shared" / "validation-data"
 # the upstream copy beside the data ($HARNESS_DATA_DIR, else ../shared/validation-data)

@@ -171,6 +171,7 @@ REPORT_COUNTS = {("muller", "U0.6"): 9144, ("muller", "U0.9"): 9144, ("link", "B
 GOLDSCHMIDT_COUNTS = {"X1_0.25": (29367, 20041), "X1_0.75": (88102, 6680)}
 
 
+@pytest.mark.integration  # writes every full-bed run folder (about 30 s per tier)
 @pytest.mark.parametrize("tier", FULL_BED_TIERS)
 def test_full_bed_run_folders_hold_the_reports_counts(tier: str, tmp_path: Path) -> None:
     folders = []

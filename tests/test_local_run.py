@@ -15,6 +15,7 @@ from standin.runs import expected_sample_times, make_standin_run, monitor_times
 
 from harness.execution.logwatch import LogWatcher, divergence_in_line, time_in_line
 
+
 REPO_ROOT = Path(__file__).resolve().parent.parent
 
 
@@ -33,6 +34,7 @@ def manifest(campaign: Path) -> dict:
     return json.loads((campaign / "campaign.json").read_text())
 
 
+@pytest.mark.integration  # runs a stand-in campaign through harness run
 def test_campaign_runs_to_the_end(tmp_path: Path) -> None:
     runs = [make_standin_run(tmp_path, "muller", "U0.6"),
             make_standin_run(tmp_path, "muller", "U0.9", end_time=0.3),
@@ -58,6 +60,7 @@ def test_campaign_runs_to_the_end(tmp_path: Path) -> None:
         assert state["prepared"] is True and state["state"] == "finished"
 
 
+@pytest.mark.integration  # runs a stand-in campaign through harness run
 def test_failed_runs_are_recorded_and_the_others_go_on(tmp_path: Path) -> None:
     failing = {
         "exit": (["--crash-at", "0.1"], "solver exit status 1"),
@@ -99,6 +102,7 @@ def test_failed_runs_are_recorded_and_the_others_go_on(tmp_path: Path) -> None:
         assert max(times) < 1.0, run_id
 
 
+@pytest.mark.integration  # runs a stand-in campaign through harness run
 def test_finished_runs_are_not_redone(tmp_path: Path) -> None:
     run_dir = make_standin_run(tmp_path, "muller", "U0.6", end_time=0.2)
     assert harness_run(tmp_path, "--no-progress").returncode == 0
@@ -115,6 +119,7 @@ def _intervals(run_dirs: list[Path]) -> list[tuple[float, float]]:
     return sorted((t["started_epoch"], t["ended_epoch"]) for t in timings)
 
 
+@pytest.mark.integration  # runs a stand-in campaign through harness run
 def test_runs_share_the_cores_by_their_ranks(tmp_path: Path) -> None:
     serial = [make_standin_run(tmp_path / "serial", "c", f"r{i}", end_time=0.3, step_sleep=0.03)
               for i in range(2)]
@@ -129,6 +134,7 @@ def test_runs_share_the_cores_by_their_ranks(tmp_path: Path) -> None:
     assert b0 >= a1, "two 2-rank runs on 2 cores must not overlap"
 
 
+@pytest.mark.integration  # runs a stand-in campaign through harness run
 def test_progress_to_a_pipe_is_plain_periodic_lines(tmp_path: Path) -> None:
     # stdout and stderr are pipes here: no bar, no carriage return, no cursor code,
     # but a line with the simulated time every interval.
@@ -147,6 +153,7 @@ def test_progress_to_a_pipe_is_plain_periodic_lines(tmp_path: Path) -> None:
     assert re.search(r"^campaign: 100% 1/1 run ", proc.stderr, re.M), proc.stderr
 
 
+@pytest.mark.integration  # runs a stand-in campaign through harness run
 def test_commands_that_cannot_start_or_prepare_that_fails(tmp_path: Path) -> None:
     missing = make_standin_run(tmp_path, "x", "missing")
     spec = json.loads((missing / "run.json").read_text())
@@ -168,6 +175,7 @@ def test_commands_that_cannot_start_or_prepare_that_fails(tmp_path: Path) -> Non
     assert json.loads((bad_prepare / "harness-run.json").read_text())["prepared"] is False
 
 
+@pytest.mark.integration  # runs a stand-in campaign through harness run
 def test_an_empty_campaign_is_generated_first(tmp_path: Path) -> None:
     import importlib.util
 

@@ -19,6 +19,9 @@ from report.campaign import CampaignError
 from report.paths import data_dir
 from fixtures.synthetic_campaign import write_campaign
 
+# builds whole reports from synthetic campaigns: integration, not part of `make test-fast`
+pytestmark = pytest.mark.integration
+
 CASES = ("muller", "link", "goldschmidt", "patil", "li_janssen")
 
 

@@ -15,6 +15,9 @@ from harness.postprocess import ensure_results
 from report.build import build_report
 from fixtures.synthetic_campaign import write_campaign
 
+# builds whole reports from synthetic campaigns: integration, not part of `make test-fast`
+pytestmark = pytest.mark.integration
+
 MISSING = "monitors/voidfraction_y16.5.csv"
 
 

@@ -10,6 +10,8 @@ import sys
 import time
 from pathlib import Path
 
+import pytest
+
 from standin.runs import expected_sample_times, make_standin_run, monitor_times
 
 from harness.execution.resume import discard_incomplete_writes, truncate_monitor_csv
@@ -108,6 +110,7 @@ def _progress(run_dir: Path) -> tuple[float, float]:
     return latest_written_time(run_dir), max(times, default=0.0)
 
 
+@pytest.mark.integration  # SIGKILLs a running stand-in campaign and resumes it
 def test_sigkill_mid_campaign_then_resume(tmp_path: Path) -> None:
     runs = [make_standin_run(tmp_path, "muller", f"U{i}", end_time=1.0, delta_t=0.01,
                              write_interval=0.1, monitor_intervals={"probe": 0.02, "bed": 0.05},
