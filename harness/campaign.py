@@ -25,9 +25,11 @@ import subprocess
 import tempfile
 from collections.abc import Callable, Iterator
 from pathlib import Path
-from typing import Any
+from typing import Any, TypeVar
 
 from pydantic import BaseModel, ConfigDict, Field, ValidationError
+
+ModelT = TypeVar("ModelT", bound=BaseModel)
 
 MANIFEST_NAME = "campaign.json"
 LOCK_NAME = "campaign.json.lock"
@@ -186,19 +188,26 @@ class CampaignStateError(ValueError):
     (the message is one line naming the file)."""
 
 
+def read_state_model(path: Path, model: type[ModelT], error: type[Exception]) -> ModelT:
+    """A state file (campaign.json, run.json, harness-run.json) validated by ``model``;
+    a file that is not JSON or not of the model's form raises ``error`` with one line
+    naming the file and the first problem."""
+    try:
+        return model.model_validate(json.loads(path.read_text(encoding="utf-8")))
+    except (json.JSONDecodeError, UnicodeDecodeError) as err:
+        raise error(f"{path}: not valid JSON: {err}") from None
+    except ValidationError as err:
+        first = err.errors()[0]
+        where = ".".join(str(p) for p in first["loc"])
+        raise error(f"{path}: key {where!r}: {first['msg']}") from None
+
+
 def load_manifest(campaign: Path) -> Manifest | None:
     """The campaign's manifest, or None when it has none yet."""
     path = manifest_path(campaign)
     if not path.is_file():
         return None
-    try:
-        return Manifest.model_validate(json.loads(path.read_text(encoding="utf-8")))
-    except (json.JSONDecodeError, UnicodeDecodeError) as err:
-        raise CampaignStateError(f"{path}: not valid JSON: {err}") from None
-    except ValidationError as err:
-        first = err.errors()[0]
-        where = ".".join(str(p) for p in first["loc"])
-        raise CampaignStateError(f"{path}: key {where!r}: {first['msg']}") from None
+    return read_state_model(path, Manifest, CampaignStateError)
 
 
 @contextlib.contextmanager

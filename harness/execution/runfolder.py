@@ -10,16 +10,15 @@ that a run carries its own state wherever it is executed (local or Slurm node).
 
 from __future__ import annotations
 
-import json
 import math
 import os
 import socket
 from dataclasses import dataclass
 from pathlib import Path
 
-from pydantic import BaseModel, ConfigDict, Field, ValidationError
+from pydantic import BaseModel, ConfigDict, Field
 
-from harness.campaign import RunState, atomic_write_json
+from harness.campaign import RunState, atomic_write_json, read_state_model
 
 RUN_JSON = "run.json"
 STATE_FILE = "harness-run.json"
@@ -107,29 +106,16 @@ def task_is_alive(state: RunStateFile) -> bool | None:
 def load_run_spec(run_dir: Path) -> RunSpec:
     path = Path(run_dir) / RUN_JSON
     try:
-        return RunSpec.model_validate(json.loads(path.read_text(encoding="utf-8")))
+        return read_state_model(path, RunSpec, RunFolderError)
     except FileNotFoundError:
         raise RunFolderError(f"{path}: no run.json (is this a run folder?)") from None
-    except json.JSONDecodeError as err:
-        raise RunFolderError(f"{path}: not valid JSON: {err}") from None
-    except ValidationError as err:
-        first = err.errors()[0]
-        where = ".".join(str(p) for p in first["loc"])
-        raise RunFolderError(f"{path}: key {where!r}: {first['msg']}") from None
 
 
 def load_run_state(run_dir: Path) -> RunStateFile:
     path = Path(run_dir) / STATE_FILE
     if not path.is_file():
         return RunStateFile(schema=1)
-    try:
-        return RunStateFile.model_validate(json.loads(path.read_text(encoding="utf-8")))
-    except (json.JSONDecodeError, UnicodeDecodeError) as err:
-        raise RunFolderError(f"{path}: not valid JSON: {err}") from None
-    except ValidationError as err:
-        first = err.errors()[0]
-        where = ".".join(str(p) for p in first["loc"])
-        raise RunFolderError(f"{path}: key {where!r}: {first['msg']}") from None
+    return read_state_model(path, RunStateFile, RunFolderError)
 
 
 def save_run_state(run_dir: Path, state: RunStateFile) -> None:
