@@ -155,3 +155,31 @@ def test_headline_quantities_are_results_quantities(specs: dict[str, CaseSpec]) 
 
     for case, spec in specs.items():
         assert spec.headline_quantities and set(spec.headline_quantities) <= set(UNITS), case
+
+
+VALIDATION_BASELINE = Path(__file__).resolve().parents[1] / "cases" / "baselines" / "validation" / "results.json"
+
+
+def test_committed_validation_baseline_is_the_experiment(specs: dict[str, CaseSpec]) -> None:
+    """The committed Muller comparison (README, "First comparison with the experiment"):
+    both conditions of the validation tier, made with the tier's averaging, comparable
+    with the experiment, and an agreement figure for every void fraction profile."""
+    results = json.loads(VALIDATION_BASELINE.read_text())
+    spec = specs["muller"]
+    averaging = spec.tiers.validation.averaging
+    runs = {r["run_id"]: r for r in results["runs"]}
+    assert results["tier"] == "validation" and not results["failures"]
+    assert sorted(runs) == sorted(r.run_id for r in runs_of_tier(spec, "validation"))
+    for run_id, run in runs.items():
+        assert run["comparable_with_experiment"] is True and run["agreement"] == "computed", run_id
+        assert run["averaging"]["discard"] == averaging.discard, run_id
+        assert run["averaging"]["n_batches"] == averaging.n_batches, run_id
+        assert run["averaging"]["batch_length"] == averaging.batch_length, run_id
+        void = [q for q in run["quantities"] if q["quantity"] == "void_fraction"]
+        assert len(void) == 2, run_id  # the MRI elevations 16.4 and 31.2 mm
+        for q in void:
+            exp = q["experiment"]
+            assert exp["n_points"] - exp["n_outside_range"] >= 20, (run_id, q["name"])
+            for metric in ("rms_difference", "mean_bias", "fraction_inside_ci"):
+                assert isinstance(exp[metric], float), (run_id, q["name"], metric)
+            assert all(d["n_batches"] == averaging.n_batches and not d["empty_batches"] for d in q["diagnostics"])
