@@ -9,10 +9,10 @@ Description
 
         N <nx> <ny> <nz>                          (master)
         F <d> <uniform 0|1> <face coordinates>    (master, d = 0 1 2)
-        P <index> <global cell> <local cell> <x y z of the local cell's centre>
+        [rank] P <index> <global cell> <local cell> <x y z of the local cell's centre>
 
-    one P line per point of -points on every rank (Pout: "[rank] P ..." in
-    parallel); local -1 and centre (0 0 0) when the cell is not on this rank.
+    one P line per point of -points and rank (gathered on the master in rank
+    order, so that lines of different ranks cannot interleave); local -1 and centre (0 0 0) when the cell is not on this rank.
     17 significant digits.
 
 Usage
@@ -22,6 +22,9 @@ Usage
 
 #include "fvCFD.H"
 #include "boxCellLocator.H"
+#include "OStringStream.H"
+
+#include <iostream>
 
 int main(int argc, char *argv[])
 {
@@ -38,7 +41,6 @@ int main(int argc, char *argv[])
     const cfdDem::boxCellLocator locator(mesh);
 
     Sout.precision(17);
-    Pout.precision(17);
     if (Pstream::master())
     {
         Sout<< "N " << locator.nCells().x() << ' ' << locator.nCells().y()
@@ -54,14 +56,28 @@ int main(int argc, char *argv[])
         }
         Sout<< flush;
     }
+    // Lines of all ranks gathered to the master, so that they cannot interleave
+    OStringStream os;
+    os.precision(17);
     forAll(pts, i)
     {
         const label local = locator.localCell(pts[i]);
         const point c = local >= 0 ? mesh.C()[local] : point::zero;
-        Pout<< "P " << i << ' ' << locator.globalCell(pts[i]) << ' ' << local
-            << ' ' << c.x() << ' ' << c.y() << ' ' << c.z() << nl;
+        os  << '[' << Pstream::myProcNo() << "] P " << i << ' '
+            << locator.globalCell(pts[i]) << ' ' << local << ' '
+            << c.x() << ' ' << c.y() << ' ' << c.z() << nl;
     }
-    Pout<< flush;
+    List<string> lines(Pstream::nProcs());
+    lines[Pstream::myProcNo()] = os.str();
+    Pstream::gatherList(lines);
+    if (Pstream::master())
+    {
+        for (const string& rankLines : lines)
+        {
+            std::cout<< rankLines;
+        }
+        std::cout<< std::flush;
+    }
     return 0;
 }
 

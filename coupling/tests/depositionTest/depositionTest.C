@@ -9,11 +9,11 @@ Description
     optional -nRadial/-nAngular as dividedCoeffs), builds
     cfdDem::particleCellWeights for the owned and ghost particles, and
     deposits the particle volumes, as momentumExchange::depositVolume does.
-    Prints on every rank (Pout: "[rank] ..." in parallel; 17 digits)
+    Prints, gathered on the master in rank order (17 digits)
 
-        W <id> <owned 0|1> <x y z of the cell centre> <share>   per (particle, cell)
-        V <x y z of the cell centre> <deposited volume> <cell volume>   cells with volume
-        T <sum of owned particle volumes> <sum of deposited volumes>   this rank
+        [rank] W <id> <owned 0|1> <x y z of the cell centre> <share>   per (particle, cell)
+        [rank] V <x y z of the cell centre> <deposited volume> <cell volume>   cells with volume
+        [rank] T <sum of owned particle volumes> <sum of deposited volumes>   this rank
 
 Usage
     depositionTest -case box [-parallel] [-nRadial 10 -nAngular 200]
@@ -27,6 +27,9 @@ Usage
 #include "particleCellWeights.H"
 #include "liggghtsBridge.H"
 #include "parallelSetup.H"
+#include "OStringStream.H"
+
+#include <iostream>
 
 int main(int argc, char *argv[])
 {
@@ -75,13 +78,16 @@ int main(int argc, char *argv[])
         return 4.0/3.0*constant::mathematical::pi*r[p]*r[p]*r[p];
     };
 
-    Pout.precision(17);
+    // Lines of all ranks gathered to the master, so that they cannot interleave
+    OStringStream os;
+    os.precision(17);
+    const word prefix("[" + Foam::name(Pstream::myProcNo()) + "] ");
     for (label p = 0; p < weights.nParticles(); ++p)
     {
         for (label k = weights.begin(p); k < weights.end(p); ++k)
         {
             const point& c = C[weights.cell(k)];
-            Pout<< "W " << id[p] << ' ' << label(p < dem.nLocal()) << ' '
+            os  << prefix << "W " << id[p] << ' ' << label(p < dem.nLocal()) << ' '
                 << c.x() << ' ' << c.y() << ' ' << c.z() << ' '
                 << weights.share(k) << nl;
         }
@@ -94,7 +100,7 @@ int main(int argc, char *argv[])
         if (solid[celli] > 0)
         {
             const point& c = C[celli];
-            Pout<< "V " << c.x() << ' ' << c.y() << ' ' << c.z() << ' '
+            os  << prefix << "V " << c.x() << ' ' << c.y() << ' ' << c.z() << ' '
                 << solid[celli] << ' ' << V[celli] << nl;
         }
     }
@@ -103,7 +109,19 @@ int main(int argc, char *argv[])
     {
         owned += sphereVolume(p);
     }
-    Pout<< "T " << owned << ' ' << sum(solid) << nl << flush;
+    os  << prefix << "T " << owned << ' ' << sum(solid) << nl;
+
+    List<string> lines(Pstream::nProcs());
+    lines[Pstream::myProcNo()] = os.str();
+    Pstream::gatherList(lines);
+    if (Pstream::master())
+    {
+        for (const string& rankLines : lines)
+        {
+            std::cout<< rankLines;
+        }
+        std::cout<< std::flush;
+    }
     return 0;
 }
 
