@@ -21,6 +21,7 @@ SUBCOMMANDS: tuple[str, ...] = (
     "status",
     "verify",
     "bench",
+    "calibrate",
     "data",
     "report",
     "compare",

@@ -13,16 +13,9 @@ from typing import Any
 
 import numpy as np
 
+from harness.cost_model import FALLBACK, CostCoefficients, Work, courant_limit, gas_steps, predicted_core_s
 from harness.specs import TIERS, CaseSpec, LatticeBed, RandomBed, SpecError, Tier, is_close
 
-# DEM cost model: seconds per particle per DEM step on one core, coupling included
-# (LIGGGHTS linear spring-dashpot without history + deposition + drag per substep).
-# Measured here (2-core machine, 2026-12): `harness bench` coupled Muller bed 1322 s
-# per simulated second for 9240 particles = 4.5e-7; smoke runs of 700-2200 particles
-# with two runs sharing the cores 5e-7 to 9e-7. 6e-7 is the planning figure.
-C_DEM_S_PER_PARTICLE_STEP = 6.0e-7
-# Gas cost: seconds per cell per PIMPLE step on one core (small term).
-C_GAS_S_PER_CELL_STEP = 2.0e-6
 MAX_COURANT = 0.9  # report ch. 2
 MIN_CFD_STEPS = 60  # maxDeltaT <= end_time / this, so every run has >= 50 CFD steps
 DEFAULT_MAX_DELTA_T = 1e-3
@@ -429,35 +422,51 @@ def resolve_run(spec: CaseSpec, tier_name: str, run_index: int, seed_index: int 
         inlet_co2_mass_fraction=co2, estimated_cost_s=0.0, reductions=notes,
         time_origin=time_origin(spec, tier.end_time),
     )
-    return _with_cost(resolved)
+    return with_cost(resolved)
 
 
-def cost_model_text() -> str:
-    """The constants behind estimated_cost_s, for the reader of a cost figure."""
-    return (f"cost model (harness/derived.py): C_DEM_S_PER_PARTICLE_STEP = {C_DEM_S_PER_PARTICLE_STEP:g} core-s "
-            f"per particle per DEM step, C_GAS_S_PER_CELL_STEP = {C_GAS_S_PER_CELL_STEP:g} core-s per cell per "
-            "CFD step (planning figures from `harness bench`, not a calibration)")
+def first_delta_t(r: ResolvedRun) -> float:
+    """controlDict deltaT (harness/foamcase.py): one gas step of 32 DEM steps at most."""
+    return min(r.max_delta_t, 32 * r.contact.dem_timestep)
 
 
-def estimated_cfd_steps(r: ResolvedRun) -> int:
-    """Courant-limited step with the interstitial velocity at packing (eps ~ 0.4) or the jet."""
-    u = max(u for _, u in r.inlet_schedule) / 0.4
+def velocity_reached(schedule: list[tuple[float, float]], end_time: float) -> float:
+    """The largest speed of a piecewise-linear (time, speed) schedule up to end_time
+    (a run that ends inside its inlet ramp never sees the ramp's last speed)."""
+    times = [t for t, _ in schedule]
+    speeds = [u for _, u in schedule]
+    inside = [u for t, u in schedule if t <= end_time]
+    return max(inside + [float(np.interp(end_time, times, speeds))])
+
+
+def estimated_cfd_steps(r: ResolvedRun, c: CostCoefficients = FALLBACK) -> int:
+    """Gas steps: the adjustable step grows from deltaT to the Courant limit (Co 0.9 at
+    the largest gas speed, c.courant_velocity_factor x the inlet's superficial speed
+    reached by the end of the run, or the jet) or maxDeltaT, whichever is smaller
+    (harness/cost_model.gas_steps)."""
+    u = velocity_reached(r.inlet_schedule, r.end_time) * c.courant_velocity_factor
     if r.jet_schedule:
         u = max(u, max(v for _, v in r.jet_schedule))
-    dt = min(r.max_delta_t, MAX_COURANT * r.min_cell_size / max(u, 1e-6))
-    return math.ceil(r.end_time / dt)
+    dt = min(r.max_delta_t, courant_limit(MAX_COURANT, r.min_cell_size, u))
+    return int(gas_steps(r.end_time, first_delta_t(r), dt))
 
 
-def estimated_cost_s(r: ResolvedRun) -> float:
-    """cost = c_dem N_particles n_DEM_steps + c_gas N_cells n_CFD_steps (core-seconds)."""
-    n_dem = r.end_time / r.contact.dem_timestep
-    return C_DEM_S_PER_PARTICLE_STEP * r.n_particles * n_dem + C_GAS_S_PER_CELL_STEP * r.n_cells * estimated_cfd_steps(r)
+def run_work(r: ResolvedRun, np_: int, c: CostCoefficients = FALLBACK) -> Work:
+    """What the run will step, for the cost model (pairs from the packing estimate)."""
+    return Work(solver=r.spec.solver, np=np_, n_particles=r.n_particles, n_cells=r.n_cells,
+                n_dem_steps=r.end_time / r.contact.dem_timestep, n_gas_steps=estimated_cfd_steps(r, c))
 
 
-def _with_cost(r: ResolvedRun) -> ResolvedRun:
+def estimated_cost_s(r: ResolvedRun, c: CostCoefficients = FALLBACK, np_: int = 1) -> float:
+    """Core-seconds of the run by the cost model (harness/cost_model.py) with coefficients c:
+    the calibration of `harness calibrate`, or the documented fallback."""
+    return predicted_core_s(c, run_work(r, np_, c))
+
+
+def with_cost(r: ResolvedRun, c: CostCoefficients = FALLBACK) -> ResolvedRun:
     from dataclasses import replace
 
-    return replace(r, estimated_cost_s=estimated_cost_s(r))
+    return replace(r, estimated_cost_s=estimated_cost_s(r, c))
 
 
 def runs_of_tier(spec: CaseSpec, tier_name: str) -> list[ResolvedRun]:

@@ -13,7 +13,9 @@ import tempfile
 from pathlib import Path
 from typing import Any
 
-from harness.derived import ResolvedRun, runs_of_tier
+from harness.cost_calibration import CostCalibrationError, CostModelChoice, choose_cost_model
+from harness.cost_model import FALLBACK, predicted_core_s, predicted_wall_s
+from harness.derived import ResolvedRun, run_work, runs_of_tier
 from harness.progress import iterate
 from harness.foamcase import decomposition, write_foam_case
 from harness.liggghts_input import liggghts_script
@@ -77,7 +79,9 @@ def particle_roles(r: ResolvedRun) -> list[str]:
     return ["mixed"] * len(d)
 
 
-def run_manifest(r: ResolvedRun, spec_file: Path, np_: int) -> dict[str, Any]:
+def run_manifest(r: ResolvedRun, spec_file: Path, np_: int, cost: CostModelChoice | None = None) -> dict[str, Any]:
+    cost = cost or CostModelChoice(FALLBACK, None)
+    work = run_work(r, np_, cost.coefficients)
     solver = r.spec.solver
     if np_ == 1:
         commands = {"prepare": [["blockMesh"]], "solve": [[solver]]}
@@ -123,13 +127,17 @@ def run_manifest(r: ResolvedRun, spec_file: Path, np_: int) -> dict[str, Any]:
         "n_cells": r.n_cells,
         "dem_timestep": r.contact.dem_timestep,
         "normal_stiffness": float(r.contact.k_n[0, 0]),
-        "estimated_cost_s": round(r.estimated_cost_s, 1),
+        "estimated_cost_s": round(predicted_core_s(cost.coefficients, work), 1),
+        "estimated_wall_s": round(predicted_wall_s(cost.coefficients, work), 1),
+        "estimated_steps": {"dem": round(work.n_dem_steps), "gas": round(work.n_gas_steps)},
+        "cost_model": cost.to_json(),
         "tier_reductions": r.reductions,
         "expected_outputs": [m["file"] for m in monitors] + ["timing.json"],
     }
 
 
-def write_run_folder(target: Path, r: ResolvedRun, spec_file: Path, np_: int, bed: Bed) -> Path:
+def write_run_folder(target: Path, r: ResolvedRun, spec_file: Path, np_: int, bed: Bed,
+                     cost: CostModelChoice | None = None) -> Path:
     """Write into a temporary sibling, then rename into place (replacing an old one)."""
     target.parent.mkdir(parents=True, exist_ok=True)
     tmp = Path(tempfile.mkdtemp(prefix=f".{target.name}.", suffix=".tmp", dir=target.parent))
@@ -139,7 +147,7 @@ def write_run_folder(target: Path, r: ResolvedRun, spec_file: Path, np_: int, be
         write_particles_data(tmp / "particles.data", bed, (r.Lx, r.Ly, r.Lz), len(r.spec.particles) + 1)
         (tmp / "monitors").mkdir()
         (tmp / "dem").mkdir()
-        (tmp / "run.json").write_text(json.dumps(run_manifest(r, spec_file, np_), indent=2) + "\n")
+        (tmp / "run.json").write_text(json.dumps(run_manifest(r, spec_file, np_, cost), indent=2) + "\n")
         if target.exists():
             old = target.with_name(f".{target.name}.old")
             if old.exists():
@@ -156,12 +164,20 @@ def write_run_folder(target: Path, r: ResolvedRun, spec_file: Path, np_: int, be
 
 
 def generate_campaign(tier: str, out: Path, case: str | None = None, np: int = 1,
-                      cases_dir: Path | None = None, progress: bool = False) -> list[Path]:
+                      cases_dir: Path | None = None, progress: bool = False,
+                      cost: CostModelChoice | None = None) -> list[Path]:
     """Write the run folders <out>/<case>/<run_id> of a tier; returns them.
 
-    Raises SpecError (nothing written) when a spec is invalid or a bed cannot be seeded."""
+    Each run.json is priced by `cost` (default: this host's cost calibration, else the
+    fallback; harness/cost_calibration.py). Raises SpecError (nothing written) when a
+    spec or the cost calibration file is invalid or a bed cannot be seeded."""
     if np < 1:
         raise SpecError("(command line)", "--np", "must be at least 1")
+    if cost is None:
+        try:
+            cost = choose_cost_model()
+        except CostCalibrationError as exc:
+            raise SpecError("(cost calibration)", "file", str(exc)) from None
     runs = tier_runs(tier, case, cases_dir)
     beds = []
     iterator: Any = runs
@@ -177,5 +193,5 @@ def generate_campaign(tier: str, out: Path, case: str | None = None, np: int = 1
     if progress:
         pairs = iterate(pairs, f"writing {tier}", unit="run")
     for (path, r), bed in pairs:
-        written.append(write_run_folder(Path(out) / r.case / r.run_id, r, path, np, bed))
+        written.append(write_run_folder(Path(out) / r.case / r.run_id, r, path, np, bed, cost))
     return written

@@ -138,6 +138,7 @@ def report_context(campaign: Campaign, out_dir: Path, history_file: Path | None 
         "trend_nights": TREND_NIGHTS,
         "verification": tables.verification_table(campaign.verification) if campaign.verification else None,
         "performance": tables.performance_table(campaign),
+        "prediction": tables.prediction_table(campaign),
         "provenance": tables.provenance_table(campaign),
         "spec_hashes": tables.spec_hash_table(campaign),
         "data_dir": str(root) if root else "no data directory found ($HARNESS_DATA_DIR unset and ../shared/validation-data absent)",

@@ -323,6 +323,65 @@ def performance_table(campaign: Campaign) -> Table:
     return table
 
 
+# A run whose measured wall time differs from the cost model's prediction by more than
+# this share is marked (issue 13: the model is good when every run is inside it).
+PREDICTION_TOLERANCE = 0.25
+
+
+def _host_calibration_s(campaign: Campaign, run: Any) -> float | None:
+    hosts = ((campaign.results.get("calibration") or {}).get("hosts") or {})
+    host = (run.results or {}).get("host")
+    entry = hosts.get(host) if host else (next(iter(hosts.values())) if len(hosts) == 1 else None)
+    value = (entry or {}).get("calibration_s")
+    return float(value) if isinstance(value, (int, float)) else None
+
+
+def prediction_rows(campaign: Campaign) -> list[dict[str, Any]]:
+    """Per run: the cost model's wall time (run.json estimated_wall_s, priced when the
+    run folder was generated), scaled by the load factor (this campaign's machine
+    calibration over the one timed with the cost calibration: a loaded or slower
+    machine runs everything slower), against the measured wall time."""
+    rows = []
+    for case in campaign.cases():
+        for run in campaign.runs_of(case):
+            m = run.manifest
+            cost = m.get("cost_model") or {}
+            predicted = m.get("estimated_wall_s")
+            predicted = float(predicted) if isinstance(predicted, (int, float)) else None
+            ref = cost.get("machine_calibration_s")
+            now = _host_calibration_s(campaign, run)
+            factor = now / float(ref) if isinstance(ref, (int, float)) and ref > 0 and now else None
+            scaled = predicted * factor if predicted is not None and factor is not None else predicted
+            measured = run.wall_time_s
+            ratio = measured / scaled if measured is not None and scaled else None
+            rows.append({"case": case, "run_id": run.run_id, "np": m.get("np"), "predicted_s": predicted,
+                         "load_factor": factor, "predicted_scaled_s": scaled, "measured_s": measured,
+                         "ratio": ratio, "cost_model": cost.get("text"),
+                         "within": None if ratio is None else abs(ratio - 1.0) <= PREDICTION_TOLERANCE})
+    return rows
+
+
+def prediction_table(campaign: Campaign) -> Table:
+    rows = prediction_rows(campaign)
+    table = Table(["case", "run", "ranks", "predicted", "load factor", "predicted at load", "measured",
+                   "measured / predicted", f"within {PREDICTION_TOLERANCE:.0%}"])
+    for r in rows:
+        within = r["within"]
+        table.add([r["case"], r["run_id"], fmt(r["np"]), fmt_seconds(r["predicted_s"]),
+                   DASH if r["load_factor"] is None else f"{r['load_factor']:.2f}",
+                   fmt_seconds(r["predicted_scaled_s"]), fmt_seconds(r["measured_s"]),
+                   DASH if r["ratio"] is None else f"{r['ratio']:.2f}",
+                   DASH if within is None else ("yes" if within else "OUTSIDE")],
+                  "" if within is None else ("pass" if within else "fail"))
+    models = sorted({str(r["cost_model"]) for r in rows if r["cost_model"]})
+    outside = [f"{r['case']}/{r['run_id']}" for r in rows if r["within"] is False]
+    table.caption = (("Priced by " + "; ".join(models) + ". ") if models else
+                     "The run folders record no cost model (generated before it existed). ") + (
+        f"{len(outside)} run(s) outside {PREDICTION_TOLERANCE:.0%}: {', '.join(outside)}." if outside
+        else f"Every run with a prediction and a wall time is within {PREDICTION_TOLERANCE:.0%}.")
+    return table
+
+
 PROVENANCE_KEYS: tuple[tuple[str, tuple[str, ...]], ...] = (
     ("tier", ("tier",)),
     ("git commit", ("git_commit", "commit", "git.commit", "git.sha")),

@@ -5,8 +5,11 @@ from __future__ import annotations
 import argparse
 import json
 import sys
+from pathlib import Path
 
-from harness.derived import cost_model_text, run_summary
+from harness.cost_calibration import CostCalibrationError, choose_cost_model
+from harness.cost_model import predicted_wall_s
+from harness.derived import run_summary, run_work, with_cost
 from harness.generate import tier_runs
 from harness.specs import TIERS, SpecError
 
@@ -17,6 +20,9 @@ def add_arguments(parser: argparse.ArgumentParser) -> None:
     parser.add_argument("--tier", default="smoke", choices=list(TIERS))
     parser.add_argument("--case", help="only this case")
     parser.add_argument("--json", action="store_true", help="print a JSON list")
+    parser.add_argument("--np", type=int, default=1, help="MPI ranks per run for the wall-time column (default 1)")
+    parser.add_argument("--cost-calibration", type=Path, metavar="FILE",
+                        help="cost calibration of `harness calibrate` (default: this host's, else the fallback)")
 
 
 def _conditions(c: dict[str, float]) -> str:
@@ -25,17 +31,24 @@ def _conditions(c: dict[str, float]) -> str:
 
 def run(args: argparse.Namespace) -> int:
     try:
-        rows = [run_summary(r) for _, r in tier_runs(args.tier, args.case)]
-    except SpecError as exc:
+        model = choose_cost_model(args.cost_calibration)
+        runs = [with_cost(r, model.coefficients) for _, r in tier_runs(args.tier, args.case)]
+    except (SpecError, CostCalibrationError) as exc:
         print(f"harness cases: error: {exc}", file=sys.stderr)
         return 2
+    rows = []
+    for r in runs:
+        row = run_summary(r)
+        row["estimated_wall_s"] = round(predicted_wall_s(model.coefficients, run_work(r, args.np, model.coefficients)), 1)
+        row["np"] = args.np
+        rows.append(row)
     if args.json:
         print(json.dumps(rows, indent=2))
         return 0
-    print(f"{'case':<12} {'run':<16} {'particles':>9} {'end_s':>7} {'cost_s':>10}  conditions")
+    print(f"{'case':<12} {'run':<16} {'particles':>9} {'end_s':>7} {'cost_s':>10} {'wall_s@np' + str(args.np):>11}  conditions")
     for row in rows:
         print(f"{row['case']:<12} {row['run_id']:<16} {row['particles']:>9} {row['end_time']:>7g} "
-              f"{row['estimated_cost_s']:>10.0f}  {_conditions(row['conditions'])}")
+              f"{row['estimated_cost_s']:>10.0f} {row['estimated_wall_s']:>11.0f}  {_conditions(row['conditions'])}")
     total = sum(r["estimated_cost_s"] for r in rows)
     print(f"{len(rows)} runs, estimated {total:.0f} core-seconds ({total / 3600:.1f} core-hours)")
     comparable = {r["comparable_with_experiment"] for r in rows}
@@ -43,5 +56,5 @@ def run(args: argparse.Namespace) -> int:
         print(f"tier {args.tier}: comparable with the experiment (full beds, meshes, inventories and conditions)")
     elif comparable == {False}:
         print(f"tier {args.tier}: pipeline check: not comparable with the experiment")
-    print(cost_model_text())
+    print(model.describe())
     return 0

@@ -3,10 +3,12 @@
 from __future__ import annotations
 
 import argparse
+import json
 import sys
 from pathlib import Path
 
 from harness.campaign import RunState, load_manifest
+from harness.cost_calibration import CostCalibrationError
 from harness.execution.discover import (
     CampaignSpecError,
     GenerateUnavailable,
@@ -23,6 +25,14 @@ from harness.execution.slurm import (
     scheduler_states,
     submit_runs,
 )
+from harness.execution.time_limit import (
+    FLOOR_S,
+    SAFETY_FACTOR,
+    estimate_s,
+    format_time_limit,
+    time_limit_s,
+    work_of_manifest,
+)
 from harness.specs import TIERS
 
 HELP = "submit a campaign to a scheduler as a job array"
@@ -37,16 +47,64 @@ def add_arguments(parser: argparse.ArgumentParser) -> None:
                         help="Slurm tasks (MPI ranks) per array task (default: the largest np)")
     parser.add_argument("--np", type=int, default=1,
                         help="MPI ranks per run (used when the campaign is generated)")
-    parser.add_argument("--time", default="01:00:00", help="time limit per run, HH:MM:SS")
+    parser.add_argument("--time", default="auto",
+                        help="time limit per run, HH:MM:SS; auto (default): the cost model's wall time of the "
+                             "longest run x --time-safety, at least --time-floor minutes")
+    parser.add_argument("--time-safety", type=float, default=SAFETY_FACTOR,
+                        help=f"safety factor on the estimate for --time auto (default {SAFETY_FACTOR:g})")
+    parser.add_argument("--time-floor", type=float, default=FLOOR_S / 60, metavar="MIN",
+                        help=f"smallest --time auto in minutes (default {FLOOR_S / 60:g})")
+    parser.add_argument("--cost-calibration", type=Path, metavar="FILE",
+                        help="cost calibration for --time auto (default: this host's, else the fallback)")
+    parser.add_argument("--dry-run", action="store_true",
+                        help="print the runs and the --time it would choose; generate and submit nothing")
     parser.add_argument("--campaign", type=Path, help="campaign folder (default campaigns/<tier>)")
     parser.add_argument("--no-calibration", action="store_true",
                         help="tasks do not time the machine calibration (wall times are then not compared)")
 
 
+def _auto_time(estimates: list[tuple[str, int, float]], args: argparse.Namespace, source: str) -> str:
+    """One limit for the array: the longest run's; prints each run's."""
+    floor_s = args.time_floor * 60
+    print(f"--time auto: {source}; estimate x {args.time_safety:g}, at least {args.time_floor:g} min")
+    limits = []
+    for key, ranks, est in estimates:
+        limit = time_limit_s(est, args.time_safety, floor_s)
+        limits.append(limit)
+        print(f"  {key:<34} {ranks:>3} ranks  estimate {est / 3600:8.2f} h  limit {format_time_limit(limit)}")
+    chosen = format_time_limit(max(limits))
+    print(f"--time {chosen} (the longest run's limit; one array, one limit)")
+    return chosen
+
+
+def _dry_run(args: argparse.Namespace) -> int:
+    """What --time auto would choose for the tier's runs, from the specs alone."""
+    from harness.cost_calibration import CostCalibrationError, choose_cost_model
+    from harness.derived import run_work, with_cost
+    from harness.generate import tier_runs
+    from harness.specs import SpecError
+
+    try:
+        model = choose_cost_model(args.cost_calibration)
+        runs = [with_cost(r, model.coefficients) for _, r in tier_runs(args.tier, args.case)]
+        estimates = [(f"{r.case}/{r.run_id}", args.np, estimate_s(model.coefficients, run_work(r, args.np, model.coefficients)))
+                     for r in runs]
+        chosen = _auto_time(estimates, args, model.describe()) if args.time == "auto" else check_time_limit(args.time)
+    except (SpecError, CostCalibrationError, ValueError) as err:
+        print(f"harness submit: {err}", file=sys.stderr)
+        return 2
+    print(f"dry run: would submit {len(runs)} run(s) of tier {args.tier} with --ntasks {args.ntasks or args.np} "
+          f"--time {chosen}; nothing generated or submitted")
+    return 0
+
+
 def run(args: argparse.Namespace) -> int:
+    if args.dry_run:
+        return _dry_run(args)
     campaign: Path = (args.campaign or default_campaign(args.tier)).resolve()
     try:
-        time_limit = check_time_limit(args.time)
+        if args.time != "auto":
+            check_time_limit(args.time)
         if campaign.is_dir():  # before anything is generated, locked, written or submitted
             check_campaign_state(campaign)
         runs = campaign_runs(campaign, args.tier, args.case, args.np)
@@ -74,13 +132,22 @@ def run(args: argparse.Namespace) -> int:
                   "a run needs", file=sys.stderr)
             return 2
         keys = [run_key(campaign, r) for r in todo]
+        if args.time == "auto":
+            from harness.cost_calibration import choose_cost_model
+
+            model = choose_cost_model(args.cost_calibration)
+            works = [work_of_manifest(json.loads((r / "run.json").read_text())) for r in todo]
+            time_limit = _auto_time([(k, w.np, estimate_s(model.coefficients, w)) for k, w in zip(keys, works)],
+                                    args, model.describe())
+        else:
+            time_limit = args.time
         submission = submit_runs(campaign, todo, keys, tier=args.tier, ntasks=ntasks,
                                  time_limit=time_limit, partition=args.partition,
                                  calibrate=not args.no_calibration)
     except GenerateUnavailable as err:
         print(f"harness submit: {err}", file=sys.stderr)
         return 3
-    except (RunFolderError, TierMismatch, CampaignSpecError, ValueError) as err:
+    except (RunFolderError, TierMismatch, CampaignSpecError, CostCalibrationError, ValueError) as err:
         print(f"harness submit: {err}", file=sys.stderr)
         return 2
     except SlurmError as err:

@@ -1,0 +1,69 @@
+"""`harness calibrate`: measure this machine's cost-model coefficients"""
+
+from __future__ import annotations
+
+import argparse
+import datetime as dt
+import os
+import socket
+import sys
+from pathlib import Path
+
+from harness.cost_calibration import CostCalibration, default_path, write_calibration
+from harness.toolchain_env import REPO_ROOT
+
+HELP = "measure this machine's cost-model coefficients (short coupled runs) -> cost calibration file"
+
+
+def add_arguments(parser: argparse.ArgumentParser) -> None:
+    parser.add_argument("--out", type=Path, help=f"calibration file (default {default_path()})")
+    parser.add_argument("--sim-time", type=float, default=0.03, metavar="S",
+                        help="simulated seconds of each workload (default 0.03)")
+    parser.add_argument("--work", type=Path, default=REPO_ROOT / ".cache" / "calibrate" / "runs",
+                        help="where the workload run folders are written (kept for inspection)")
+
+
+def run(args: argparse.Namespace) -> int:
+    from harness.campaign import git_info
+    from harness.cost_model import fit
+    from harness.cost_workloads import DEFAULT_WORKLOADS, measure
+
+    def log(msg: str) -> None:
+        print(msg, file=sys.stderr, flush=True)
+
+    out: Path = args.out or default_path()
+    from harness.calibration import measure as machine_calibration
+
+    load_start = os.getloadavg()[0]
+    log("[calibrate] machine calibration (harness/calibration.py) before the workloads ...")
+    before = machine_calibration().calibration_s
+    workloads = measure(args.work, args.sim_time, DEFAULT_WORKLOADS, log)
+    log("[calibrate] machine calibration after the workloads ...")
+    after = machine_calibration().calibration_s
+    log(f"[calibrate] machine calibration {before:.2f} s before, {after:.2f} s after")
+    coefficients = fit(workloads)
+    cal = CostCalibration(
+        host=socket.gethostname(), date=dt.datetime.now(dt.timezone.utc).isoformat(timespec="seconds"),
+        commit=git_info(REPO_ROOT).commit or "unknown", cores=os.cpu_count() or 1,
+        load_average_1min=[load_start, os.getloadavg()[0]],
+        measured=(f"one smoke-tier run per case ({', '.join('/'.join(k) for k in DEFAULT_WORKLOADS)}), "
+                  f"{args.sim_time:g} s simulated each on 1 rank, timing.json split of the coupled solver; "
+                  "contact pairs: LIGGGHTS compute contact/atom (sum / 2) on the initial bed and the final "
+                  "restart, mean of the two; coefficients by non-negative least squares on relative errors "
+                  "(harness/cost_model.py)"),
+        machine_calibration_s=0.5 * (before + after), workloads=workloads, coefficients=coefficients,
+    )
+    write_calibration(out, cal)
+    c = coefficients
+    print(f"cost calibration written to {out} (host {cal.host}, {cal.date}, commit {cal.commit})")
+    print(f"  DEM        {c.dem_s_per_particle_step:.3g} core-s per particle-step, "
+          f"{c.dem_s_per_pair_step:.3g} per contact-pair step "
+          f"(packing estimate {c.contact_pairs_per_particle:.2f} pairs per particle)")
+    print("  gas        " + ", ".join(f"{s} {v:.3g}" for s, v in c.gas_s_per_cell_step.items())
+          + " core-s per cell-step")
+    print(f"  coupling   {c.coupling_s_per_cell_step:.3g} core-s per cell-step + "
+          f"{c.coupling_s_per_particle_step:.3g} per particle-gas-step")
+    print(f"  machine calibration {cal.machine_calibration_s:.2f} s (mean of {before:.2f} before, {after:.2f} after)")
+    print(f"  start-up   {c.startup_s:.2f} s per solver run; Courant velocity factor "
+          f"{c.courant_velocity_factor:.2f} x the superficial inlet velocity")
+    return 0

@@ -1,0 +1,109 @@
+"""The per-machine cost calibration file written by `harness calibrate`, and the
+choice of the cost model a command uses (README "Cost model").
+
+Location: `--cost-calibration FILE`, else `$HARNESS_COST_CALIBRATION`, else
+`$XDG_CACHE_HOME/cfddem-harness/cost-calibration-<host>.json` (XDG_CACHE_HOME
+defaults to ~/.cache). An explicitly named file that is missing or invalid is an
+error; a missing default file means the documented fallback (cost_model.FALLBACK).
+"""
+
+from __future__ import annotations
+
+import json
+import os
+import socket
+from dataclasses import dataclass
+from pathlib import Path
+
+from pydantic import BaseModel, ConfigDict, Field, ValidationError
+
+from harness.cost_model import FALLBACK, FALLBACK_TEXT, CostCoefficients, MeasuredWorkload
+
+SCHEMA = 1
+ENV = "HARNESS_COST_CALIBRATION"
+
+
+class CostCalibrationError(Exception):
+    """A cost calibration file that cannot be used: `file: key: reason`."""
+
+
+class CostCalibration(BaseModel):
+    model_config = ConfigDict(extra="forbid")
+
+    schema_: int = Field(SCHEMA, alias="schema")
+    host: str
+    date: str = Field(description="UTC, ISO 8601")
+    commit: str
+    cores: int = Field(ge=1)
+    load_average_1min: list[float] = Field(description="at the start and the end of the measurement")
+    measured: str = Field(description="what was run and how the contact pairs were counted")
+    machine_calibration_s: float | None = Field(
+        None, gt=0, description="harness/calibration.py workload timed before and after (mean): the machine's "
+        "speed and load while the coefficients were measured")
+    workloads: list[MeasuredWorkload] = Field(min_length=2)
+    coefficients: CostCoefficients
+
+
+def default_path(host: str | None = None) -> Path:
+    env = os.environ.get(ENV)
+    if env:
+        return Path(env)
+    cache = Path(os.environ.get("XDG_CACHE_HOME") or Path.home() / ".cache")
+    return cache / "cfddem-harness" / f"cost-calibration-{host or socket.gethostname()}.json"
+
+
+def read_calibration(path: Path) -> CostCalibration:
+    """The file, validated; CostCalibrationError with the key and reason otherwise."""
+    try:
+        data = json.loads(path.read_text())
+    except FileNotFoundError:
+        raise CostCalibrationError(f"{path}: no such file (run `harness calibrate --out {path}`)") from None
+    except (OSError, UnicodeDecodeError, json.JSONDecodeError) as exc:
+        raise CostCalibrationError(f"{path}: not a JSON file ({exc})") from None
+    try:
+        return CostCalibration.model_validate(data)
+    except ValidationError as exc:
+        err = exc.errors()[0]
+        key = ".".join(str(p) for p in err["loc"]) or "(top level)"
+        raise CostCalibrationError(f"{path}: {key}: {err['msg']}") from None
+
+
+def write_calibration(path: Path, cal: CostCalibration) -> None:
+    path.parent.mkdir(parents=True, exist_ok=True)
+    tmp = path.with_name(path.name + ".tmp")
+    tmp.write_text(json.dumps(cal.model_dump(by_alias=True), indent=2) + "\n")
+    tmp.replace(path)
+
+
+@dataclass(frozen=True)
+class CostModelChoice:
+    """The coefficients a command prices runs with, and where they came from."""
+
+    coefficients: CostCoefficients
+    path: Path | None  # None: the fallback
+    host: str | None = None
+    date: str | None = None
+    machine_calibration_s: float | None = None
+
+    def describe(self) -> str:
+        if self.path is None:
+            return f"cost model: {FALLBACK_TEXT}"
+        return f"cost model: calibration {self.path} (host {self.host}, {self.date})"
+
+    def to_json(self) -> dict[str, object]:
+        """For run.json: which calibration priced the run."""
+        return {"calibration": str(self.path) if self.path else None, "host": self.host, "date": self.date,
+                "startup_s": self.coefficients.startup_s,
+                "machine_calibration_s": self.machine_calibration_s,
+                "text": self.describe()}
+
+
+def choose_cost_model(path: Path | None = None) -> CostModelChoice:
+    """The named file (must exist and be valid), else the default file when there
+    is one (must be valid), else the fallback."""
+    explicit = path is not None or bool(os.environ.get(ENV))
+    target = path or default_path()
+    if not explicit and not target.exists():
+        return CostModelChoice(FALLBACK, None)
+    cal = read_calibration(target)
+    return CostModelChoice(cal.coefficients, target, cal.host, cal.date, cal.machine_calibration_s)

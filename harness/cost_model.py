@@ -1,0 +1,200 @@
+"""The cost model of a coupled run, and its fit to measured timing splits.
+
+Pure functions. A run's wall time on `np` ranks is predicted as
+
+    wall = startup + core_s / np
+    core_s = n_dem (c_particle N + c_pair P)                   DEM (LIGGGHTS)
+           + n_gas C c_gas[solver]                             gas solve (PIMPLE)
+           + n_gas (c_cpl_cell C + c_cpl_particle N)           coupling: deposition, drag, exchange
+
+with N particles, P particle-particle contact pairs, C cells, n_dem DEM steps and
+n_gas gas steps; ideal scaling over the ranks (the 2-rank Muller validation run
+spent about the same core-seconds per cell-step as the 1-rank smoke runs,
+README "Cost model"). The coefficients come from `harness calibrate` (the
+coupled solver's own timing.json split on this machine) or, without a
+calibration, from FALLBACK, the old planning figures.
+"""
+
+from __future__ import annotations
+
+import math
+import statistics
+from dataclasses import dataclass
+
+import numpy as np
+from pydantic import BaseModel, ConfigDict, Field
+from scipy.optimize import nnls
+
+# OpenFOAM's adjustable time step grows by at most this factor per step
+# (setDeltaT.H: min(min(maxDeltaFact, 1 + 0.1 maxDeltaFact), 1.2)).
+DELTA_T_GROWTH = 1.2
+
+
+class CostCoefficients(BaseModel):
+    """Core-seconds per unit of work on one machine (README "Cost model")."""
+
+    model_config = ConfigDict(extra="forbid")
+
+    dem_s_per_particle_step: float = Field(ge=0)
+    dem_s_per_pair_step: float = Field(ge=0)
+    contact_pairs_per_particle: float = Field(ge=0, description="packing estimate used for a run not yet run")
+    gas_s_per_cell_step: dict[str, float] = Field(description="per solver (cfdDemFoam, cfdDemRhoFoam)")
+    coupling_s_per_cell_step: float = Field(ge=0)
+    coupling_s_per_particle_step: float = Field(ge=0)
+    startup_s: float = Field(ge=0, description="per solver invocation: start-up, I/O, what the split leaves out")
+    courant_velocity_factor: float = Field(gt=0, description="largest interstitial gas speed / superficial inlet speed")
+
+    def gas_coefficient(self, solver: str) -> float:
+        """c_gas of this solver; a solver not calibrated gets the largest one measured."""
+        if solver in self.gas_s_per_cell_step:
+            return self.gas_s_per_cell_step[solver]
+        return max(self.gas_s_per_cell_step.values())
+
+
+# Without a calibration: the planning figures this model replaced (6e-7 s per
+# particle-step with coupling included, 2e-6 s per cell-step, no start-up,
+# interstitial speed at eps = 0.4), so the fallback gives the estimates it always gave.
+FALLBACK = CostCoefficients(
+    dem_s_per_particle_step=6.0e-7, dem_s_per_pair_step=0.0, contact_pairs_per_particle=0.0,
+    gas_s_per_cell_step={"cfdDemFoam": 2.0e-6, "cfdDemRhoFoam": 2.0e-6},
+    coupling_s_per_cell_step=0.0, coupling_s_per_particle_step=0.0, startup_s=0.0,
+    courant_velocity_factor=1 / 0.4,
+)
+FALLBACK_TEXT = ("no cost calibration: fallback planning figures 6e-7 core-s per particle-step (DEM and "
+                 "coupling), 2e-6 core-s per cell-step (gas), no start-up (run `harness calibrate`)")
+
+
+@dataclass(frozen=True)
+class Work:
+    """What one run steps: the inputs of the model."""
+
+    solver: str
+    np: int
+    n_particles: int
+    n_cells: int
+    n_dem_steps: float
+    n_gas_steps: float
+    contact_pairs: float | None = None  # mean particle-particle pairs; None: packing estimate
+
+
+def core_seconds(c: CostCoefficients, w: Work) -> dict[str, float]:
+    """The model's core-seconds per phase (dem, gas, coupling)."""
+    pairs = w.contact_pairs if w.contact_pairs is not None else c.contact_pairs_per_particle * w.n_particles
+    return {
+        "dem": w.n_dem_steps * (c.dem_s_per_particle_step * w.n_particles + c.dem_s_per_pair_step * pairs),
+        "gas": w.n_gas_steps * w.n_cells * c.gas_coefficient(w.solver),
+        "coupling": w.n_gas_steps * (c.coupling_s_per_cell_step * w.n_cells
+                                     + c.coupling_s_per_particle_step * w.n_particles),
+    }
+
+
+def predicted_core_s(c: CostCoefficients, w: Work) -> float:
+    return sum(core_seconds(c, w).values()) + c.startup_s * w.np
+
+
+def predicted_wall_s(c: CostCoefficients, w: Work) -> float:
+    """Wall seconds on w.np ranks at ideal scaling, start-up once."""
+    return c.startup_s + sum(core_seconds(c, w).values()) / w.np
+
+
+def gas_steps(end_time: float, dt0: float, dt_limit: float) -> float:
+    """Steps of OpenFOAM's adjustable time step from dt0 to end_time when the step
+    grows by DELTA_T_GROWTH per step up to dt_limit (then constant)."""
+    if dt_limit <= dt0:
+        return math.ceil(end_time / dt_limit)
+    k = math.ceil(math.log(dt_limit / dt0) / math.log(DELTA_T_GROWTH))
+    ramp_time = dt0 * (DELTA_T_GROWTH**k - 1) / (DELTA_T_GROWTH - 1)
+    if ramp_time >= end_time:
+        return math.ceil(math.log(1 + end_time * (DELTA_T_GROWTH - 1) / dt0) / math.log(DELTA_T_GROWTH))
+    return k + math.ceil((end_time - ramp_time) / dt_limit)
+
+
+def courant_limit(max_courant: float, cell_size: float, velocity: float) -> float:
+    """dt with Co = u dt / dx = max_courant."""
+    return max_courant * cell_size / max(velocity, 1e-9)
+
+
+# --- the fit ------------------------------------------------------------------------------
+
+
+class MeasuredWorkload(BaseModel):
+    """One calibration run: what it stepped and its timing.json split."""
+
+    model_config = ConfigDict(extra="forbid")
+
+    name: str
+    solver: str
+    np: int = Field(ge=1)
+    n_particles: int = Field(ge=0)
+    n_cells: int = Field(ge=1)
+    n_dem_steps: int = Field(ge=1)
+    n_gas_steps: int = Field(ge=1)
+    contact_pairs: float = Field(ge=0, description="mean of the pairs in contact at the start and at the end")
+    dem_s: float = Field(ge=0)
+    gas_s: float = Field(ge=0)
+    coupling_s: float = Field(ge=0)
+    io_s: float = Field(ge=0)
+    wall_s: float = Field(gt=0, description="wall time of the run's prepare and solve commands")
+    # for the Courant fit
+    end_time: float = Field(gt=0)
+    first_delta_t: float = Field(gt=0)
+    max_delta_t: float = Field(gt=0)
+    min_cell_size: float = Field(gt=0)
+    inlet_velocity: float = Field(ge=0)
+    jet_velocity: float = Field(0.0, ge=0)
+    max_courant: float = Field(gt=0)
+
+    def work(self) -> Work:
+        return Work(self.solver, self.np, self.n_particles, self.n_cells, self.n_dem_steps,
+                    self.n_gas_steps, self.contact_pairs)
+
+
+def _nonnegative_fit(rows: list[list[float]], target: list[float]) -> list[float]:
+    """Least squares with coefficients >= 0, each row scaled by its target so every
+    workload weighs by its relative error, not by its size."""
+    a = np.array(rows, dtype=float)
+    b = np.array(target, dtype=float)
+    w = 1.0 / np.maximum(b, 1e-12)
+    return [float(x) for x in nnls(a * w[:, None], b * w)[0]]
+
+
+def courant_factor(m: MeasuredWorkload) -> float | None:
+    """The velocity factor f (u = f U_inlet) that reproduces the measured gas steps,
+    or None when the run was held by maxDeltaT or has a jet (then the steps say
+    nothing of the bed's gas speed)."""
+    if m.jet_velocity > 0 or m.inlet_velocity <= 0:
+        return None  # a jet sets the step (or there is no inlet speed to scale)
+    lo, hi = 1e-6, m.max_delta_t
+    if gas_steps(m.end_time, m.first_delta_t, hi) >= m.n_gas_steps:
+        return None
+    for _ in range(80):  # bisection: gas_steps decreases with dt_limit
+        mid = math.sqrt(lo * hi)
+        if gas_steps(m.end_time, m.first_delta_t, mid) > m.n_gas_steps:
+            lo = mid
+        else:
+            hi = mid
+    return m.max_courant * m.min_cell_size / hi / m.inlet_velocity
+
+
+def fit(workloads: list[MeasuredWorkload]) -> CostCoefficients:
+    """Coefficients from calibration runs (core-seconds = timing split x ranks)."""
+    if len(workloads) < 2:
+        raise ValueError("the fit needs at least two workloads (DEM per particle and per pair)")
+    dem = _nonnegative_fit([[m.n_dem_steps * m.n_particles, m.n_dem_steps * m.contact_pairs] for m in workloads],
+                           [m.dem_s * m.np for m in workloads])
+    cpl = _nonnegative_fit([[m.n_gas_steps * m.n_cells, m.n_gas_steps * m.n_particles] for m in workloads],
+                           [m.coupling_s * m.np for m in workloads])
+    gas: dict[str, float] = {}
+    for solver in sorted({m.solver for m in workloads}):
+        mine = [m for m in workloads if m.solver == solver]
+        gas[solver] = sum(m.gas_s * m.np for m in mine) / sum(m.n_gas_steps * m.n_cells for m in mine)
+    startup = statistics.median(max(0.0, m.wall_s - (m.dem_s + m.gas_s + m.coupling_s)) for m in workloads)
+    factors = [f for m in workloads if (f := courant_factor(m)) is not None]
+    return CostCoefficients(
+        dem_s_per_particle_step=dem[0], dem_s_per_pair_step=dem[1],
+        # packing estimate for a run not yet run: the calibration beds' pairs per particle
+        contact_pairs_per_particle=sum(m.contact_pairs for m in workloads) / max(1, sum(m.n_particles for m in workloads)),
+        gas_s_per_cell_step=gas, coupling_s_per_cell_step=cpl[0], coupling_s_per_particle_step=cpl[1],
+        startup_s=startup,
+        courant_velocity_factor=statistics.median(factors) if factors else FALLBACK.courant_velocity_factor,
+    )

@@ -1,0 +1,42 @@
+"""The Slurm time limit of a run from the cost model (README "Cost model"): the
+predicted wall time times a safety factor, never below a floor, rounded up to
+whole minutes, so that a run is not killed by its own limit."""
+
+from __future__ import annotations
+
+import math
+
+from harness.cost_model import CostCoefficients, Work, predicted_wall_s
+
+SAFETY_FACTOR = 1.5
+FLOOR_S = 15 * 60.0
+
+
+def format_time_limit(seconds: float) -> str:
+    """Slurm's [D-]HH:MM:SS, rounded up to the minute."""
+    minutes = math.ceil(seconds / 60.0)
+    days, rest = divmod(minutes, 24 * 60)
+    hours, mins = divmod(rest, 60)
+    hms = f"{hours:02d}:{mins:02d}:00"
+    return f"{days}-{hms}" if days else hms
+
+
+def time_limit_s(estimate_s: float, safety: float = SAFETY_FACTOR, floor_s: float = FLOOR_S) -> float:
+    if safety < 1.0:
+        raise ValueError(f"--time-safety {safety:g}: must be at least 1 (a limit below the estimate kills the run)")
+    return max(floor_s, safety * estimate_s)
+
+
+def work_of_manifest(manifest: dict[str, object]) -> Work:
+    """The cost model's inputs from a run.json written by `harness generate`."""
+    steps = manifest.get("estimated_steps")
+    if not isinstance(steps, dict):
+        raise ValueError(f"run {manifest.get('case')}/{manifest.get('run_id')}: run.json has no estimated_steps "
+                         "(generated before the cost model): regenerate it, or give --time HH:MM:SS")
+    return Work(solver=str(manifest["solver"]), np=int(manifest.get("np") or 1),  # type: ignore[call-overload]
+                n_particles=int(manifest["n_particles"]), n_cells=int(manifest["n_cells"]),  # type: ignore[call-overload]
+                n_dem_steps=float(steps["dem"]), n_gas_steps=float(steps["gas"]))
+
+
+def estimate_s(c: CostCoefficients, w: Work) -> float:
+    return predicted_wall_s(c, w)
