@@ -38,8 +38,8 @@ class CostCalibration(BaseModel):
     load_average_1min: list[float] = Field(description="at the start and the end of the measurement")
     measured: str = Field(description="what was run and how the contact pairs were counted")
     machine_calibration_s: float | None = Field(
-        None, gt=0, description="harness/calibration.py workload timed before and after (mean): the machine's "
-        "speed and load while the coefficients were measured")
+        None, gt=0, description="CPU seconds of one copy of the harness/calibration.py workload (mean of before "
+        "and after): a campaign's calibration_s (wall) over this is its load factor")
     workloads: list[MeasuredWorkload] = Field(min_length=2)
     coefficients: CostCoefficients
 

@@ -7,7 +7,8 @@ Pure functions. A run's wall time on `np` ranks is predicted as
            + n_gas C c_gas[solver]                             gas solve (PIMPLE)
            + n_gas (c_cpl_cell C + c_cpl_particle N)           coupling: deposition, drag, exchange
 
-with N particles, P particle-particle contact pairs, C cells, n_dem DEM steps and
+in CPU seconds (what the run costs on an idle machine; a loaded machine stretches
+it by its load factor, README "Cost model"), with N particles, P particle-particle contact pairs, C cells, n_dem DEM steps and
 n_gas gas steps; ideal scaling over the ranks (the 2-rank Muller validation run
 spent about the same core-seconds per cell-step as the 1-rank smoke runs,
 README "Cost model"). The coefficients come from `harness calibrate` (the
@@ -135,6 +136,15 @@ class MeasuredWorkload(BaseModel):
     coupling_s: float = Field(ge=0)
     io_s: float = Field(ge=0)
     wall_s: float = Field(gt=0, description="wall time of the run's prepare and solve commands")
+    cpu_s: float | None = Field(None, gt=0, description="CPU seconds those processes got; None: not measured")
+
+    @property
+    def cpu_share(self) -> float:
+        """CPU seconds per rank-second of wall: 1 on an idle machine, less when other
+        work took the cores. The split (wall seconds) times this is CPU seconds."""
+        if self.cpu_s is None:
+            return 1.0
+        return min(1.0, self.cpu_s / (self.np * self.wall_s))
     # for the Courant fit
     end_time: float = Field(gt=0)
     first_delta_t: float = Field(gt=0)
@@ -180,15 +190,19 @@ def fit(workloads: list[MeasuredWorkload]) -> CostCoefficients:
     """Coefficients from calibration runs (core-seconds = timing split x ranks)."""
     if len(workloads) < 2:
         raise ValueError("the fit needs at least two workloads (DEM per particle and per pair)")
+    # Core-seconds of CPU: the wall split x ranks x the CPU share the run got, so a
+    # workload slowed by other work on the machine does not inflate the coefficients.
     dem = _nonnegative_fit([[m.n_dem_steps * m.n_particles, m.n_dem_steps * m.contact_pairs] for m in workloads],
-                           [m.dem_s * m.np for m in workloads])
+                           [m.dem_s * m.np * m.cpu_share for m in workloads])
     cpl = _nonnegative_fit([[m.n_gas_steps * m.n_cells, m.n_gas_steps * m.n_particles] for m in workloads],
-                           [m.coupling_s * m.np for m in workloads])
+                           [m.coupling_s * m.np * m.cpu_share for m in workloads])
     gas: dict[str, float] = {}
     for solver in sorted({m.solver for m in workloads}):
         mine = [m for m in workloads if m.solver == solver]
-        gas[solver] = sum(m.gas_s * m.np for m in mine) / sum(m.n_gas_steps * m.n_cells for m in mine)
-    startup = statistics.median(max(0.0, m.wall_s - (m.dem_s + m.gas_s + m.coupling_s)) for m in workloads)
+        gas[solver] = (sum(m.gas_s * m.np * m.cpu_share for m in mine)
+                       / sum(m.n_gas_steps * m.n_cells for m in mine))
+    startup = statistics.median(max(0.0, m.wall_s - (m.dem_s + m.gas_s + m.coupling_s)) * m.cpu_share
+                                for m in workloads)
     factors = [f for m in workloads if (f := courant_factor(m)) is not None]
     return CostCoefficients(
         dem_s_per_particle_step=dem[0], dem_s_per_pair_step=dem[1],

@@ -14,6 +14,7 @@ from __future__ import annotations
 
 import json
 import re
+import resource
 import shutil
 import time
 from collections.abc import Callable
@@ -32,6 +33,12 @@ DEFAULT_WORKLOADS: tuple[tuple[str, str], ...] = (
     ("patil", "M125_U1.20"), ("li_janssen", "Y0.4"),
 )
 COUNT_SCRIPT = "in.count_contacts"
+
+
+def children_cpu_s() -> float:
+    """CPU seconds of the finished child processes (mpirun waits for its ranks)."""
+    r = resource.getrusage(resource.RUSAGE_CHILDREN)
+    return r.ru_utime + r.ru_stime
 
 
 def shortened(r: ResolvedRun, sim_time: float) -> ResolvedRun:
@@ -65,25 +72,26 @@ def measure_workload(work: Path, spec_file: Path, r: ResolvedRun, log: Callable[
     shutil.rmtree(folder, ignore_errors=True)
     write_run_folder(folder, r, spec_file, 1, initial_bed(r))
     manifest = json.loads((folder / "run.json").read_text())
-    # Timed as `harness run` times a run (harness-run.json wall_time_s): prepare and solve.
-    start = time.monotonic()
+    # Timed as `harness run` times a run (harness-run.json wall_time_s): prepare and solve;
+    # and the CPU seconds the processes got (on a shared machine wall time is mostly load).
+    start, cpu0 = time.monotonic(), children_cpu_s()
     for cmd in manifest["commands"]["prepare"]:
         _run_logged(cmd, folder, folder / f"log.{cmd[0]}", None, 300.0, cmd[0])
     (solve,) = manifest["commands"]["solve"]
     _run_logged(solve, folder, folder / f"log.{manifest['solver']}", r.end_time, 1800.0, name)
-    wall = time.monotonic() - start
+    wall, cpu = time.monotonic() - start, children_cpu_s() - cpu0
     timing = json.loads((folder / "timing.json").read_text())
     restarts = sorted((folder / "dem").rglob("*.restart"), key=lambda p: p.stat().st_mtime)
     if not restarts:
         raise RuntimeError(f"{folder}: the coupled solver wrote no LIGGGHTS restart to count contacts in")
     pairs = 0.5 * (count_contact_pairs(folder, None) + count_contact_pairs(folder, restarts[-1]))
-    log(f"[calibrate] {name}: {wall:.1f} s wall, {timing['n_gas_steps']} gas / {timing['n_dem_steps']} DEM steps, "
+    log(f"[calibrate] {name}: {wall:.1f} s wall, {cpu:.1f} s CPU, {timing['n_gas_steps']} gas / {timing['n_dem_steps']} DEM steps, "
         f"{pairs:.0f} contact pairs (mean of start and end)")
     return MeasuredWorkload(
         name=name, solver=manifest["solver"], np=int(timing["np"]), n_particles=r.n_particles, n_cells=r.n_cells,
         n_dem_steps=int(timing["n_dem_steps"]), n_gas_steps=int(timing["n_gas_steps"]), contact_pairs=pairs,
         dem_s=float(timing["dem_s"]), gas_s=float(timing["gas_s"]), coupling_s=float(timing["coupling_s"]),
-        io_s=float(timing["io_s"]), wall_s=wall, end_time=r.end_time, first_delta_t=first_delta_t(r),
+        io_s=float(timing["io_s"]), wall_s=wall, cpu_s=cpu, end_time=r.end_time, first_delta_t=first_delta_t(r),
         max_delta_t=r.max_delta_t, min_cell_size=r.min_cell_size,
         inlet_velocity=velocity_reached(r.inlet_schedule, r.end_time),
         jet_velocity=max((u for _, u in r.jet_schedule), default=0.0) if r.jet_schedule else 0.0,

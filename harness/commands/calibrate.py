@@ -32,22 +32,32 @@ def run(args: argparse.Namespace) -> int:
         print(msg, file=sys.stderr, flush=True)
 
     out: Path = args.out or default_path()
-    from harness.calibration import measure as machine_calibration
+    from harness.calibration import measure as machine_measure
+    from harness.cost_workloads import children_cpu_s
+
+    def machine_calibration() -> tuple[float, float]:
+        """(wall calibration_s, CPU seconds per copy): the same workload harness/calibration.py
+        times for every campaign; its CPU time does not depend on the load."""
+        cpu0 = children_cpu_s()
+        cal = machine_measure()
+        return cal.calibration_s, (children_cpu_s() - cpu0) / (cal.copies * cal.repeats)
 
     load_start = os.getloadavg()[0]
     log("[calibrate] machine calibration (harness/calibration.py) before the workloads ...")
-    before = machine_calibration().calibration_s
+    before_wall, before = machine_calibration()
     workloads = measure(args.work, args.sim_time, DEFAULT_WORKLOADS, log)
     log("[calibrate] machine calibration after the workloads ...")
-    after = machine_calibration().calibration_s
-    log(f"[calibrate] machine calibration {before:.2f} s before, {after:.2f} s after")
+    after_wall, after = machine_calibration()
+    log(f"[calibrate] machine calibration: CPU {before:.2f} s before, {after:.2f} s after per copy "
+        f"(wall {before_wall:.2f} s, {after_wall:.2f} s)")
     coefficients = fit(workloads)
     cal = CostCalibration(
         host=socket.gethostname(), date=dt.datetime.now(dt.timezone.utc).isoformat(timespec="seconds"),
         commit=git_info(REPO_ROOT).commit or "unknown", cores=os.cpu_count() or 1,
         load_average_1min=[load_start, os.getloadavg()[0]],
         measured=(f"one smoke-tier run per case ({', '.join('/'.join(k) for k in DEFAULT_WORKLOADS)}), "
-                  f"{args.sim_time:g} s simulated each on 1 rank, timing.json split of the coupled solver; "
+                  f"{args.sim_time:g} s simulated each on 1 rank, timing.json split of the coupled solver times the "
+                  "CPU share the run got (CPU s / wall s); "
                   "contact pairs: LIGGGHTS compute contact/atom (sum / 2) on the initial bed and the final "
                   "restart, mean of the two; coefficients by non-negative least squares on relative errors "
                   "(harness/cost_model.py)"),
@@ -63,7 +73,9 @@ def run(args: argparse.Namespace) -> int:
           + " core-s per cell-step")
     print(f"  coupling   {c.coupling_s_per_cell_step:.3g} core-s per cell-step + "
           f"{c.coupling_s_per_particle_step:.3g} per particle-gas-step")
-    print(f"  machine calibration {cal.machine_calibration_s:.2f} s (mean of {before:.2f} before, {after:.2f} after)")
+    print(f"  machine calibration {cal.machine_calibration_s:.2f} CPU s per copy (mean of {before:.2f} before, "
+          f"{after:.2f} after; wall {before_wall:.2f} s and {after_wall:.2f} s: load factors "
+          f"{before_wall / before:.2f}, {after_wall / after:.2f})")
     print(f"  start-up   {c.startup_s:.2f} s per solver run; Courant velocity factor "
           f"{c.courant_velocity_factor:.2f} x the superficial inlet velocity")
     return 0
