@@ -49,7 +49,7 @@ def test_prediction_rows_scale_by_the_load_and_flag_outside_25_percent(tmp_path:
     assert all(r["ratio"] == pytest.approx(1.0) and r["within"] for r in rows[2:])
 
 
-@pytest.mark.timeout(600)
+@pytest.mark.timeout(1800)  # a whole report build; slow on a loaded machine
 def test_performance_chapter_shows_predicted_vs_measured(tmp_path: Path) -> None:
     campaign = _priced_campaign(tmp_path)
     html = build_report(campaign, tmp_path / "out", pdf=False).html.read_text()

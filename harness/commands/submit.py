@@ -28,10 +28,9 @@ from harness.execution.slurm import (
 from harness.execution.time_limit import (
     FLOOR_S,
     SAFETY_FACTOR,
-    estimate_s,
     format_time_limit,
     time_limit_s,
-    work_of_manifest,
+    manifest_estimate_s,
 )
 from harness.specs import TIERS
 
@@ -80,6 +79,7 @@ def _auto_time(estimates: list[tuple[str, int, float]], args: argparse.Namespace
 def _dry_run(args: argparse.Namespace) -> int:
     """What --time auto would choose for the tier's runs, from the specs alone."""
     from harness.cost_calibration import CostCalibrationError, choose_cost_model
+    from harness.cost_model import predicted_wall_s
     from harness.derived import run_work, with_cost
     from harness.generate import tier_runs
     from harness.specs import SpecError
@@ -87,7 +87,7 @@ def _dry_run(args: argparse.Namespace) -> int:
     try:
         model = choose_cost_model(args.cost_calibration)
         runs = [with_cost(r, model.coefficients) for _, r in tier_runs(args.tier, args.case)]
-        estimates = [(f"{r.case}/{r.run_id}", args.np, estimate_s(model.coefficients, run_work(r, args.np, model.coefficients)))
+        estimates = [(f"{r.case}/{r.run_id}", args.np, predicted_wall_s(model.coefficients, run_work(r, args.np, model.coefficients)))
                      for r in runs]
         chosen = _auto_time(estimates, args, model.describe()) if args.time == "auto" else check_time_limit(args.time)
     except (SpecError, CostCalibrationError, ValueError) as err:
@@ -136,9 +136,9 @@ def run(args: argparse.Namespace) -> int:
             from harness.cost_calibration import choose_cost_model
 
             model = choose_cost_model(args.cost_calibration)
-            works = [work_of_manifest(json.loads((r / "run.json").read_text())) for r in todo]
-            time_limit = _auto_time([(k, w.np, estimate_s(model.coefficients, w)) for k, w in zip(keys, works)],
-                                    args, model.describe())
+            manifests = [json.loads((r / "run.json").read_text()) for r in todo]
+            time_limit = _auto_time([(k, int(m.get("np") or 1), manifest_estimate_s(m, model.coefficients))
+                                     for k, m in zip(keys, manifests)], args, model.describe())
         else:
             time_limit = args.time
         submission = submit_runs(campaign, todo, keys, tier=args.tier, ntasks=ntasks,

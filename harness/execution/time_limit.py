@@ -5,6 +5,7 @@ whole minutes, so that a run is not killed by its own limit."""
 from __future__ import annotations
 
 import math
+from typing import Any
 
 from harness.cost_model import CostCoefficients, Work, predicted_wall_s
 
@@ -27,16 +28,19 @@ def time_limit_s(estimate_s: float, safety: float = SAFETY_FACTOR, floor_s: floa
     return max(floor_s, safety * estimate_s)
 
 
-def work_of_manifest(manifest: dict[str, object]) -> Work:
-    """The cost model's inputs from a run.json written by `harness generate`."""
+def manifest_estimate_s(manifest: dict[str, Any], c: CostCoefficients) -> float:
+    """A run's wall time on its ranks: priced again with coefficients c from what
+    run.json says it steps (estimated_steps, written by `harness generate`), else the
+    estimate recorded in it (estimated_wall_s, or estimated_cost_s over its ranks)."""
+    ranks = int(manifest.get("np") or 1)
     steps = manifest.get("estimated_steps")
-    if not isinstance(steps, dict):
-        raise ValueError(f"run {manifest.get('case')}/{manifest.get('run_id')}: run.json has no estimated_steps "
-                         "(generated before the cost model): regenerate it, or give --time HH:MM:SS")
-    return Work(solver=str(manifest["solver"]), np=int(manifest.get("np") or 1),  # type: ignore[call-overload]
-                n_particles=int(manifest["n_particles"]), n_cells=int(manifest["n_cells"]),  # type: ignore[call-overload]
-                n_dem_steps=float(steps["dem"]), n_gas_steps=float(steps["gas"]))
-
-
-def estimate_s(c: CostCoefficients, w: Work) -> float:
-    return predicted_wall_s(c, w)
+    if isinstance(steps, dict):
+        w = Work(solver=str(manifest["solver"]), np=ranks, n_particles=int(manifest["n_particles"]),
+                 n_cells=int(manifest["n_cells"]), n_dem_steps=float(steps["dem"]), n_gas_steps=float(steps["gas"]))
+        return predicted_wall_s(c, w)
+    for key, divisor in (("estimated_wall_s", 1), ("estimated_cost_s", ranks)):
+        value = manifest.get(key)
+        if isinstance(value, (int, float)) and value > 0:
+            return float(value) / divisor
+    raise ValueError(f"run {manifest.get('case')}/{manifest.get('run_id')}: run.json has no cost estimate "
+                     "(estimated_steps, estimated_wall_s or estimated_cost_s): give --time HH:MM:SS")
