@@ -12,6 +12,7 @@ def test_limit_is_the_estimate_times_the_safety_factor_above_the_floor() -> None
     assert time_limit_s(10 * 3600) == pytest.approx(SAFETY_FACTOR * 10 * 3600)
     assert time_limit_s(60.0) == FLOOR_S
     assert time_limit_s(10 * 3600, safety=2.0, floor_s=0) == 20 * 3600
+    assert SAFETY_FACTOR > 2.2  # the measured under-prediction of a developed bed (README "Cost model")
     with pytest.raises(ValueError, match="at least 1"):
         time_limit_s(3600, safety=0.9)
 

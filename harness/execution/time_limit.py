@@ -9,7 +9,11 @@ from typing import Any
 
 from harness.cost_model import CostCoefficients, Work, predicted_wall_s
 
-SAFETY_FACTOR = 1.5
+# 3, not 1.5: the calibration's short smoke runs under-predict a developed fluidized
+# bed (more contacts, faster bubbles: more DEM work and gas steps). The only long run
+# measured here, the Muller validation run U0.9 (README "Cost model"), took 2.2x its
+# prediction at its load; 3 covers that with a 1.35 margin.
+SAFETY_FACTOR = 3.0
 FLOOR_S = 15 * 60.0
 
 
