@@ -5,6 +5,7 @@ from __future__ import annotations
 
 import json
 import math
+import re
 from pathlib import Path
 
 import pytest
@@ -142,3 +143,32 @@ def test_bad_calibration_file_is_a_clear_error(tmp_path: Path) -> None:
         read_calibration(path)
     with pytest.raises(CostCalibrationError, match="no such file"):
         choose_cost_model(tmp_path / "missing.json")
+
+
+def _cases(capsys: pytest.CaptureFixture[str], *argv: str) -> tuple[int, str, str]:
+    import argparse
+
+    from harness.commands import cases
+
+    parser = argparse.ArgumentParser()
+    cases.add_arguments(parser)
+    code = cases.run(parser.parse_args(list(argv)))
+    out = capsys.readouterr()
+    return code, out.out, out.err
+
+
+def test_cases_says_which_calibration_priced_the_runs(tmp_path: Path, capsys: pytest.CaptureFixture[str],
+                                                      monkeypatch: pytest.MonkeyPatch) -> None:
+    path = tmp_path / "cal.json"
+    write_calibration(path, _calibration())
+    code, out, _ = _cases(capsys, "--tier", "nightly", "--np", "2", "--cost-calibration", str(path))
+    assert code == 0 and f"cost model: calibration {path} (host h, 2026-12-16T18:00:00+00:00)" in out
+    calibrated = float(re.search(r"estimated (\d+) core-seconds", out).group(1))
+    monkeypatch.delenv("HARNESS_COST_CALIBRATION", raising=False)
+    monkeypatch.setenv("XDG_CACHE_HOME", str(tmp_path / "empty"))
+    code, out, _ = _cases(capsys, "--tier", "nightly")
+    assert code == 0 and "no cost calibration: fallback planning figures 6e-7" in out
+    assert float(re.search(r"estimated (\d+) core-seconds", out).group(1)) != calibrated
+    path.write_text('{"schema": 1}')
+    code, _, err = _cases(capsys, "--tier", "nightly", "--cost-calibration", str(path))
+    assert code == 2 and "cal.json: host: Field required" in err

@@ -55,12 +55,13 @@ def test_performance_chapter_shows_predicted_vs_measured(tmp_path: Path) -> None
     html = build_report(campaign, tmp_path / "out", pdf=False).html.read_text()
     section = html.split('<section id="performance">')[1].split("</section>")[0]
     assert "Cost model: predicted vs measured wall time" in section
-    first = load_campaign(campaign).runs[0]
-    row = re.search(rf"<tr[^>]*>\s*<td>{first.case}</td>\s*<td>{re.escape(first.run_id)}</td>(.*?)</tr>",
+    skewed = json.loads((campaign / "campaign.json").read_text())["runs"][0]  # predicted 1.5x too short
+    case, run_id = skewed["case"], skewed["run_id"]
+    row = re.search(rf"<tr[^>]*>\s*<td>{case}</td>\s*<td>{re.escape(run_id)}</td>(.*?)</tr>",
                     section.split("Cost model:")[1], re.S)
     assert row is not None, section[-3000:]
     assert "1.50" in row.group(1) and "OUTSIDE" in row.group(1)
-    assert "1 run(s) outside 25%" in section and f"{first.case}/{first.run_id}" in section
+    assert "1 run(s) outside 25%" in section and f"{case}/{run_id}" in section
     assert "calibration /x/cost-calibration-vm.json (host vm, 2026-12-16)" in section
 
 
