@@ -336,6 +336,19 @@ def _host_calibration_s(campaign: Campaign, run: Any) -> float | None:
     return float(value) if isinstance(value, (int, float)) else None
 
 
+def _cpu_time_s(folder: Any) -> float | None:
+    """cpu_time.json of a run folder (harness/RUN_FOLDER.md), None when absent."""
+    import json
+
+    if folder is None or not (folder / "cpu_time.json").is_file():
+        return None
+    try:
+        value = json.loads((folder / "cpu_time.json").read_text()).get("cpu_s")
+    except (OSError, ValueError, AttributeError):
+        return None
+    return float(value) if isinstance(value, (int, float)) else None
+
+
 def prediction_rows(campaign: Campaign) -> list[dict[str, Any]]:
     """Per run: the cost model's wall time (run.json estimated_wall_s, priced when the
     run folder was generated), scaled by the load factor (this campaign's machine
@@ -354,28 +367,37 @@ def prediction_rows(campaign: Campaign) -> list[dict[str, Any]]:
             scaled = predicted * factor if predicted is not None and factor is not None else predicted
             measured = run.wall_time_s
             ratio = measured / scaled if measured is not None and scaled else None
+            cpu = _cpu_time_s(run.folder)
+            ranks = m.get("np") if isinstance(m.get("np"), int) else 1
+            cpu_ratio = cpu / ranks / predicted if cpu is not None and predicted else None
+            # The model predicts CPU seconds: judged on CPU when the run recorded it
+            # (load-free), else on the wall time at the campaign's load factor.
+            judged = cpu_ratio if cpu_ratio is not None else ratio
             rows.append({"case": case, "run_id": run.run_id, "np": m.get("np"), "predicted_s": predicted,
                          "load_factor": factor, "predicted_scaled_s": scaled, "measured_s": measured,
-                         "ratio": ratio, "cost_model": cost.get("text"),
-                         "within": None if ratio is None else abs(ratio - 1.0) <= PREDICTION_TOLERANCE})
+                         "ratio": ratio, "measured_cpu_s": cpu, "cpu_ratio": cpu_ratio, "cost_model": cost.get("text"),
+                         "within": None if judged is None else abs(judged - 1.0) <= PREDICTION_TOLERANCE})
     return rows
 
 
 def prediction_table(campaign: Campaign) -> Table:
     rows = prediction_rows(campaign)
     table = Table(["case", "run", "ranks", "predicted", "load factor", "predicted at load", "measured",
-                   "measured / predicted", f"within {PREDICTION_TOLERANCE:.0%}"])
+                   "measured / predicted", "CPU per rank / predicted", f"within {PREDICTION_TOLERANCE:.0%}"])
     for r in rows:
         within = r["within"]
         table.add([r["case"], r["run_id"], fmt(r["np"]), fmt_seconds(r["predicted_s"]),
                    DASH if r["load_factor"] is None else f"{r['load_factor']:.2f}",
                    fmt_seconds(r["predicted_scaled_s"]), fmt_seconds(r["measured_s"]),
                    DASH if r["ratio"] is None else f"{r['ratio']:.2f}",
+                   DASH if r["cpu_ratio"] is None else f"{r['cpu_ratio']:.2f}",
                    DASH if within is None else ("yes" if within else "OUTSIDE")],
                   "" if within is None else ("pass" if within else "fail"))
     models = sorted({str(r["cost_model"]) for r in rows if r["cost_model"]})
     outside = [f"{r['case']}/{r['run_id']}" for r in rows if r["within"] is False]
-    table.caption = (("Priced by " + "; ".join(models) + ". ") if models else
+    table.caption = (("Priced by " + "; ".join(models) + ". Judged on the CPU seconds per rank "
+                      "(cpu_time.json) where the run recorded them, else on the wall time at the load factor. ")
+                     if models else
                      "The run folders record no cost model (generated before it existed). ") + (
         f"{len(outside)} run(s) outside {PREDICTION_TOLERANCE:.0%}: {', '.join(outside)}." if outside
         else f"Every run with a prediction and a wall time is within {PREDICTION_TOLERANCE:.0%}.")

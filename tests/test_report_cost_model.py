@@ -73,3 +73,16 @@ def test_runs_without_a_prediction_say_so(tmp_path: Path) -> None:
     table = prediction_table(load_campaign(campaign))
     assert all(row[3] == "–" and row[-1] == "–" for row in table.rows)
     assert "record no cost model" in table.caption
+
+
+def test_a_run_with_cpu_time_is_judged_on_its_cpu_seconds(tmp_path: Path) -> None:
+    """The model predicts CPU seconds: a run whose wall time was stretched by load (1.5x
+    off) but whose CPU seconds match the prediction is inside."""
+    campaign = _priced_campaign(tmp_path)
+    first = json.loads((campaign / "campaign.json").read_text())["runs"][0]
+    folder = campaign / first["case"] / first["run_id"]
+    predicted = json.loads((folder / "run.json").read_text())["estimated_wall_s"]
+    (folder / "cpu_time.json").write_text(json.dumps({"cpu_s": predicted * 1.1}))
+    rows = {(r["case"], r["run_id"]): r for r in prediction_rows(load_campaign(campaign))}
+    row = rows[(first["case"], first["run_id"])]
+    assert row["ratio"] == pytest.approx(1.5) and row["cpu_ratio"] == pytest.approx(1.1) and row["within"] is True

@@ -45,6 +45,30 @@ TERMINATE_GRACE_S = 10.0
 COMMAND_NOT_STARTED = 127
 
 
+
+CPU_TIME_FILE = "cpu_time.json"
+
+
+def _children_cpu_s() -> float:
+    """CPU seconds of the finished child processes (prepare and solve; mpirun waits for its ranks)."""
+    import resource
+
+    r = resource.getrusage(resource.RUSAGE_CHILDREN)
+    return r.ru_utime + r.ru_stime
+
+
+def _add_cpu_time(run_dir: Path, cpu_s: float) -> None:
+    """cpu_time.json: the CPU seconds the run's processes got, over all attempts. The
+    cost model predicts CPU seconds; wall time on a shared machine is mostly load."""
+    import json
+
+    path = run_dir / CPU_TIME_FILE
+    try:
+        before = float(json.loads(path.read_text()).get("cpu_s", 0.0))
+    except (OSError, ValueError, AttributeError):
+        before = 0.0
+    path.write_text(json.dumps({"cpu_s": round(before + cpu_s, 3)}) + "\n")
+
 class Interrupted(Exception):
     def __init__(self, signum: int) -> None:
         super().__init__(signal.Signals(signum).name)
@@ -221,7 +245,7 @@ class RunExecutor:
         self.state.log_tail = None
         self.state.exit_status = None
         self._record(host=socket.gethostname(), job_id=_job_id())
-        t0 = time.monotonic()
+        t0, cpu0 = time.monotonic(), _children_cpu_s()
         previous = {s: signal.signal(s, _raise_interrupted) for s in (signal.SIGTERM,)}
         try:
             env = self._environment()
@@ -241,6 +265,7 @@ class RunExecutor:
             for s, handler in previous.items():
                 signal.signal(s, handler)
             self.state.wall_time_s += time.monotonic() - t0
+            _add_cpu_time(self.run_dir, _children_cpu_s() - cpu0)
             self.state.ended = now_iso()
             self._record()
             if self.campaign is not None:
