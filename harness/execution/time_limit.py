@@ -1,0 +1,50 @@
+"""The Slurm time limit of a run from the cost model (README "Cost model"): the
+predicted wall time times a safety factor, never below a floor, rounded up to
+whole minutes, so that a run is not killed by its own limit."""
+
+from __future__ import annotations
+
+import math
+from typing import Any
+
+from harness.cost_model import CostCoefficients, Work, predicted_wall_s
+
+# 3, not 1.5: the calibration's short smoke runs under-predict a developed fluidized
+# bed (more contacts, faster bubbles: more DEM work and gas steps). The only long run
+# measured here, the Muller validation run U0.9 (README "Cost model"), took 2.2x its
+# prediction at its load; 3 covers that with a 1.35 margin.
+SAFETY_FACTOR = 3.0
+FLOOR_S = 15 * 60.0
+
+
+def format_time_limit(seconds: float) -> str:
+    """Slurm's [D-]HH:MM:SS, rounded up to the minute."""
+    minutes = math.ceil(seconds / 60.0)
+    days, rest = divmod(minutes, 24 * 60)
+    hours, mins = divmod(rest, 60)
+    hms = f"{hours:02d}:{mins:02d}:00"
+    return f"{days}-{hms}" if days else hms
+
+
+def time_limit_s(estimate_s: float, safety: float = SAFETY_FACTOR, floor_s: float = FLOOR_S) -> float:
+    if safety < 1.0:
+        raise ValueError(f"--time-safety {safety:g}: must be at least 1 (a limit below the estimate kills the run)")
+    return max(floor_s, safety * estimate_s)
+
+
+def manifest_estimate_s(manifest: dict[str, Any], c: CostCoefficients) -> float:
+    """A run's wall time on its ranks: priced again with coefficients c from what
+    run.json says it steps (estimated_steps, written by `harness generate`), else the
+    estimate recorded in it (estimated_wall_s, or estimated_cost_s over its ranks)."""
+    ranks = int(manifest.get("np") or 1)
+    steps = manifest.get("estimated_steps")
+    if isinstance(steps, dict):
+        w = Work(solver=str(manifest["solver"]), np=ranks, n_particles=int(manifest["n_particles"]),
+                 n_cells=int(manifest["n_cells"]), n_dem_steps=float(steps["dem"]), n_gas_steps=float(steps["gas"]))
+        return predicted_wall_s(c, w)
+    for key, divisor in (("estimated_wall_s", 1), ("estimated_cost_s", ranks)):
+        value = manifest.get(key)
+        if isinstance(value, (int, float)) and value > 0:
+            return float(value) / divisor
+    raise ValueError(f"run {manifest.get('case')}/{manifest.get('run_id')}: run.json has no cost estimate "
+                     "(estimated_steps, estimated_wall_s or estimated_cost_s): give --time HH:MM:SS")
