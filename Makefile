@@ -44,14 +44,18 @@ test-fast:
 	$(VENV)/bin/python -m pytest -m "$(FAST_MARKERS)" -n $(FAST_WORKERS) $(PYTEST_ARGS)
 
 ## report: run the $(TIER) campaign, post-process it and write the report
+## (harness pipeline: harness/pipeline/driver.py; VERIFY=0 skips the physics verification)
+VERIFY      ?= 1
+NO_VERIFY    = $(if $(filter 0,$(VERIFY)), --no-verify)
 report:
-	report/campaign.sh $(TIER) $(SCHEDULER) print
+	$(HARNESS) pipeline $(TIER) --scheduler $(SCHEDULER) --on-regression print$(NO_VERIFY)
 
+## nightly: the nightly tier in $(NIGHTLY_ROOT)/<date>-<commit>/; exit status = verdict
 nightly:
-	report/campaign.sh nightly $(SCHEDULER) exit
+	$(HARNESS) pipeline nightly --scheduler $(SCHEDULER) --on-regression exit$(NO_VERIFY)
 
 release:
-	report/campaign.sh release slurm exit-if-baseline
+	$(HARNESS) pipeline release --scheduler slurm --on-regression exit-if-baseline$(NO_VERIFY)
 
 bench:
 	$(HARNESS) bench --json bench.json

@@ -25,6 +25,7 @@ SUBCOMMANDS: tuple[str, ...] = (
     "report",
     "compare",
     "history",
+    "pipeline",
 )
 
 

@@ -39,7 +39,7 @@ def test_timer_units_pass_systemd_analyze_and_run_make_nightly(tmp_path: Path) -
     # What that command runs: make's dry run of the nightly target.
     dry = subprocess.run([exec_start[0], "-n", *exec_start[1:]], capture_output=True, text=True, timeout=60)
     assert dry.returncode == 0, dry.stderr
-    assert "report/campaign.sh nightly local exit" in dry.stdout
+    assert re.search(r"^\S*harness pipeline nightly --scheduler local --on-regression exit$", dry.stdout, re.M), dry.stdout
     # The calendar expression is a real one: systemd computes its next elapse.
     cal = subprocess.run(["systemd-analyze", "calendar", "*-*-* 01:00:00"], capture_output=True, text=True, timeout=60)
     assert cal.returncode == 0 and "Next elapse" in cal.stdout

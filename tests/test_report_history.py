@@ -9,11 +9,13 @@ import re
 import shutil
 import subprocess
 import sys
+from collections.abc import Sequence
 from datetime import date, timedelta
 from pathlib import Path
 
 import pytest
 
+from harness.pipeline.driver import resolve, run_pipeline
 from harness.pipeline.history import Headline, NightEntry, RunEntry, append_entry
 from report.build import build_report
 from report.history import read_history
@@ -167,26 +169,22 @@ def test_pdf_has_the_history_chapter_or_says_there_is_none(nightly: Path, tmp_pa
     assert "No history: this campaign is not a nightly one" in words and "the option --history FILE" in words
 
 
-@pytest.mark.timeout(120)
 def test_nightly_pipeline_appends_the_night_before_its_report(tmp_path: Path) -> None:
-    """report/campaign.sh run against logging stand-ins of the venv's commands: the
-    night is post-processed and appended to the history before `harness report`, so
-    its own report's trends end with it."""
-    repo = tmp_path / "repo"
-    (repo / "report").mkdir(parents=True)
-    shutil.copy(Path(__file__).resolve().parent.parent / "report" / "campaign.sh", repo / "report" / "campaign.sh")
-    bin_dir = repo / ".venv" / "bin"
-    bin_dir.mkdir(parents=True)
-    log = tmp_path / "calls.log"
-    for name in ("harness", "python"):
-        stub = bin_dir / name
-        stub.write_text(f'#!/bin/sh\necho "{name} $*" >> "{log}"\nexit 0\n')
-        stub.chmod(0o755)
-    proc = subprocess.run(["bash", str(repo / "report" / "campaign.sh"), "nightly", "local", "print"],
-                          capture_output=True, text=True, timeout=60, cwd=repo,
-                          env={"PATH": "/usr/bin:/bin", "VERIFY": "0", "NIGHTLY_ROOT": str(tmp_path / "nightly")})
-    assert proc.returncode == 0, proc.stderr
-    calls = [line.split()[:3] for line in log.read_text().splitlines()]
-    order = [c if c[0] == "python" else c[:2] for c in calls]
-    assert order == [["harness", "run"], ["python", "-m", "postproc"],
-                     ["python", "-m", "harness.pipeline.history"], ["harness", "report"]], calls
+    """The pipeline driver (harness pipeline nightly) with a runner that logs each
+    stage's command: the night is post-processed and appended to the history before
+    `harness report`, so its own report's trends end with it."""
+    calls: list[list[str]] = []
+
+    def logged(argv: Sequence[str]) -> int:
+        calls.append(list(argv))
+        return 0
+
+    baseline = tmp_path / "baseline.json"
+    baseline.write_text("{}")
+    pipeline = resolve("nightly", "local", "print", root=tmp_path / "nightly", baseline=baseline, verify=False)
+    assert pipeline.campaign.parent == tmp_path / "nightly"
+    assert run_pipeline(pipeline, run=logged) == 0
+    order = [c[2:4] if c[2] == "harness" else c[2:3] for c in calls]
+    assert order == [["harness", "run"], ["harness", "compare"], ["postproc"],
+                     ["harness.pipeline.history"], ["harness", "report"]], calls
+    assert calls[3][3:] == [str(pipeline.campaign), "--verdict-status", "0"]

@@ -1,4 +1,4 @@
-"""Wait for a submitted campaign to finish (used by `make report SCHEDULER=slurm`).
+"""Wait for a submitted campaign to finish (the pipeline's wait stage, `harness pipeline TIER --scheduler slurm`).
 
     python -m harness.execution.wait CAMPAIGN_DIR [--timeout SECONDS] [--poll SECONDS]
 

@@ -23,9 +23,12 @@ def make_standin_run(
     solver_args: list[str] | None = None,
     np: int = 1,
     tier: str = "smoke",
+    averaging: dict[str, float] | None = None,
 ) -> Path:
     """Write ``<campaign>/<case>/<run_id>/`` with run.json, system/controlDict and a
-    prepare step; the stand-in runs ``end_time / delta_t`` steps."""
+    prepare step; the stand-in runs ``end_time / delta_t`` steps. With ``averaging``
+    (run.json's protocol: discard, batch_length, n_batches) postproc averages its
+    monitors into quantities."""
     run_dir = Path(campaign) / case / run_id
     (run_dir / "system").mkdir(parents=True, exist_ok=True)
     monitor_intervals = monitor_intervals or {"probe": 0.02, "bed": 0.05}
@@ -44,12 +47,14 @@ def make_standin_run(
         },
         "monitors": [
             {"name": name, "type": "gasVolumeFraction", "file": f"monitors/{name}.csv",
-             "interval": interval}
+             "interval": interval, "x_centres": [0.01, 0.03]}  # the stand-in's two boxes
             for name, interval in monitor_intervals.items()
         ],
         "estimated_cost_s": end_time / delta_t * step_sleep,
         "expected_outputs": [f"monitors/{name}.csv" for name in monitor_intervals] + ["timing.json"],
     }
+    if averaging is not None:
+        run["averaging"] = averaging
     (run_dir / "run.json").write_text(json.dumps(run, indent=2))
     (run_dir / "system" / "controlDict").write_text(
         "application standinFoam;\nstartFrom latestTime;\nstartTime 0;\nstopAt endTime;\n"

@@ -118,7 +118,8 @@ def main(argv: list[str] | None = None) -> int:
         path = case / monitor["file"]
         path.parent.mkdir(parents=True, exist_ok=True)
         if not path.exists() or path.stat().st_size == 0:
-            path.write_text("time,value_0,value_1\n")
+            # The gasVolumeFraction layout of harness/RUN_FOLDER.md (two boxes)
+            path.write_text("time,eps_0,eps_1\n")
 
     t_wall = time.monotonic()
     started_epoch = time.time()
