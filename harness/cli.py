@@ -26,6 +26,7 @@ SUBCOMMANDS: tuple[str, ...] = (
     "report",
     "compare",
     "history",
+    "pipeline",
 )
 
 
