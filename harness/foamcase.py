@@ -38,11 +38,13 @@ def write_foam_file(path: Path, content: DictProxy, cls: str = "dictionary", loc
 
 def decomposition(np_: int, r: ResolvedRun) -> tuple[int, int, int]:
     """Split across the width (x) first: beds sit at the bottom, so a split in y would
-    leave the particles on one rank; then across the depth."""
+    leave the particles on one rank; then across the depth. px must divide the x cells
+    and pz the z cells (the solver's aligned-decomposition check, coupling/README.md
+    "Parallel design"): Goldschmidt's 40 x 4 cells on 16 ranks is 8 x 1 x 2, not 16 x 1 x 1."""
     nx = sum(s[2] for s in r.x_segments)
     nz = sum(s[2] for s in r.z_segments)
     for px in range(min(np_, nx), 0, -1):
-        if np_ % px == 0 and np_ // px <= nz:
+        if np_ % px == 0 and nx % px == 0 and nz % (np_ // px) == 0:
             return px, 1, np_ // px
     return 1, np_, 1
 

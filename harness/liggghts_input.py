@@ -28,7 +28,10 @@ def liggghts_script(r: ResolvedRun) -> str:
         "newton          off",
         "communicate     single vel yes",
         "units           si",
-        "processors      ${px} ${py} ${pz}",
+        # map xyz: rank = i + px (j + py k), x fastest, as OpenFOAM's simple decomposition;
+        # the default (MPI Cartesian, z fastest) puts the sub-boxes of a 2-D or 3-D grid on
+        # other ranks than the cells (the solver stops: decompositions not aligned)
+        "processors      ${px} ${py} ${pz} map xyz",
         'if "${restarted} == 1" then "read_restart ${restart}" else "read_data particles.data"',
         f"neighbor        {neighbor_skin(r):.6g} bin",
         "neigh_modify    delay 0",

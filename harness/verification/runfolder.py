@@ -122,7 +122,7 @@ boundary        f f f
 newton          off
 communicate     single vel yes
 units           si
-processors      ${{px}} ${{py}} ${{pz}}
+processors      ${{px}} ${{py}} ${{pz}} map xyz
 if "${{restarted}} == 1" then "read_restart ${{restart}}" else "read_data particles.data"
 neighbor        {skin:.10g} bin
 neigh_modify    delay 0
