@@ -26,7 +26,21 @@ from harness.verification.liggghts import run_liggghts
 from harness.verification.runfolder import write_run_folder
 from harness.verification.solver import _run_logged, solver_path
 
-GRID = {1: (1, 1, 1), 2: (2, 1, 1)}
+
+
+def processor_grid(np_: int, nx: int, nz: int) -> tuple[int, int, int]:
+    """(px, 1, pz) with px | nx and pz | nz, px as large as possible: beds sit at the
+    bottom, so the split is across the width first, then the depth (the rule of
+    harness.foamcase.decomposition)."""
+    for px in range(min(np_, nx), 0, -1):
+        if np_ % px == 0 and nx % px == 0 and nz % (np_ // px) == 0:
+            return px, 1, np_ // px
+    raise ValueError(f"no (px 1 pz) grid of {np_} ranks divides {nx} x {nz} cells")
+
+
+def grid(np_: int) -> tuple[int, int, int]:
+    """Processor grid of the bench bed."""
+    return processor_grid(np_, bed.BOX.nx, bed.BOX.nz)
 
 
 @dataclass
@@ -85,16 +99,21 @@ def coupled(work: Path, positions: np.ndarray, sim_time: float, np_: int) -> Leg
     from its timing.json."""
     folder = work / f"coupled_np{np_}"
     shutil.rmtree(folder, ignore_errors=True)
-    write_run_folder(folder, bed.bench_case(positions, sim_time, GRID[np_]), f"bench_np{np_}")
-    # Mesh generation and decomposition are not timed, as for the gas-alone and
-    # DPMFoam legs (about 1 s of the 2-rank leg): the solver process is.
+    write_run_folder(folder, bed.bench_case(positions, sim_time, grid(np_)), f"bench_np{np_}")
+    return coupled_in(folder, sim_time, np_, f"coupled np{np_}")
+
+
+def coupled_in(folder: Path, sim_time: float, np_: int, label: str) -> LegResult:
+    """cfdDemFoam in a written run folder: its run.json prepare commands (mesh
+    generation and decomposition, not timed, as for the gas-alone and DPMFoam legs:
+    about 1 s of the 2-rank leg), then its solve command, timed."""
     solver_path()
     manifest = json.loads((folder / "run.json").read_text())
     for cmd in manifest["commands"]["prepare"]:
-        _run_logged(cmd, folder, folder / f"log.{cmd[0]}", None, 120.0, cmd[0])
+        _run_logged(cmd, folder, folder / f"log.{cmd[0]}", None, 600.0, cmd[0])
     (solve,) = manifest["commands"]["solve"]
     with _Usage() as usage:
-        _run_logged(solve, folder, folder / "log.cfdDemFoam", sim_time, 900, f"coupled np{np_}")
+        _run_logged(solve, folder, folder / "log.cfdDemFoam", sim_time, 7200, label)
     timing = json.loads((folder / "timing.json").read_text())
     return LegResult(
         "coupled", np_, sim_time, usage.wall_s, dem_steps=int(timing["n_dem_steps"]),
@@ -107,10 +126,10 @@ def dem_alone(work: Path, positions: np.ndarray, sim_time: float, np_: int) -> L
     """(b) LIGGGHTS alone: the same in.liggghts, particles, contacts and DEM step, no gas."""
     folder = work / f"dem_alone_np{np_}"
     shutil.rmtree(folder, ignore_errors=True)
-    case = bed.bench_case(positions, sim_time, GRID[np_])
+    case = bed.bench_case(positions, sim_time, grid(np_))
     write_run_folder(folder, case, f"dem_np{np_}")
     n_steps = int(round(sim_time / case.dem_time_step))
-    px, py, pz = GRID[np_]
+    px, py, pz = grid(np_)
     (folder / "in.dem_alone").write_text(
         f"variable px index {px}\nvariable py index {py}\nvariable pz index {pz}\n"
         "variable restart index none\nvariable restarted index 0\n"
@@ -135,7 +154,7 @@ def gas_alone(work: Path, sim_time: float, gas_steps: int, np_: int) -> LegResul
     same PIMPLE settings and fixed step sim_time/gas_steps, empty column at U."""
     folder = work / f"gas_alone_np{np_}"
     shutil.rmtree(folder, ignore_errors=True)
-    case = bed.bench_case(np.zeros((0, 3)), sim_time, GRID[np_])
+    case = bed.bench_case(np.zeros((0, 3)), sim_time, grid(np_))
     write_run_folder(folder, case, f"gas_np{np_}")
     dt = sim_time / gas_steps
     ctrl = folder / "system/controlDict"
@@ -166,7 +185,7 @@ def dpmfoam(work: Path, positions: np.ndarray, sim_time: float, np_: int) -> Leg
     """(d) OpenFOAM's DPMFoam (Debian /usr/bin/DPMFoam) on the same bed."""
     folder = work / f"dpmfoam_np{np_}"
     shutil.rmtree(folder, ignore_errors=True)
-    info = write_dpmfoam_case(folder, positions, sim_time, GRID[np_])
+    info = write_dpmfoam_case(folder, positions, sim_time, grid(np_))
     _foam(["blockMesh"], folder, "log.blockMesh")
     if np_ > 1:
         _foam(["decomposePar", "-force"], folder, "log.decomposePar")

@@ -58,11 +58,30 @@ def _ratio(a: float | None, b: float | None) -> float | None:
     return None if a is None or b is None or b == 0 else a / b
 
 
+COMPARISON_RANKS = (1, 2)  # the legs against LIGGGHTS alone, the gas alone and DPMFoam
+
+
 def run_bench(work: Path, sim_time: float, dpmfoam_time: float, ranks: tuple[int, ...] = (1, 2),
-              log: Callable[[str], None] = print) -> dict[str, object]:
+              log: Callable[[str], None] = print, scaling_beds: tuple[str, ...] = (),
+              goldschmidt_time: float = 2e-3, repeat: int = 1, comparison: bool = True) -> dict[str, object]:
+    """The comparison legs (coupled, DEM alone, gas alone, DPMFoam) at the rank counts
+    of `ranks` in COMPARISON_RANKS (unless comparison is False), then the strong-scaling
+    legs of harness.benchmark.scaling on `scaling_beds` at every rank count of `ranks`."""
     start = time.monotonic()
     load_start = os.getloadavg()
     work.mkdir(parents=True, exist_ok=True)
+    figures: dict[str, object] = {}
+    if scaling_beds:
+        from harness.benchmark.scaling import run_scaling
+
+        figures["scaling"] = run_scaling(work, scaling_beds, ranks, sim_time, goldschmidt_time, repeat, log)
+    ranks = tuple(n for n in ranks if n in COMPARISON_RANKS) if comparison else ()
+    if not ranks:
+        figures["bench_wall_s"] = time.monotonic() - start
+        figures["load_average_1min"] = {"start": load_start[0], "end": os.getloadavg()[0], "cpus": os.cpu_count()}
+        figures["notes"] = ["comparison legs not run (--scaling-only, or no rank count among "
+                            f"{', '.join(map(str, COMPARISON_RANKS))})"]
+        return figures
     positions = bed.settled_bed(log)
     notes: list[str] = [
         f"bed: {bed.N_PARTICLES} particles, settled {bed.SETTLE_TIME} s by LIGGGHTS alone (cached in .cache/bench)",
@@ -108,7 +127,6 @@ def run_bench(work: Path, sim_time: float, dpmfoam_time: float, ranks: tuple[int
     def sps(key: str) -> float | None:
         return results[key].s_per_s if key in results else None
 
-    figures: dict[str, object] = {}
     for n in ranks:
         a, b, c, d = (sps(f"{k}_np{n}") for k in ("coupled", "dem_alone", "gas_alone", "dpmfoam"))
         figures[f"coupled_np{n}_s_per_s"] = a
