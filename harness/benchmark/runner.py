@@ -64,9 +64,9 @@ COMPARISON_RANKS = (1, 2)  # the legs against LIGGGHTS alone, the gas alone and 
 def run_bench(work: Path, sim_time: float, dpmfoam_time: float, ranks: tuple[int, ...] = (1, 2),
               log: Callable[[str], None] = print, scaling_beds: tuple[str, ...] = (),
               goldschmidt_time: float = 2e-3, repeat: int = 1, comparison: bool = True) -> dict[str, object]:
-    """The comparison legs (coupled, DEM alone, gas alone, DPMFoam) at the rank counts
-    of `ranks` in COMPARISON_RANKS (unless comparison is False), then the strong-scaling
-    legs of harness.benchmark.scaling on `scaling_beds` at every rank count of `ranks`."""
+    """The strong-scaling legs of harness.benchmark.scaling on `scaling_beds` at every
+    rank count of `ranks`, then the comparison legs (coupled, DEM alone, gas alone,
+    DPMFoam) at the rank counts of `ranks` in COMPARISON_RANKS (unless comparison is False)."""
     start = time.monotonic()
     load_start = os.getloadavg()
     work.mkdir(parents=True, exist_ok=True)

@@ -144,7 +144,7 @@ def scaling_row(r: legs.LegResult, serial: legs.LegResult | None, cores: int) ->
             # (halo exchange, reductions, spinning at waits); independent of how many
             # cores the machine lent, so it means something on a loaded machine too
             row["cpu_ratio"] = cpu_n / cpu_1
-        row["same_as_serial"] = same_bed(r.extra.get("final_heights", {}), serial.extra.get("final_heights", {}))  # type: ignore[arg-type]
+        row["same_as_serial"] = None if serial is r else same_bed(r.extra.get("final_heights", {}), serial.extra.get("final_heights", {}))  # type: ignore[arg-type]
     return row
 
 
