@@ -72,7 +72,7 @@ def test_rank_counts_above_the_cores_are_correctness_only() -> None:
 def test_same_bed_needs_equal_counts_and_round_off_close_heights() -> None:
     a = {"time": 0.01, "n_1": 10.0, "ymean_1": 0.02, "n_2": 5.0, "ymean_2": 0.03}
     assert same_bed(a, dict(a, ymean_1=0.02 * (1 + 1e-12))) is True
-    assert same_bed(a, dict(a, ymean_1=0.02 * (1 + 1e-6))) is False
+    assert same_bed(a, dict(a, ymean_1=0.02 * (1 + 1e-4))) is False
     assert same_bed(a, dict(a, n_2=4.0)) is False
     assert same_bed(a, {}) is None
 

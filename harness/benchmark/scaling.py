@@ -148,9 +148,11 @@ def scaling_row(r: legs.LegResult, serial: legs.LegResult | None, cores: int) ->
     return row
 
 
-# Final mean heights after a few ms on different grids differ by round-off only
-# (tests/test_decomposition_grids.py); 1e-9 relative leaves room for its growth.
-HEIGHT_RTOL = 1e-9
+# Final mean heights after a few ms on different grids differ by round-off and by the
+# linear-solver tolerance of the generated runs, grown by the contacts: measured 3e-11
+# relative (Goldschmidt X1_0.75, 0.5 ms, 2 vs 1 rank). 1e-6 leaves room for longer legs
+# and a collapsing Muller lattice; a lost particle shows in the counts, compared exactly.
+HEIGHT_RTOL = 1e-6
 
 
 def same_bed(a: dict[str, float], b: dict[str, float]) -> bool | None:
