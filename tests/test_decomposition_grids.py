@@ -19,8 +19,11 @@ relative, bed void fraction 2.2e-14, inlet pressure 5.8e-12, particle volume
 particle quantities and 1e-9 for the pressure (about 100x and more above the
 measured, far below any physical difference: a particle lost at a rank boundary
 changes the volume by 1e-3, a wrong grid order stops the solver). The 2 2 2 run
-could not be measured on the development machine (8 ranks on 2 cores under a load
-of 30 advanced 4 % in 20 min); it runs the same code path with one more split.
+could not be measured on the development machine: 8 ranks on its 2 cores, under a
+load of 25-30 from other work, advanced 4 % in 20 min, each rank waiting in the
+allreduce of the PCG that solves GAMG's coarsest level to 1e-13 (every iteration a
+global reduction, each one waiting for 8 ranks to be scheduled); it runs the same
+code path as 2 2 1 with one more split.
 Particle count is an integer (exact); the total mass is n_1 m_1 + n_2 m_2 with the
 two densities chosen apart, so a lost, duplicated or re-typed particle changes it.
 """
