@@ -13,17 +13,16 @@ Why round-off tolerances hold: the linear solvers run to 1e-13 with relTol 0
 the summation order of ghost forces and of parallel reductions; over 10 ms (100
 collision times) of a loose random packing that has not yet collapsed, round-off
 is not amplified chaotically (check 7 saw that only after ~30 ms of a collapsing
-bed). Measured, 2 2 1 vs 1 1 1, every sample of the run: mean heights 1.2e-15
-relative, bed void fraction 2.2e-14, inlet pressure 5.8e-12, particle volume
-9.5e-15 (the mean heights move by 0.4 mm meanwhile). Tolerances: 1e-12 for the
-particle quantities and 1e-9 for the pressure (about 100x and more above the
-measured, far below any physical difference: a particle lost at a rank boundary
-changes the volume by 1e-3, a wrong grid order stops the solver). The 2 2 2 run
-could not be measured on the development machine: 8 ranks on its 2 cores, under a
-load of 25-30 from other work, advanced 4 % in 20 min, each rank waiting in the
-allreduce of the PCG that solves GAMG's coarsest level to 1e-13 (every iteration a
-global reduction, each one waiting for 8 ranks to be scheduled); it runs the same
-code path as 2 2 1 with one more split.
+bed). Measured vs 1 1 1, every sample of the run, 2 2 1 / 2 2 2: mean heights 1.2e-15 /
+1.2e-15 relative, bed void fraction 2.2e-14 / 9.0e-15, inlet pressure 5.8e-12 /
+3.8e-12, particle volume 9.5e-15 / 9.5e-15 (the mean heights move by 0.4 mm
+meanwhile). Tolerances: 1e-12 for the particle quantities and 1e-9 for the pressure
+(about 100x and more above the measured, far below any physical difference: a
+particle lost at a rank boundary changes the volume by 1e-3, a wrong grid order stops
+the solver). Run time: 1 rank 11 s; 2 2 2 took 490 s on the development machine
+under a load of 25-30 from other work (each rank waits in the allreduce of the PCG
+that solves GAMG's coarsest level to 1e-13, every iteration a global reduction
+waiting for 8 ranks to be scheduled); on an idle 2-core machine it is much shorter.
 Particle count is an integer (exact); the total mass is n_1 m_1 + n_2 m_2 with the
 two densities chosen apart, so a lost, duplicated or re-typed particle changes it.
 """
