@@ -1,6 +1,6 @@
 """Agreement of simulated profiles and curves with the experimental data.
 
-DESIGN.md section 6: interpolate the simulated profile to the experimental abscissae,
+postproc/RESULTS.md, "Experiment block": interpolate the simulated profile to the experimental abscissae,
 then report the RMS difference, the mean bias (simulation minus experiment) and the
 share of experimental points inside the simulated 95 % CI band.
 

@@ -264,7 +264,7 @@ def indexed_columns(frame: pd.DataFrame, prefix: str) -> list[str]:
 def velocity_with_empty_as_nan(frame: pd.DataFrame, component: str = "uy") -> tuple[list[str], FloatArray]:
     """Box velocities (n_samples, n_boxes) with samples of boxes holding no particle set to nan.
 
-    A box with n_k = 0 has no velocity: it is missing (DESIGN.md section 6), whatever
+    A box with n_k = 0 has no velocity: it is missing (postproc/RESULTS.md, `n_excluded_empty`), whatever
     number the solver wrote there.
     """
     cols = indexed_columns(frame, component)

@@ -1,6 +1,6 @@
 """Non-overlapping batch means (NOBM) with Student-t 95 % confidence intervals.
 
-DESIGN.md section 6 and the report's chapter 2 (NOBM with a Student-t coefficient,
+The report's chapter 2 (NOBM with a Student-t coefficient,
 its reference [31]): drop the start-up time, split the rest into B equal batches by
 time, take the mean of each batch, and report the mean of the batch means with the
 half-width t(0.975, B - 1) s_B / sqrt(B), s_B the sample standard deviation of the
@@ -24,7 +24,7 @@ FloatArray = NDArray[np.float64]
 
 CONFIDENCE = 0.95
 # Fewer batches than this make the t interval wide and the variance estimate itself
-# unreliable (DESIGN.md section 6 asks for a warning below 10).
+# unreliable (postproc/RESULTS.md: a warning below 10).
 MIN_BATCHES = 10
 # One-sided level of the batch-independence test below.
 INDEPENDENCE_TEST_ALPHA = 0.05

@@ -30,7 +30,7 @@ SCHEMA = 1
 METHODS = {
     "nobm": "drop averaging.discard, split the next n_batches x batch_length seconds into equal batches by time, "
             "mean of each batch over its valid samples; report the mean of batch means and the half-width "
-            "t(0.975, B-1) s_B/sqrt(B) over the B batches with data (DESIGN.md section 6)",
+            "t(0.975, B-1) s_B/sqrt(B) over the B batches with data (report chapter 2)",
     "fluctuation": "statistic 'std': per batch the sample standard deviation of the monitor-averaged value, "
                    "then NOBM over the batch standard deviations",
     "missing_samples": "nan samples (no particle in the region; n_k == 0) are excluded and counted in n_excluded_empty",
@@ -130,7 +130,7 @@ def _particle_velocity(manifest, monitor, frame, protocol, taken):
     variants = [("particle_vertical_velocity", "mean", None), ("particle_vertical_velocity_std", "std", None)]
     if counts is not None:
         # Closer to PEPT (one tracer averaged over its visits, report chapter 4 and
-        # DESIGN.md section 6): every particle present counts once, so a sample weighs
+        # postproc/RESULTS.md, particleVelocity): every particle present counts once, so a sample weighs
         # as many particles as were in the box.
         variants.append(("particle_vertical_velocity_visit_weighted", "mean", counts))
     out = []

@@ -190,7 +190,7 @@ def test_tiers(specs: dict[str, CaseSpec]) -> None:
 
 
 def test_nightly_tier_fits_two_hours_on_two_cores(specs: dict[str, CaseSpec]) -> None:
-    """DESIGN.md section 5: the whole nightly tier fits 2 hours on 2 cores (by the
+    """README.md, "Tiers": the whole nightly tier fits 2 hours on 2 cores (by the
     cost model of harness/derived.py, whose constant is calibrated by `harness bench`)."""
     nightly_cost = sum(r.estimated_cost_s for s in specs.values() for r in runs_of_tier(s, "nightly"))
     assert nightly_cost / 2 < 2 * 3600

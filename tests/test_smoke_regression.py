@@ -1,4 +1,4 @@
-"""Regression against the committed smoke baseline, for real (DESIGN.md section 8).
+"""Regression against the committed smoke baseline, for real (README.md, "Regression against a baseline").
 
 The Müller smoke runs are rerun with the solver built here and compared with
 cases/baselines/smoke/results.json: an unchanged tree passes; a baseline quantity

@@ -11,7 +11,7 @@ d = 0.1 mm, rho = 1000 kg/m^3 (Re ~ 2: the Wen-Yu branch with its Re^0.687 term,
 a relaxation time of ~0.03 s, so 0.2 s of fall is > 6 relaxation times). The
 reference solves drag = (rho_p - rho_g) V_p g, the pressure-gradient force of
 hydrostatic gas being the buoyancy, at the volume fraction of the particle's cell
-eps = 1 - V_p / V_cell (DESIGN.md section 4 drag, scipy brentq).
+eps = 1 - V_p / V_cell (coupling/README.md, "Equations as implemented", drag: Gidaspow 1994; scipy brentq).
 """
 
 from __future__ import annotations

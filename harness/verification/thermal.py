@@ -48,7 +48,7 @@ KINETICS_TOL = 0.01
 MASS_TOL = 1e-8
 
 
-# --- closures (pure functions, DESIGN.md section 4) --------------------------------------
+# --- closures (pure functions, coupling/README.md "Thermal and reacting coupling") ---
 
 
 def gunn_nusselt(eps: float, re: float, pr: float) -> float:
