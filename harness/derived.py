@@ -13,6 +13,7 @@ from typing import Any
 
 import numpy as np
 
+from harness.particle_physics import lattice_axis, normal_stiffness, pair_damping, particle_mass, reduced_mass, sphere_volume
 from harness.specs import TIERS, CaseSpec, LatticeBed, RandomBed, SpecError, Tier, is_close
 
 # DEM cost model: seconds per particle per DEM step on one core, coupling included
@@ -28,34 +29,7 @@ MIN_CFD_STEPS = 60  # maxDeltaT <= end_time / this, so every run has >= 50 CFD s
 DEFAULT_MAX_DELTA_T = 1e-3
 
 
-# --- contact (report eq. 2) -----------------------------------------------------------
-
-
-def particle_mass(diameter: float, density: float) -> float:
-    return density * math.pi / 6.0 * diameter**3
-
-
-def reduced_mass(m_i: float, m_j: float | None) -> float:
-    """m_i m_j / (m_i + m_j); a wall (m_j None) has infinite mass, so m_i."""
-    return m_i if m_j is None else m_i * m_j / (m_i + m_j)
-
-
-def normal_stiffness(m_eff: float, restitution: float, collision_time: float) -> float:
-    """k_n giving contact duration tau for the linear spring-dashpot: from eq. 2 with
-    eta_n = 2 sqrt(m k) (-ln e) / sqrt(pi^2 + ln^2 e):  k_n = m (pi^2 + ln^2 e) / tau^2."""
-    ln_e = math.log(restitution)
-    return m_eff * (math.pi**2 + ln_e**2) / collision_time**2
-
-
-def normal_damping(m_eff: float, k_n: float, restitution: float) -> float:
-    """eta_n for restitution e of a pair with effective mass m_eff (eq. 2 inverted)."""
-    ln_e = math.log(restitution)
-    return 2.0 * math.sqrt(m_eff * k_n) * (-ln_e) / math.sqrt(math.pi**2 + ln_e**2)
-
-
-def collision_time(m_eff: float, k_n: float, eta_n: float) -> float:
-    """Report eq. 2."""
-    return math.pi / math.sqrt(k_n / m_eff - (eta_n / (2.0 * m_eff)) ** 2)
+# --- contact (report eq. 2, harness.particle_physics) ------------------------------------
 
 
 @dataclass(frozen=True)
@@ -83,19 +57,8 @@ def contact_table(spec: CaseSpec) -> ContactTable:
         mu[i, j] = mu[j, i] = pair.friction
     a, b = (t - 1 for t in c.reference_pair)
     k_n = normal_stiffness(reduced_mass(masses[a], masses[b]), e[a, b], c.collision_time)
-    eta = np.zeros((n, n))
-    gamma = np.zeros((n, n))
-    for i in range(n):
-        for j in range(n):
-            if i == wall and j == wall:
-                eta[i, j] = 0.0  # wall-wall never meets; LIGGGHTS still wants a value
-                e[i, j] = 1.0
-                continue
-            mi = masses[i] if i != wall else None
-            mj = masses[j] if j != wall else None
-            m_eff = reduced_mass(mi, mj) if mi is not None else reduced_mass(mj, None)  # type: ignore[arg-type]
-            eta[i, j] = normal_damping(m_eff, k_n, e[i, j])
-            gamma[i, j] = eta[i, j] / m_eff
+    eta, gamma = pair_damping(masses, e, k_n)
+    e[wall, wall] = 1.0  # wall-wall never meets; LIGGGHTS still wants a value
     kn = np.full((n, n), k_n)
     return ContactTable(
         k_n=kn,
@@ -140,18 +103,6 @@ def ideal_gas_density(pressure: float, molar_mass: float, temperature: float) ->
 
 
 # --- geometry helpers ---------------------------------------------------------------------
-
-
-def lattice_axis(origin: float, spacing: float, length: float, radius: float, top: float | None = None) -> np.ndarray:
-    """Sub-cell centres origin + (i + 1/2) spacing whose sphere lies strictly inside
-    (0, length); with `top`, also centre + radius <= top (the bed surface)."""
-    tol = 1e-9 * length
-    i_max = int(math.ceil((length - origin) / spacing)) + 1
-    c = origin + (np.arange(i_max) + 0.5) * spacing
-    keep = (c - radius > tol) & (c + radius < length - tol)
-    if top is not None:
-        keep &= c + radius <= top + tol
-    return c[keep]
 
 
 def split_axis(length: float, n_cells: int, cuts: list[float]) -> list[tuple[float, float, int]]:
@@ -383,7 +334,7 @@ def resolve_run(spec: CaseSpec, tier_name: str, run_index: int, seed_index: int 
         small, large = spec.particles
         n1, n2 = goldschmidt_counts(cond.X_small, bed.packing_fraction, Lx, h, Lz, small.diameter, large.diameter)
         type_counts = [n1, n2]
-        solid = sum(n * math.pi / 6 * p.diameter**3 for n, p in zip(type_counts, spec.particles))
+        solid = sum(n * sphere_volume(p.diameter) for n, p in zip(type_counts, spec.particles))
         if solid / (Lx * Ly * Lz) > 0.3:
             raise SpecError("", "initial_bed", f"random bed fills {solid / (Lx * Ly * Lz):.2f} of the domain; random placement needs < 0.3")
         seed = spec.seeds[seed_index]

@@ -269,7 +269,7 @@ class LatticeBed(_Model):
 
     With `count` (the report's model count) the sites are filled layer by layer from
     the bottom and the filling stops at `count`: full layers, then one partly filled
-    layer whose sites are spread evenly over it (harness/seeding.py). Without it every
+    layer whose sites are spread evenly over it (harness/particle_physics.py). Without it every
     site is kept. A tier that reduces the bed (width, depth or height) keeps every
     site of its reduced bed."""
 

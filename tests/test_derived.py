@@ -6,8 +6,8 @@ import math
 
 import pytest
 
-from harness.derived import (collision_time, goldschmidt_counts, lattice_counts, mass_fraction,
-                             particle_mass, reduced_mass, runs_of_tier)
+from harness.derived import goldschmidt_counts, lattice_counts, mass_fraction, runs_of_tier
+from harness.particle_physics import collision_time, particle_mass, reduced_mass
 from harness.spec_files import load_all_specs
 from harness.specs import CaseSpec
 

@@ -17,7 +17,8 @@ import yaml
 
 from harness.toolchain_env import foam_environment
 from harness.generate import generate_campaign, initial_bed, tier_runs, write_run_folder
-from harness.seeding import even_layer_sites, lattice_bed, min_gap, random_bed
+from harness.particle_physics import even_layer_sites
+from harness.seeding import lattice_bed, min_gap, random_bed
 from harness.spec_files import load_all_specs
 from harness.specs import CASES_DIR, CASE_NAMES, TIERS
 

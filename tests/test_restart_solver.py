@@ -45,7 +45,8 @@ from harness.execution.runfolder import gas_roots, latest_written_time, load_run
 from harness.toolchain_env import foam_environment, user_appbin
 from harness.verification import thermal
 from harness.verification.liggghts import ContactSpec, ParticleType
-from harness.verification.runfolder import Box, VerificationCase, lattice_positions, write_run_folder
+from harness.particle_physics import box_lattice
+from harness.verification.runfolder import Box, VerificationCase, write_run_folder
 
 pytestmark = pytest.mark.integration
 
@@ -72,7 +73,7 @@ def _needs(solver: str) -> pytest.MarkDecorator:
 def _bed(ranks: int, monitors: dict[str, dict[str, object]]) -> VerificationCase:
     """75 glass beads of 1 mm on a loose lattice (1.5 d) collapsing in a weak
     upflow: every particle moves and collides within the run."""
-    pos = lattice_positions(BOX, GLASS.diameter, 8e-3, 1.5 * GLASS.diameter)
+    pos = box_lattice(BOX.lx, BOX.lz, GLASS.diameter, 8e-3, 1.5 * GLASS.diameter)
     return VerificationCase(
         box=BOX, types=[GLASS], contact=ContactSpec.from_collision_time(GLASS, TAU_COLL, 0.9, 0.9), tau_coll=TAU_COLL,
         particle_type=np.ones(len(pos), dtype=int), positions=pos,

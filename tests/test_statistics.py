@@ -6,6 +6,7 @@ import numpy as np
 import pytest
 from scipy import signal, stats
 
+from harness.particle_physics import lattice_points, stacked_axis
 from postproc.nobm import AveragingProtocol, batch_index, mean_and_half_width, nobm
 from postproc.replicates import mean_and_ci_over_replicates, replicate_curve
 from postproc.segregation import (
@@ -130,8 +131,9 @@ def test_replicate_curve_uses_shared_times() -> None:
 def column_lattice(width: float, depth: float, diameter: float, y0: float, n_layers: int) -> np.ndarray:
     """Particle centres (x, y, z) of a simple cubic packing of n_layers layers from height y0."""
     nx, nz = int(round(width / diameter)), int(round(depth / diameter))
-    ix, iy, iz = np.meshgrid(np.arange(nx), np.arange(n_layers), np.arange(nz), indexing="ij")
-    return np.column_stack([(ix.ravel() + 0.5) * diameter, y0 + (iy.ravel() + 0.5) * diameter, (iz.ravel() + 0.5) * diameter])
+    r = diameter / 2
+    return lattice_points(stacked_axis(r, diameter, nx), stacked_axis(y0 + r, diameter, n_layers),
+                          stacked_axis(r, diameter, nz))
 
 
 @pytest.mark.parametrize("n_small_layers, n_large_layers", [(10, 18), (50, 6)])

@@ -22,7 +22,7 @@ from pathlib import Path
 import numpy as np
 
 from harness.benchmark import muller as bed
-from harness.verification import references as ref
+from harness.particle_physics import reduced_mass
 from harness.verification.runfolder import write_run_folder
 
 POISSON = 0.35
@@ -40,7 +40,7 @@ def contact_coefficients() -> dict[str, float]:
     wall_youngs = (1.0 - WALL_POISSON**2) / wall_term
     ln_e = math.log(bed.RESTITUTION)
     c_lin = 2.0 * (-ln_e) / math.sqrt(math.pi**2 + ln_e**2)
-    m_pair = ref.effective_mass(m, m)
+    m_pair = reduced_mass(m, m)
     delta_pair = REFERENCE_SPEED * math.sqrt(m_pair / k_n)
     delta_wall = REFERENCE_SPEED * math.sqrt(m / k_n)
     r_min = d / 4.0

@@ -14,6 +14,7 @@ from pathlib import Path
 
 import numpy as np
 
+from harness.particle_physics import centred_axis, lattice_points, stacked_axis
 from harness.toolchain_env import REPO_ROOT
 from harness.verification.liggghts import ContactSpec, ParticleType, material_block, run_liggghts
 from harness.verification.runfolder import Box, VerificationCase, write_run_folder
@@ -39,11 +40,9 @@ def lattice() -> np.ndarray:
     """35 x 8 columns, 33 layers at 1.25 mm, jittered by 2 % of d so that the
     simple-cubic stack does not stay balanced (seeded: reproducible)."""
     s = LATTICE_SPACING
-    xs = 0.5 * (BOX.lx - 34 * s) + s * np.arange(35)
-    zs = 0.5 * (BOX.lz - 7 * s) + s * np.arange(8)
-    ys = 0.5 * PARTICLE.diameter + 0.05e-3 + s * np.arange(33)
-    gx, gy, gz = np.meshgrid(xs, ys, zs, indexing="ij")
-    pos = np.column_stack([gx.ravel(), gy.ravel(), gz.ravel()])
+    xs, zs = centred_axis(BOX.lx, s, 35), centred_axis(BOX.lz, s, 8)
+    ys = stacked_axis(0.5 * PARTICLE.diameter + 0.05e-3, s, 33)
+    pos = lattice_points(xs, ys, zs, order="zyx")
     rng = np.random.default_rng(9240)
     pos[:, [0, 2]] += rng.uniform(-0.02, 0.02, size=(len(pos), 2)) * PARTICLE.diameter
     assert len(pos) == N_PARTICLES

@@ -37,7 +37,8 @@ import pandas as pd
 
 from harness.verification.liggghts import ContactSpec, ParticleType
 from harness.verification.result import CheckResult, compare, not_run
-from harness.verification.runfolder import Box, VerificationCase, lattice_positions, write_run_folder
+from harness.particle_physics import box_lattice
+from harness.verification.runfolder import Box, VerificationCase, write_run_folder
 from harness.verification.solver import SolverMissing, read_monitor, run_case
 
 VOLUME = "conservation_volume"
@@ -77,7 +78,7 @@ def build_case() -> VerificationCase:
     dx = 1.375e-3  # Muller: 44 mm / 32 cells, dx/d_p = 1.15
     box = Box(16 * dx, 32 * dx, 8 * dx, 16, 32, 8)
     p = ParticleType(1.2e-3, 1000.0)
-    pos = lattice_positions(box, p.diameter, 12 * dx, 1.25 * p.diameter, wall_touching=True)
+    pos = box_lattice(box.lx, box.lz, p.diameter, 12 * dx, 1.25 * p.diameter, wall_touching=True)
     return VerificationCase(
         box=box, types=[p], contact=ContactSpec.from_collision_time(p, 1e-4, 0.95, 0.95),
         particle_type=np.ones(len(pos), dtype=int), positions=pos,

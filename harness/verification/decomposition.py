@@ -20,7 +20,8 @@ import numpy as np
 
 from harness.verification.liggghts import ContactSpec, ParticleType
 from harness.verification.result import CheckResult, compare, not_run
-from harness.verification.runfolder import Box, VerificationCase, lattice_positions, write_run_folder
+from harness.particle_physics import box_lattice
+from harness.verification.runfolder import Box, VerificationCase, write_run_folder
 from harness.verification.solver import SolverFailed, SolverMissing, read_monitor, run_case
 
 TOL = 1e-6
@@ -33,7 +34,7 @@ def build_case() -> VerificationCase:
     dx = 1.375e-3
     box = Box(16 * dx, 48 * dx, 8 * dx, 16, 48, 8)
     p = ParticleType(1.2e-3, 1000.0)
-    pos = lattice_positions(box, p.diameter, 16 * dx, 1.3 * p.diameter)
+    pos = box_lattice(box.lx, box.lz, p.diameter, 16 * dx, 1.3 * p.diameter)
     return VerificationCase(
         box=box, types=[p], contact=ContactSpec.from_collision_time(p, 1e-4, 0.95, 0.95),
         particle_type=np.ones(len(pos), dtype=int), positions=pos,

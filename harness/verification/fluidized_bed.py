@@ -31,7 +31,8 @@ import numpy as np
 from harness.verification import references as ref
 from harness.verification.liggghts import ContactSpec, ParticleType
 from harness.verification.result import CheckResult, compare, not_run
-from harness.verification.runfolder import Box, VerificationCase, random_packing, write_run_folder
+from harness.particle_physics import count_for_solid_fraction, random_sequential_addition
+from harness.verification.runfolder import Box, VerificationCase, write_run_folder
 from harness.verification.solver import (
     SolverFailed, SolverMissing, patch_average_block, probes_block, read_monitor, read_function_object, run_case, time_window_mean,
 )
@@ -57,7 +58,9 @@ def build_case() -> VerificationCase:
     # Random loose packing, not a lattice: a perfect lattice falls into vertical
     # columns that stand on the floor and never fluidize (seen: a static bed at
     # 89 % of the weight).
-    pos = random_packing(box, p.diameter, 0.03, 0.25, seed=11)
+    y_max = 0.03
+    n = count_for_solid_fraction(0.25, box.lx * y_max * box.lz, p.diameter)
+    pos, _ = random_sequential_addition((box.lx, y_max, box.lz), [n], [p.diameter], seed=11)
     return VerificationCase(
         box=box, types=[p], contact=ContactSpec.from_collision_time(p, 1e-4, 0.95, 0.95, friction_pp=0.1, friction_pw=FRICTION_PW),
         particle_type=np.ones(len(pos), dtype=int), positions=pos,

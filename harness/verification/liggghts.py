@@ -12,9 +12,8 @@ from pathlib import Path
 
 import numpy as np
 
-from harness import contact_lines
+from harness import contact_lines, particle_physics
 from harness.toolchain_env import foam_environment
-from harness.verification import references as ref
 
 
 class LiggghtsError(RuntimeError):
@@ -28,13 +27,14 @@ class ParticleType:
 
     @property
     def mass(self) -> float:
-        return ref.sphere_mass(self.diameter, self.density)
+        return particle_physics.particle_mass(self.diameter, self.density)
 
 
 @dataclass(frozen=True)
 class ContactSpec:
     """One k_n for all pairs (from the reference pair's tau_coll and e); eta_n per
-    pair from its own effective mass; Coulomb friction mu (harness.contact_lines)."""
+    pair from its own effective mass (harness.particle_physics, report eq. 2);
+    Coulomb friction mu (harness.contact_lines)."""
 
     k_n: float
     restitution_pp: float
@@ -47,9 +47,9 @@ class ContactSpec:
         reference: ParticleType, tau_coll: float, restitution_pp: float,
         restitution_pw: float, friction_pp: float = 0.1, friction_pw: float = 0.1,
     ) -> "ContactSpec":
-        m_eff = ref.effective_mass(reference.mass, reference.mass)
+        m_eff = particle_physics.reduced_mass(reference.mass, reference.mass)
         return ContactSpec(
-            ref.spring_stiffness(m_eff, tau_coll, restitution_pp),
+            particle_physics.normal_stiffness(m_eff, restitution_pp, tau_coll),
             restitution_pp, restitution_pw, friction_pp, friction_pw,
         )
 
@@ -69,21 +69,14 @@ def liggghts_binary() -> str:
 def material_block(types: list[ParticleType], contact: ContactSpec, dem_timestep: float) -> str:
     """fix property/global lines for T particle types plus wall type T+1."""
     n = len(types) + 1
+    wall = n - 1
+    restitution = np.full((n, n), contact.restitution_pp)
+    cof = np.full((n, n), contact.friction_pp)
+    restitution[wall, :] = restitution[:, wall] = contact.restitution_pw
+    cof[wall, :] = cof[:, wall] = contact.friction_pw
+    cof[wall, wall] = 0.0  # wall-wall never happens
+    _, gamma_n = particle_physics.pair_damping([t.mass for t in types], restitution, contact.k_n)
     kn = np.full((n, n), contact.k_n)
-    gamma_n = np.zeros((n, n))
-    cof = np.zeros((n, n))
-    for i in range(n):
-        for j in range(n):
-            wall = i == len(types) or j == len(types)
-            if i == len(types) and j == len(types):
-                continue  # wall-wall never happens
-            if wall:
-                m_eff = types[min(i, j)].mass
-            else:
-                m_eff = ref.effective_mass(types[i].mass, types[j].mass)
-            e = contact.restitution_pw if wall else contact.restitution_pp
-            gamma_n[i, j] = ref.normal_damping(m_eff, contact.k_n, e) / m_eff
-            cof[i, j] = contact.friction_pw if wall else contact.friction_pp
     return "\n".join(contact_lines.property_lines(kn, gamma_n, dem_timestep, cof))
 
 

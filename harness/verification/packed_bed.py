@@ -25,6 +25,7 @@ from pathlib import Path
 
 import numpy as np
 
+from harness.particle_physics import cell_lattice
 from harness.verification import references as ref
 from harness.verification.liggghts import ContactSpec, ParticleType
 from harness.verification.result import CheckResult, compare, not_run
@@ -44,19 +45,10 @@ Y_LOW, Y_HIGH = 0.00625, 0.01875  # probe planes (cell centres), bed top at 0.02
 BED_LAYERS = 10  # bed top at 0.025 m
 
 
-def quarter_point_lattice(box: Box, layers: int) -> np.ndarray:
-    """8 centres per cell at its quarter points, bottom `layers` cell layers."""
-    dx, dy, dz = box.lx / box.nx, box.ly / box.ny, box.lz / box.nz
-    q = np.array([0.25, 0.75])
-    return np.array([((i + a) * dx, (j + b) * dy, (k + c) * dz)
-                     for j in range(layers) for k in range(box.nz) for i in range(box.nx)
-                     for a in q for b in q for c in q])
-
-
 def build_case() -> VerificationCase:
     box = Box(0.01, 0.04, 0.01, 4, 16, 4)
     p = ParticleType(DIAMETER, DENSITY)
-    pos = quarter_point_lattice(box, BED_LAYERS)
+    pos = cell_lattice((box.lx / box.nx, box.ly / box.ny, box.lz / box.nz), (box.nx, BED_LAYERS, box.nz))
     table: list[tuple[float, float]] = []
     for i, u in enumerate(VELOCITIES):
         table += [(i * PLATEAU + (0.005 if i else 0.0), u), ((i + 1) * PLATEAU, u)]

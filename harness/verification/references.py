@@ -1,5 +1,11 @@
 """Analytic references for the verification checks (pure functions, SI units).
 
+Separate from harness.particle_physics on purpose: the run-folder writers take the
+contact law from there, and the checks compare the solvers' collisions with what is
+derived here again from the equations (its own effective mass, k_n and eta_n, and
+the restitution and duration that follow from them). A mistake in the writers' copy
+then shows up as a failed check instead of being shared by the reference.
+
 Equations:
 - contact stiffness and damping: report eq. (2) (small-scale validation report,
   chapter 2) with the effective mass m_eff = m_i m_j / (m_i + m_j), and the
