@@ -25,7 +25,7 @@ from typing import Annotated
 import yaml
 from pydantic import BaseModel, ConfigDict, Field, ValidationError
 
-from harness.specs import CASE_NAMES, REPO_ROOT, cases_dir_from_env
+from harness.specs import REPO_ROOT, case_names, cases_dir_from_env
 
 DATA_DIR_ENV = "HARNESS_DATA_DIR"
 BASE_URL_ENV = "HARNESS_DATA_URL"
@@ -158,7 +158,7 @@ def fetch(cases: list[str] | None = None, root: Path | None = None, base_url: st
     planned: list[tuple[str, DataFile, str, str | None]] = []  # case, entry, url, csv text (None: present)
     with tempfile.TemporaryDirectory(prefix="harness-data-") as scratch_dir:
         scratch = Path(scratch_dir)
-        for case in cases or list(CASE_NAMES):
+        for case in cases or list(case_names(cases_dir)):
             registry = load_registry(case, cases_dir)
             if registry is None:
                 continue
@@ -213,7 +213,7 @@ def status(root: Path | None = None, cases_dir: Path | None = None) -> list[File
     """Per case every registered file (present, missing, or changed) and every other CSV found."""
     root = root or data_root()
     out: list[FileStatus] = []
-    for case in CASE_NAMES:
+    for case in case_names(cases_dir):
         registry = load_registry(case, cases_dir)
         fetched = _read_provenance(root / case)
         known: set[str] = set()

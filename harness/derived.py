@@ -15,6 +15,7 @@ import numpy as np
 
 from harness.particle_physics import lattice_axis, normal_stiffness, pair_damping, particle_mass, reduced_mass, sphere_volume
 from harness.specs import TIERS, CaseSpec, LatticeBed, RandomBed, SpecError, Tier, is_close
+from postproc.monitor_types import BOX_ROW_MONITORS
 
 # DEM cost model: seconds per particle per DEM step on one core, coupling included
 # (LIGGGHTS linear spring-dashpot without history + deposition + drag per substep).
@@ -345,7 +346,7 @@ def resolve_run(spec: CaseSpec, tier_name: str, run_index: int, seed_index: int 
     monitors: list[BoxMonitor] = []
     for k, m in enumerate(spec.monitors):
         interval = tier.sample_interval or m.interval
-        if m.type in ("gasVolumeFraction", "particleVelocity"):
+        if m.type in BOX_ROW_MONITORS:
             assert m.elevation is not None and m.box_width is not None and m.box_height is not None
             nbox = round(Lx / m.box_width)
             if nbox < 1 or not is_close(nbox * m.box_width, Lx, 1e-6):

@@ -162,7 +162,7 @@ def transport_properties(r: ResolvedRun) -> DictProxy:
             names=list(sp.molar_masses), molarMasses=_dict(**sp.molar_masses),
             carrier=sp.carrier, feed=sp.feed, diffusivity=sp.diffusivity,
             initialStateTime=sp.initial_state_time,
-            adsorption=_dict(model="fractionalOrder", k0=a.pre_exponential, Ea=a.activation_energy, n=a.order,
+            adsorption=_dict(model=a.model, k0=a.pre_exponential, Ea=a.activation_energy, n=a.order,
                              qeCoefficient=a.equilibrium_coefficient, qeExponent=a.equilibrium_exponent,
                              heatOfAdsorption=a.heat_of_adsorption_per_mass),
         )

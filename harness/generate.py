@@ -19,8 +19,8 @@ from harness.foamcase import decomposition, write_foam_case
 from harness.liggghts_input import liggghts_script
 from harness.seeding import Bed, lattice_bed, random_bed, write_particles_data
 from harness.spec_files import load_all_specs, load_spec
-from harness.specs import (CASE_NAMES, REPO_ROOT, TIERS, CaseSpec, LatticeBed, SpecError,
-                           cases_dir_from_env, spec_hash, spec_path)
+from harness.specs import (REPO_ROOT, TIERS, CaseSpec, LatticeBed, SpecError,
+                           case_names, cases_dir_from_env, spec_hash, spec_path)
 
 RUN_SCHEMA = 1
 
@@ -31,8 +31,9 @@ def tier_runs(tier: str, case: str | None = None, cases_dir: Path | None = None)
         raise SpecError("(command line)", "--tier", f"unknown tier {tier!r}; one of {', '.join(TIERS)}")
     root = cases_dir or cases_dir_from_env()
     if case is not None:
-        if case not in CASE_NAMES:
-            raise SpecError("(command line)", "--case", f"unknown case {case!r}; one of {', '.join(CASE_NAMES)}")
+        known = case_names(root)
+        if case not in known:
+            raise SpecError("(command line)", "--case", f"unknown case {case!r}; one of {', '.join(known)}")
         specs = {case: load_spec(spec_path(case, root))}
     else:
         specs = load_all_specs(root)

@@ -14,7 +14,7 @@ from typing import Any
 import yaml
 
 from harness.derived import check_case
-from harness.specs import CASE_NAMES, CaseSpec, SpecError, cases_dir_from_env, spec_path, validate_spec
+from harness.specs import CaseSpec, SpecError, case_names, cases_dir_from_env, spec_path, validate_spec
 
 
 def parse_spec(data: Any, file: Path | str) -> CaseSpec:
@@ -44,6 +44,7 @@ def load_spec(path: Path) -> CaseSpec:
 
 
 def load_all_specs(cases_dir: Path | None = None) -> dict[str, CaseSpec]:
-    """Every case's spec, validated, in the report's chapter order."""
+    """Every case's spec (each folder with a spec.yaml), validated, in the report's
+    chapter order (harness.specs.case_names)."""
     root = cases_dir or cases_dir_from_env()
-    return {name: load_spec(spec_path(name, root)) for name in CASE_NAMES}
+    return {name: load_spec(spec_path(name, root)) for name in case_names(root)}

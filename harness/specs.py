@@ -17,12 +17,14 @@ import re
 from pathlib import Path
 from typing import Annotated, Any, Literal
 
+import yaml
 from pydantic import BaseModel, BeforeValidator, ConfigDict, Field, ValidationError, field_validator, model_validator
+
+from harness.coupling_models import ADSORPTION_MODELS, DRAG_MODELS, HEAT_TRANSFER_MODELS, SOLVERS
+from postproc.monitor_types import BOX_ROW_MONITORS, FIELD_MONITORS, MONITOR_TYPES
 
 REPO_ROOT = Path(__file__).resolve().parent.parent
 CASES_DIR = REPO_ROOT / "cases"
-CASE_NAMES: tuple[str, ...] = ("muller", "link", "goldschmidt", "patil", "li_janssen")
-TIERS: tuple[str, ...] = ("smoke", "nightly", "validation", "release")
 
 
 class SpecError(Exception):
@@ -142,12 +144,13 @@ class Thermal(_Model):
     wall_temperature: Temperature
     particle_initial_temperature: Temperature
     particle_heat_capacity: SpecificHeat
-    heat_transfer_model: Literal["Gunn"]
+    heat_transfer_model: Literal[HEAT_TRANSFER_MODELS]
 
 
 class Adsorption(_Model):
     """Li-Janssen fractional-order adsorption, report eqs. 7-9."""
 
+    model: Literal[ADSORPTION_MODELS] = "fractionalOrder"
     pre_exponential: Rate
     activation_energy: MolarEnergy
     order: Annotated[float, Field(gt=0)]
@@ -186,9 +189,7 @@ class Gas(_Model):
     density: Density | None = None  # incompressible cases; ideal gas: from p, W, T
     viscosity: Viscosity
     model: Literal["incompressible", "idealGas"]
-    # GidaspowBlended: MFIX-Exa's continuous Ergun/Wen-Yu blend (the report's law);
-    # GidaspowSharp: the textbook switch at eps = 0.8 (coupling/README.md, "Drag")
-    drag_model: Literal["GidaspowBlended", "GidaspowSharp"]
+    drag_model: Literal[DRAG_MODELS]  # harness/coupling_models.py
     thermal: Thermal | None = None
     species: Species | None = None
 
@@ -301,7 +302,7 @@ InitialBed = Annotated[LatticeBed | RandomBed, Field(discriminator="kind")]
 
 class Monitor(_Model):
     name: Annotated[str, Field(pattern=r"^[A-Za-z][A-Za-z0-9_.]*$")]
-    type: Literal["gasVolumeFraction", "particleVelocity", "particleTypeHeight", "particleScalarMean"]
+    type: Literal[MONITOR_TYPES]  # postproc/monitor_types.py
     quantity: str
     interval: PositiveTime
     # box rows (gasVolumeFraction, particleVelocity): boxes tiling the width
@@ -313,11 +314,11 @@ class Monitor(_Model):
 
     @model_validator(mode="after")
     def _keys_for_type(self) -> Monitor:
-        boxed = self.type in ("gasVolumeFraction", "particleVelocity")
+        boxed = self.type in BOX_ROW_MONITORS
         for key in ("elevation", "box_width", "box_height"):
             if boxed and getattr(self, key) is None:
                 raise ValueError(f"a {self.type} monitor needs {key}")
-        if self.type == "particleScalarMean" and not self.field:
+        if self.type in FIELD_MONITORS and not self.field:
             raise ValueError("a particleScalarMean monitor needs field")
         return self
 
@@ -392,17 +393,23 @@ class Tier(_Model):
 
 
 class Tiers(_Model):
+    """Every spec gives every tier; the fields are the tier names (README.md, "Tiers")."""
+
     smoke: Tier
     nightly: Tier
     validation: Tier
     release: Tier
 
 
+# The tiers, cheapest first: the CLI choices, generate's check and check_case read this.
+TIERS: tuple[str, ...] = tuple(Tiers.model_fields)
+
+
 class CaseSpec(_Model):
     case: str
     title: str
     report_chapter: int
-    solver: Literal["cfdDemFoam", "cfdDemRhoFoam"]
+    solver: Literal[SOLVERS]
     geometry: Geometry
     mesh: Mesh
     gas: Gas
@@ -502,6 +509,24 @@ def cases_dir_from_env() -> Path:
     """`$HARNESS_CASES_DIR` (tests point it at a scratch copy) or the repo's cases/."""
     env = os.environ.get("HARNESS_CASES_DIR")
     return Path(env) if env else CASES_DIR
+
+
+def _report_chapter(spec_file: Path) -> int | None:
+    try:
+        data = yaml.safe_load(spec_file.read_text())
+    except (OSError, yaml.YAMLError):
+        return None  # loading the spec names the problem
+    chapter = data.get("report_chapter") if isinstance(data, dict) else None
+    return chapter if isinstance(chapter, int) and not isinstance(chapter, bool) else None
+
+
+def case_names(cases_dir: Path | None = None) -> tuple[str, ...]:
+    """The cases: every folder `<cases_dir>/<name>/spec.yaml` (default: cases_dir_from_env),
+    in the order of the report's chapters (`report_chapter`), then by name; a spec
+    without a chapter number comes last (its validation says why)."""
+    root = cases_dir or cases_dir_from_env()
+    chapters = {p.parent.name: _report_chapter(p) for p in root.glob("*/spec.yaml")}
+    return tuple(sorted(chapters, key=lambda n: (chapters[n] is None, chapters[n] or 0, n)))
 
 
 def spec_hash(path: Path) -> str:

@@ -17,8 +17,6 @@ from pydantic import BaseModel, ConfigDict, Field
 
 FloatArray = NDArray[np.float64]
 
-MONITOR_TYPES = ("gasVolumeFraction", "particleVelocity", "particleTypeHeight", "particleScalarMean")
-
 
 class Averaging(BaseModel):
     """run.json "averaging": start-up time dropped, batch length (s), number of batches."""

@@ -104,7 +104,7 @@ def history_section(campaign: Campaign, out_dir: Path, history_file: Path | None
         path=str(path), no_history="", n_total=history.n_total, n_shown=len(nights), first=nights[0].date,
         last=nights[-1].date, flagged=[n.label for n in history.flagged],
         this_night=this_night.label if this_night else "", problems=history.problems,
-        table=tables.history_table(history), figures=trend_figures(history, out_dir),
+        table=tables.history_table(history), figures=trend_figures(history, out_dir, campaign.cases()),
     )
 
 
@@ -131,7 +131,7 @@ def report_context(campaign: Campaign, out_dir: Path, history_file: Path | None 
         "case_summaries": tables.case_summary_tables(campaign),
         "problem_counts": tables.problem_counts(campaign),
         "comparison": campaign.comparison,
-        "comparison_table": tables.comparison_table(campaign.comparison) if campaign.comparison else None,
+        "comparison_table": tables.comparison_table(campaign.comparison, campaign.cases()) if campaign.comparison else None,
         "tolerance_table": tables.tolerance_table(campaign.comparison) if campaign.comparison else None,
         "no_comparison_reason": reason,
         "history": history_section(campaign, out_dir, history_file),

@@ -19,10 +19,6 @@ import yaml
 
 from report.paths import resolve_spec_file
 
-# Order of the chapters: the order of the report's chapters 3-7; other cases follow
-# alphabetically.
-CASE_ORDER: tuple[str, ...] = ("muller", "link", "goldschmidt", "patil", "li_janssen")
-
 # Run states the execution stage writes that mean "will not change any more".
 TERMINAL_STATES = frozenset({"finished", "failed", "done", "completed", "cancelled"})
 
@@ -98,9 +94,15 @@ class Campaign:
     missing: list[str] = field(default_factory=list)  # files looked for and not found
 
     def cases(self) -> list[str]:
-        present = {r.case for r in self.runs}
-        ordered = [c for c in CASE_ORDER if c in present]
-        return ordered + sorted(present - set(ordered))
+        """The cases of the runs in the order of the validation report's chapters (each
+        spec's `report_chapter`); a case whose spec gives none follows, by name."""
+        def chapter(case: str) -> int | None:
+            spec = self.specs.get(case)
+            value = (spec.data or {}).get("report_chapter") if spec is not None else None
+            return value if isinstance(value, int) and not isinstance(value, bool) else None
+
+        chapters = {r.case: chapter(r.case) for r in self.runs}
+        return sorted(chapters, key=lambda c: (chapters[c] is None, chapters[c] or 0, c))
 
     def runs_of(self, case: str) -> list[Run]:
         return [r for r in self.runs if r.case == case]

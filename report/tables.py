@@ -11,7 +11,7 @@ import math
 from dataclasses import dataclass, field
 from typing import Any
 
-from report.campaign import CASE_ORDER, Campaign, Run, Spec
+from report.campaign import Campaign, Run, Spec
 from report.history import History
 
 DASH = "–"
@@ -375,9 +375,10 @@ def spec_hash_table(campaign: Campaign) -> Table:
     return table
 
 
-def comparison_table(comparison: dict[str, Any]) -> Table:
+def comparison_table(comparison: dict[str, Any], case_order: list[str]) -> Table:
+    """The compared quantities, cases in `case_order` (Campaign.cases), others after."""
     table = Table(["case", "run", "quantity", "points flagged", "max |difference|", "verdict", "reason"])
-    order = {case: i for i, case in enumerate(CASE_ORDER)}
+    order = {case: i for i, case in enumerate(case_order)}
     rows = sorted(comparison.get("quantities", []), key=lambda q: (order.get(str(q.get("case")), len(order)), str(q.get("case"))))
     for q in rows:
         table.add([str(q.get("case")), str(q.get("run_id")), str(q.get("name")),

@@ -18,7 +18,6 @@ matplotlib.use("Agg")
 import matplotlib.pyplot as plt  # noqa: E402
 import numpy as np  # noqa: E402
 
-from report.campaign import CASE_ORDER  # noqa: E402
 from report.figures import Figure, _grid, _save, _words  # noqa: E402
 from report.history import History, Night  # noqa: E402
 
@@ -149,10 +148,11 @@ def wall_time_trend_figure(history: History, out_dir: Path) -> Figure:
                        f"seconds) per night, {_flag_list(history.nights)}{_missing_note(series, 'wall time')}.")
 
 
-def trend_figures(history: History, out_dir: Path) -> list[Figure]:
-    """One headline figure per case (the report's case order), then the wall-time figure."""
+def trend_figures(history: History, out_dir: Path, case_order: list[str]) -> list[Figure]:
+    """One headline figure per case (in `case_order`, the campaign's: Campaign.cases;
+    cases only the history knows follow by name), then the wall-time figure."""
     present = {r.case for n in history.nights for r in n.runs}
-    cases = [c for c in CASE_ORDER if c in present] + sorted(present - set(CASE_ORDER))
+    cases = [c for c in case_order if c in present] + sorted(present - set(case_order))
     figures = [headline_trend_figure(history, case, out_dir) for case in cases
                if any(r.headlines for n in history.nights for r in n.runs if r.case == case)]
     if history.nights and present:

@@ -11,7 +11,7 @@ from typing import Any, Iterator
 import numpy as np
 import pytest
 
-import postproc
+from postproc.campaign_results import campaign_results
 from postproc.agreement import AGREEMENT_METRICS, agreement_metrics, read_experiment_csv
 from fixtures.synthetic_campaign import write_campaign
 
@@ -106,7 +106,7 @@ def test_agreement_metrics_only_for_comparable_tiers(tmp_path: Path, data: Path,
     for run_json in campaign.glob("*/*/run.json"):
         manifest = json.loads(run_json.read_text())
         run_json.write_text(json.dumps({**manifest, "comparable_with_experiment": comparable}))
-    results = postproc.campaign_results(campaign, data_root=data, progress=False)
+    results = campaign_results(campaign, data_root=data, progress=False)
     with_data = [q for q in _quantities(results) if q.get("experiment")]
     assert len(with_data) >= 4  # the data files above are found in every tier
     assert {r["comparable_with_experiment"] for r in results["runs"]} == {comparable}
@@ -124,7 +124,7 @@ def test_agreement_metrics_only_for_comparable_tiers(tmp_path: Path, data: Path,
 
 def test_run_json_without_the_flag_is_a_pipeline_check(tmp_path: Path, data: Path) -> None:
     campaign = write_campaign(tmp_path / "old", tier="release")  # synthetic run.json has no flag
-    results = postproc.campaign_results(campaign, data_root=data, progress=False)
+    results = campaign_results(campaign, data_root=data, progress=False)
     assert _metrics_in(results) == [] and any(q.get("experiment") for q in _quantities(results))
 
 

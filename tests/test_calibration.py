@@ -20,7 +20,7 @@ from pathlib import Path
 
 import pytest
 
-import postproc
+from postproc.campaign_results import campaign_results
 from harness.toolchain_env import REPO_ROOT
 from harness.regression.comparison import PERFORMANCE_FACTOR
 
@@ -70,7 +70,7 @@ def test_campaign_on_a_loaded_machine_passes_through_the_calibration(
     for hog in cpu_hog:
         assert hog.poll() is None, "the CPU hog ended early"
 
-    postproc.campaign_results(baseline, progress=False)  # its results.json is the baseline
+    campaign_results(baseline, progress=False)  # its results.json is the baseline
     proc = subprocess.run(
         [*HARNESS, "compare", "--campaign", str(loaded), "--baseline", str(baseline), "--case", "muller"],
         capture_output=True, text=True, timeout=600, cwd=REPO_ROOT,

@@ -18,14 +18,14 @@ import pytest
 
 from harness.regression.baseline import BaselineError, run_compare
 from harness.regression.comparison import compare_quantity, compare_results, tolerance_for
-import postproc
+from postproc.campaign_results import campaign_results
 from fixtures.synthetic_campaign import write_campaign
 
 
 @pytest.fixture(scope="module")
 def campaign(tmp_path_factory: pytest.TempPathFactory) -> Path:
     root = write_campaign(tmp_path_factory.mktemp("cmp") / "smoke")
-    postproc.campaign_results(root)
+    campaign_results(root)
     return root
 
 

@@ -20,7 +20,7 @@ from harness.generate import generate_campaign, initial_bed, tier_runs, write_ru
 from harness.particle_physics import even_layer_sites
 from harness.seeding import lattice_bed, min_gap, random_bed
 from harness.spec_files import load_all_specs
-from harness.specs import CASES_DIR, CASE_NAMES, TIERS
+from harness.specs import CASES_DIR, TIERS, case_names
 
 REQUIRED = ["run.json", "in.liggghts", "particles.data", "system/blockMeshDict", "system/controlDict",
             "system/fvSchemes", "system/fvSolution", "system/decomposeParDict", "constant/g",
@@ -40,7 +40,7 @@ def smoke(tmp_path_factory: pytest.TempPathFactory) -> list[Path]:
 def test_cases_json_lists_tiers() -> None:
     release = json.loads(_harness("cases", "--tier", "release", "--json").stdout)
     assert len(release) == 23
-    assert {r["case"] for r in release} == set(CASE_NAMES)
+    assert {r["case"] for r in release} == set(case_names(CASES_DIR))
     for row in release:
         assert set(row) >= {"case", "run_id", "conditions", "particles", "end_time", "estimated_cost_s"}
         assert row["particles"] > 0 and row["estimated_cost_s"] > 0
@@ -216,7 +216,7 @@ def run_box(folder: Path) -> tuple[float, float, float]:
 
 def _mutated_cases(tmp_path: Path, case: str, path: list[object], value: object) -> Path:
     cases = tmp_path / "cases"
-    for name in CASE_NAMES:
+    for name in case_names(CASES_DIR):
         (cases / name).mkdir(parents=True)
         shutil.copy(CASES_DIR / name / "spec.yaml", cases / name / "spec.yaml")
     spec_file = cases / case / "spec.yaml"

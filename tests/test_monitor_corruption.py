@@ -10,7 +10,7 @@ from pathlib import Path
 import numpy as np
 import pytest
 
-import postproc
+from postproc.run_results import run_results
 from postproc.monitors import read_monitor
 
 VOID = "monitors/voidfraction_y16.5.csv"
@@ -69,7 +69,7 @@ def _assert_excluded(result: dict, line: int, words: str) -> None:
 
 
 def test_clean_files_have_no_problem(tmp_path: Path) -> None:
-    result = postproc.run_results(_run(tmp_path))
+    result = run_results(_run(tmp_path))
     assert result["problems"] == [] and result["monitor_problems"] == [] and result["excluded_monitors"] == []
     assert _void(result) is not None
 
@@ -81,7 +81,7 @@ def test_non_numeric_value(tmp_path: Path) -> None:
     fields[2] = "abc"
     lines[9] = ",".join(fields)  # file line 10
     _write(run_dir, lines)
-    _assert_excluded(postproc.run_results(run_dir), 10, "'abc' in column eps_1 is not a number")
+    _assert_excluded(run_results(run_dir), 10, "'abc' in column eps_1 is not a number")
 
 
 def test_empty_field_is_not_a_missing_value(tmp_path: Path) -> None:
@@ -89,7 +89,7 @@ def test_empty_field_is_not_a_missing_value(tmp_path: Path) -> None:
     lines = _lines(run_dir)
     lines[40] = lines[40].rsplit(",", 1)[0] + ","  # file line 41, last cell empty
     _write(run_dir, lines)
-    _assert_excluded(postproc.run_results(run_dir), 41, "'' in column eps_2 is not a number")
+    _assert_excluded(run_results(run_dir), 41, "'' in column eps_2 is not a number")
 
 
 def test_wrong_column_count(tmp_path: Path) -> None:
@@ -98,7 +98,7 @@ def test_wrong_column_count(tmp_path: Path) -> None:
     lines[11] = lines[11].rsplit(",", 1)[0]  # file line 12: one field short, line end intact
     lines[20] = lines[20] + ",0.5"  # file line 21: one field too many
     _write(run_dir, lines)
-    result = postproc.run_results(run_dir)
+    result = run_results(run_dir)
     _assert_excluded(result, 12, f"{N_BOX} fields, the header has {N_BOX + 1}")
     assert [p["line"] for p in result["monitor_problems"]] == [12, 21]
 
@@ -108,29 +108,29 @@ def test_sample_time_not_increasing(tmp_path: Path) -> None:
     lines = _lines(run_dir)
     # the issue's example: after the last sample (t = 1.0) a row from t = 0.5 again
     _write(run_dir, lines + ["0.5," + ",".join(["0.4"] * N_BOX)])
-    _assert_excluded(postproc.run_results(run_dir), 102, "sample time 0.5 does not follow 1")
+    _assert_excluded(run_results(run_dir), 102, "sample time 0.5 does not follow 1")
 
 
 def test_repeated_sample_time(tmp_path: Path) -> None:
     run_dir = _run(tmp_path)
     lines = _lines(run_dir)
     _write(run_dir, lines[:51] + [lines[50]] + lines[51:])  # file line 52 repeats t = 0.5
-    _assert_excluded(postproc.run_results(run_dir), 52, "sample time 0.5 does not follow 0.5")
+    _assert_excluded(run_results(run_dir), 52, "sample time 0.5 does not follow 0.5")
 
 
 def test_appended_garbage_line_of_the_issue(tmp_path: Path) -> None:
     run_dir = _run(tmp_path)
     _write(run_dir, _lines(run_dir) + ["1.2,abc,def"])
-    result = postproc.run_results(run_dir)
+    result = run_results(run_dir)
     _assert_excluded(result, 102, f"3 fields, the header has {N_BOX + 1}")
 
 
 def test_cut_off_last_line_is_dropped_with_a_note(tmp_path: Path) -> None:
-    clean = postproc.run_results(_run(tmp_path / "clean"))
+    clean = run_results(_run(tmp_path / "clean"))
     run_dir = _run(tmp_path / "cut")
     # a kill mid-write: the next row started, no line end, fewer fields
     (run_dir / VOID).write_text((run_dir / VOID).read_text() + "1.01,0.51,0.4")
-    result = postproc.run_results(run_dir)
+    result = run_results(run_dir)
     assert result["excluded_monitors"] == []
     [entry] = result["monitor_problems"]
     assert entry == {"monitor": "voidfraction_y16.5", "file": VOID, "line": 102, "action": "line_dropped",
@@ -159,7 +159,7 @@ def test_cut_off_line_and_other_corruption_both_recorded(tmp_path: Path) -> None
     lines = _lines(run_dir)
     lines[4] = lines[4].replace(",", ",x", 1)  # file line 5
     _write(run_dir, lines + ["1.01,0.5"], end="")
-    result = postproc.run_results(run_dir)
+    result = run_results(run_dir)
     actions = [(p["line"], p["action"]) for p in result["monitor_problems"]]
     assert actions == [(102, "line_dropped"), (5, "excluded")]
     assert result["excluded_monitors"] == ["voidfraction_y16.5"]
@@ -179,7 +179,7 @@ def test_many_bad_rows_are_listed_then_counted(tmp_path: Path) -> None:
 def test_missing_file_is_recorded_with_its_name(tmp_path: Path) -> None:
     run_dir = _run(tmp_path)
     (run_dir / VOID).unlink()
-    result = postproc.run_results(run_dir)
+    result = run_results(run_dir)
     assert result["excluded_monitors"] == ["voidfraction_y16.5"]
     [entry] = result["monitor_problems"]
     assert entry["file"] == VOID and entry["line"] is None and "missing" in entry["reason"]
@@ -200,4 +200,4 @@ def test_blank_line_inside_the_file(tmp_path: Path) -> None:
     run_dir = _run(tmp_path)
     lines = _lines(run_dir)
     _write(run_dir, lines[:60] + [""] + lines[60:])
-    _assert_excluded(postproc.run_results(run_dir), 61, f"1 field, the header has {N_BOX + 1}")
+    _assert_excluded(run_results(run_dir), 61, f"1 field, the header has {N_BOX + 1}")

@@ -11,7 +11,8 @@ from pathlib import Path
 import numpy as np
 import pytest
 
-import postproc
+from postproc.campaign_results import campaign_results
+from postproc.run_results import run_results
 from postproc.agreement import AGREEMENT_METRICS, agreement_metrics, data_dir, find_experiment, read_experiment_csv
 
 REPO = Path(__file__).resolve().parents[1]
@@ -165,7 +166,7 @@ def test_experiment_csv_units_from_header(tmp_path: Path) -> None:
 
 def test_run_results_structure_and_values(campaign: Path) -> None:
     run_dir = campaign / "muller" / "U0.9"
-    result = postproc.run_results(run_dir)
+    result = run_results(run_dir)
     on_disk = json.loads((run_dir / "results.json").read_text())
     assert on_disk == result
     assert (result["schema"], result["case"], result["run_id"], result["tier"]) == (1, "muller", "U0.9", "smoke")
@@ -201,7 +202,7 @@ def test_run_results_structure_and_values(campaign: Path) -> None:
         # the same run as a comparable tier's: metrics against the data
         manifest = json.loads((run_dir / "run.json").read_text())
         (run_dir / "run.json").write_text(json.dumps({**manifest, "tier": "validation", "comparable_with_experiment": True}))
-        exp = quantity(postproc.run_results(run_dir), "void_fraction_y16.5")["experiment"]
+        exp = quantity(run_results(run_dir), "void_fraction_y16.5")["experiment"]
         assert exp["n_points"] + exp["n_outside_range"] == 22 and exp["n_outside_range"] >= 1  # x < first box centre
         for key in ("rms_difference", "mean_bias", "fraction_inside_ci"):
             assert isinstance(exp[key], float)
@@ -221,18 +222,18 @@ def test_run_results_structure_and_values(campaign: Path) -> None:
 
 
 def test_curves_temperature_and_segregation(campaign: Path) -> None:
-    patil = postproc.run_results(campaign / "patil" / "M75_U1.20")
+    patil = run_results(campaign / "patil" / "M75_U1.20")
     temp = quantity(patil, "mean_particle_temperature")
     assert temp["kind"] == "curve" and temp["unit"] == "K" and temp["ci95"] is None
     assert temp["t"][0] == 0.0 and temp["mean"][0] == pytest.approx(363.15)
     assert temp["mean"][3] is None  # no particle counted in that sample: missing, not 0 K
     assert "experiment" not in temp
-    lj = postproc.run_results(campaign / "li_janssen" / "Y0.2")
+    lj = run_results(campaign / "li_janssen" / "Y0.2")
     temp = quantity(lj, "mean_particle_temperature")
     assert temp["time_origin"] == 4.0 and temp["t"][0] == pytest.approx(0.0) and temp["t"][-1] == pytest.approx(1.0)
     assert temp["mean"][0] == pytest.approx(293.15 + 70.0 * math.exp(-2.0))
 
-    gs = postproc.run_results(campaign / "goldschmidt" / "X1_0.25_seed1")
+    gs = run_results(campaign / "goldschmidt" / "X1_0.25_seed1")
     s = quantity(gs, "segregation_index")
     assert s["kind"] == "curve" and s["small_type"] == 1 and s["large_type"] == 2
     assert s["small_mass_fraction"] == pytest.approx(2940 * 1.5**3 / (2940 * 1.5**3 + 2000 * 2.5**3))
@@ -276,7 +277,7 @@ def test_goldschmidt_segregation_on_the_reports_time_axis(tmp_path: Path) -> Non
     root = tmp_path / "release"
     for seed in (1, 2):
         settling_goldschmidt_run(root, seed)
-    result = postproc.run_results(root / "goldschmidt" / "X1_0.25_seed1")
+    result = run_results(root / "goldschmidt" / "X1_0.25_seed1")
     s = quantity(result, "segregation_index")
     t = np.arange(0.0, 4.0 + 1e-9, 0.25)
     assert s["time_origin"] == 2.0 and s["t"] == pytest.approx(t.tolist(), abs=1e-12)
@@ -289,12 +290,12 @@ def test_goldschmidt_segregation_on_the_reports_time_axis(tmp_path: Path) -> Non
     scalar = quantity(result, "segregation_index_time_mean")
     window = np.arange(2.0, 6.0 - 1e-9, 0.25)
     assert scalar["mean"] == pytest.approx(np.mean(0.4 * (1 - np.exp(-(window - 2.0)))), rel=1e-9)
-    campaign = postproc.campaign_results(root, progress=False)
+    campaign = campaign_results(root, progress=False)
     (group,) = campaign["replicate_groups"]
     seg = next(q for q in group["quantities"] if q["name"] == "segregation_index")
     assert seg["n_replicates"] == 2 and seg["t"][0] == 0.0 and seg["t"][-1] == pytest.approx(4.0)
     # without a time origin (older run folders) the raw axis and the settling stay
-    raw = postproc.run_results(settling_goldschmidt_run(tmp_path / "old", 1, time_origin=None))
+    raw = run_results(settling_goldschmidt_run(tmp_path / "old", 1, time_origin=None))
     s_raw = quantity(raw, "segregation_index")
     assert "time_origin" not in s_raw and s_raw["t"][-1] == 6.0 and s_raw["mean"][0] == pytest.approx(-5.0)
 
@@ -308,11 +309,11 @@ def test_user_added_data_file_appears_without_code_change(campaign: Path, tmp_pa
     data = tmp_path / "data"
     (data / "patil").mkdir(parents=True)
     (data / "patil" / "M75_U1.20_temperature.csv").write_text("t_s,temperature_K\n0.5,340\n1.0,330\n")
-    smoke = postproc.run_results(campaign / "patil" / "M75_U1.20", data_root=data)
+    smoke = run_results(campaign / "patil" / "M75_U1.20", data_root=data)
     exp = quantity(smoke, "mean_particle_temperature")["experiment"]
     assert exp["file"] == "patil/M75_U1.20_temperature.csv" and not set(exp) & set(AGREEMENT_METRICS)
     make_comparable(campaign / "patil" / "M75_U1.20")
-    result = postproc.run_results(campaign / "patil" / "M75_U1.20", data_root=data)
+    result = run_results(campaign / "patil" / "M75_U1.20", data_root=data)
     exp = quantity(result, "mean_particle_temperature")["experiment"]
     assert exp["file"] == "patil/M75_U1.20_temperature.csv" and exp["n_points"] == 2
     sim = [293.15 + 70.0 * math.exp(-0.25), 293.15 + 70.0 * math.exp(-0.5)]
@@ -321,7 +322,7 @@ def test_user_added_data_file_appears_without_code_change(campaign: Path, tmp_pa
 
 
 def test_campaign_results_with_replicate_groups(campaign: Path) -> None:
-    result = postproc.campaign_results(campaign, progress=False)
+    result = campaign_results(campaign, progress=False)
     assert json.loads((campaign / "results.json").read_text()) == result
     assert result["schema"] == 1 and result["tier"] == "smoke" and result["campaign"] == "smoke"
     assert len(result["runs"]) == 10 and result["failures"] == []
@@ -365,7 +366,7 @@ def test_missing_or_broken_monitor_is_a_problem_not_a_crash(campaign: Path) -> N
     run_dir = campaign / "muller" / "U0.6"
     (run_dir / "monitors/velocity_y15.125.csv").unlink()
     (run_dir / "monitors/voidfraction_y16.5.csv").write_text("t,eps_0\n0,0.5\n")
-    result = postproc.run_results(run_dir)
+    result = run_results(run_dir)
     assert result["quantities"] == []
     assert len(result["problems"]) == 2
     assert any("missing" in p for p in result["problems"]) and any("'time'" in p for p in result["problems"])

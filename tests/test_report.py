@@ -137,9 +137,9 @@ def test_verification_and_comparison_appear(tmp_path: Path) -> None:
         {"name": "ergun_pressure_drop", "value": 1210.0, "reference": 1100.0, "tolerance": 55.0, "unit": "Pa/m", "passed": False},
     ]
     (campaign / "verification.json").write_text(json.dumps(checks))
-    import postproc
+    from postproc.campaign_results import campaign_results
 
-    postproc.campaign_results(campaign)
+    campaign_results(campaign)
     baseline = tmp_path / "baseline"
     baseline.mkdir()
     shutil.copy(campaign / "results.json", baseline / "results.json")

@@ -10,7 +10,7 @@ import pytest
 import yaml
 
 from harness.spec_files import load_all_specs, parse_spec
-from harness.specs import CASE_NAMES, SpecError, parse_quantity, spec_path
+from harness.specs import SpecError, parse_quantity, spec_path
 
 MULLER = spec_path("muller")
 
@@ -21,7 +21,9 @@ def _muller() -> dict[str, Any]:
 
 def test_all_specs_load() -> None:
     specs = load_all_specs()
-    assert list(specs) == list(CASE_NAMES)
+    # found from cases/*/spec.yaml, in the order of the report's chapters 3-7
+    assert list(specs) == ["muller", "link", "goldschmidt", "patil", "li_janssen"]
+    assert [s.report_chapter for s in specs.values()] == [3, 4, 5, 6, 7]
     for spec in specs.values():
         assert spec.notes, f"{spec.case}: a spec lists its deviations in notes"
 

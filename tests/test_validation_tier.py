@@ -16,7 +16,7 @@ from harness.derived import ResolvedRun, runs_of_tier
 from harness.toolchain_env import foam_environment
 from harness.generate import generate_campaign
 from harness.spec_files import load_all_specs, parse_spec
-from harness.specs import CASE_NAMES, CaseSpec, SpecError
+from harness.specs import CaseSpec, SpecError, case_names
 
 COMPARABLE = {"smoke": False, "nightly": False, "validation": True, "release": True}
 NIGHT_S = 10 * 3600  # a night: 10 h of wall time
@@ -33,7 +33,7 @@ def _last_ramp_time(spec: CaseSpec) -> float:
     return max((t for t, _ in spec.inlet.ramp), default=0.0)
 
 
-@pytest.mark.parametrize("case", CASE_NAMES)
+@pytest.mark.parametrize("case", case_names())
 def test_every_tier_states_whether_it_is_comparable(specs: dict[str, CaseSpec], case: str) -> None:
     for tier, comparable in COMPARABLE.items():
         assert getattr(specs[case].tiers, tier).comparable_with_experiment is comparable, (case, tier)
@@ -58,7 +58,7 @@ def _model(r: ResolvedRun) -> tuple[object, ...]:
             tuple((m.name, m.interval, tuple(m.boxes)) for m in r.monitors))
 
 
-@pytest.mark.parametrize("case", CASE_NAMES)
+@pytest.mark.parametrize("case", case_names())
 @pytest.mark.parametrize("tier", ["validation", "release"])
 def test_comparable_tiers_are_the_report_model(specs: dict[str, CaseSpec], case: str, tier: str) -> None:
     """Nothing reduced: the same runs, beds, meshes, inventories, conditions and sampling as
@@ -73,7 +73,7 @@ def test_comparable_tiers_are_the_report_model(specs: dict[str, CaseSpec], case:
         assert r.reductions == []
 
 
-@pytest.mark.parametrize("case", CASE_NAMES)
+@pytest.mark.parametrize("case", case_names())
 def test_validation_averaging_is_release_shortened_in_length_only(specs: dict[str, CaseSpec], case: str) -> None:
     spec = specs[case]
     val, rel = spec.tiers.validation, spec.tiers.release
@@ -101,7 +101,7 @@ def test_validation_tier_fits_a_night(specs: dict[str, CaseSpec]) -> None:
     machine's 2 cores, every other run on one 16-core node."""
     muller = sum(r.estimated_cost_s for r in runs_of_tier(specs["muller"], "validation"))
     assert muller / 2 < NIGHT_S
-    for case in CASE_NAMES[1:]:
+    for case in case_names()[1:]:
         for r in runs_of_tier(specs[case], "validation"):
             assert r.estimated_cost_s / 16 < NIGHT_S, r.run_id
 

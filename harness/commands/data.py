@@ -7,7 +7,7 @@ import os
 import sys
 
 from harness.data import BASE_URL_ENV, DATA_DIR_ENV, DataError, data_root, fetch, status
-from harness.specs import CASE_NAMES
+from harness.specs import case_names
 
 HELP = "fetch the experimental data (fetch) or list what the data directory holds (status)"
 
@@ -15,7 +15,7 @@ HELP = "fetch the experimental data (fetch) or list what the data directory hold
 def add_arguments(parser: argparse.ArgumentParser) -> None:
     sub = parser.add_subparsers(dest="action", metavar="ACTION", required=True)
     f = sub.add_parser("fetch", help="download the registered data files (cases/<case>/data.yaml), SHA-256 checked")
-    f.add_argument("--case", choices=list(CASE_NAMES), help="only this case")
+    f.add_argument("--case", choices=list(case_names()), help="only this case (a folder of cases/, or of $HARNESS_CASES_DIR)")
     f.add_argument("--base-url", help=f"a mirror with the upstream layout instead of the registry's URL (also ${BASE_URL_ENV})")
     sub.add_parser("status", help="per case: which data files are present and where they came from")
 

@@ -6,7 +6,8 @@ the solver or OpenFOAM: run in a run folder, it reads ``system/controlDict``
 (endTime, deltaT, writeInterval; endTime falls back to run.json's end_time) and the
 monitors of ``run.json``, starts from the latest time with its DEM restart and a
 complete time folder, advances in steps printing OpenFOAM's ``Courant Number`` and
-``Time = <t>`` lines, appends one row to each monitor CSV at each multiple of its
+``Time = <t>`` lines, appends one row to each monitor CSV (the columns of its
+type, monitor_columns) at each multiple of its
 interval, writes a DEM restart file, then a time folder and its completion marker
 (the solver's write order) at each multiple of the write interval, sleeps a little
 per step so tests can interrupt it, writes timing.json and exits 0 at the end.
@@ -80,6 +81,26 @@ def _sample(t: float, column: int) -> float:
     return 0.4 + 0.1 * math.sin(7.0 * t + column)
 
 
+def monitor_columns(monitor: dict, particle_types: list[dict]) -> list[str]:
+    """The value columns of harness/RUN_FOLDER.md ("Monitor CSVs") for a run.json monitor
+    of a known type with its boxes, types or field; otherwise two plain value columns."""
+    kind, n_boxes = monitor.get("type"), len(monitor.get("boxes") or [])
+    if kind == "gasVolumeFraction" and n_boxes:
+        return [f"eps_{k}" for k in range(n_boxes)]
+    if kind == "particleVelocity" and n_boxes:
+        return [f"{c}_{k}" for k in range(n_boxes) for c in ("n", "ux", "uy", "uz")]
+    if kind == "particleTypeHeight" and particle_types:
+        return [f"{c}_{p['type']}" for p in particle_types for c in ("n", "ymean")]
+    if kind == "particleScalarMean" and monitor.get("field"):
+        return ["n", f"mean_{monitor['field']}"]
+    return ["value_0", "value_1"]
+
+
+def _row(t: float, columns: list[str]) -> str:
+    """Counts (`n...`) are a whole number of particles; every other value varies smoothly."""
+    return ",".join("6" if c == "n" or c.startswith("n_") else f"{_sample(t, k):.6g}" for k, c in enumerate(columns))
+
+
 def main(argv: list[str] | None = None) -> int:
     parser = argparse.ArgumentParser(description=__doc__.splitlines()[0])
     parser.add_argument("--prepare", action="store_true", help="stand in for blockMesh")
@@ -109,6 +130,7 @@ def main(argv: list[str] | None = None) -> int:
     n_end = round(end_time / dt)
     write_every = round(write_interval / dt)
     monitors = [(m, round(float(m["interval"]) / dt)) for m in run.get("monitors", [])]
+    columns = {m["name"]: monitor_columns(m, run.get("particle_types") or []) for m, _ in monitors}
 
     start_time = _latest_time(case)
     step = round(start_time / dt)
@@ -118,7 +140,7 @@ def main(argv: list[str] | None = None) -> int:
         path = case / monitor["file"]
         path.parent.mkdir(parents=True, exist_ok=True)
         if not path.exists() or path.stat().st_size == 0:
-            path.write_text("time,value_0,value_1\n")
+            path.write_text(",".join(["time", *columns[monitor["name"]]]) + "\n")
 
     t_wall = time.monotonic()
     started_epoch = time.time()
@@ -142,9 +164,8 @@ def main(argv: list[str] | None = None) -> int:
             return 1
         for monitor, every in monitors:
             if step % every == 0:
-                values = ",".join(f"{_sample(t, k):.6g}" for k in range(2))
                 with open(case / monitor["file"], "a") as f:
-                    f.write(f"{_time_name(t)},{values}\n")
+                    f.write(f"{_time_name(t)},{_row(t, columns[monitor['name']])}\n")
         if step % write_every == 0 or step == n_end:
             _write_time_folder(case, t, step)
         time.sleep(args.step_sleep)
