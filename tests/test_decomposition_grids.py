@@ -37,7 +37,8 @@ import pandas as pd
 import pytest
 
 from harness.verification.liggghts import ContactSpec, ParticleType
-from harness.verification.runfolder import Box, VerificationCase, random_packing, write_run_folder
+from harness.particle_physics import count_for_solid_fraction, random_sequential_addition
+from harness.verification.runfolder import Box, VerificationCase, write_run_folder
 from harness.verification.solver import patch_average_block, read_function_object, read_monitor, run_case
 
 pytestmark = pytest.mark.verification
@@ -60,7 +61,8 @@ VOLUME_TOL = 1e-12
 def _positions() -> tuple[np.ndarray, np.ndarray]:
     """Random loose packing (solid fraction 0.3, seeded) at the large diameter, types
     alternating: oblique contacts within the first milliseconds."""
-    pos = random_packing(BOX, LARGE.diameter, BED_TOP, 0.3, seed=2202)
+    n = count_for_solid_fraction(0.3, BOX.lx * BED_TOP * BOX.lz, LARGE.diameter)
+    pos, _ = random_sequential_addition((BOX.lx, BED_TOP, BOX.lz), [n], [LARGE.diameter], seed=2202)
     return pos, np.where(np.arange(len(pos)) % 2 == 0, 1, 2)
 
 
