@@ -28,22 +28,9 @@ Usage
 #include "uniformDimensionedFields.H"
 #include "wallFvPatch.H"
 
-#include "dictionaryKeys.H"
-#include "liggghtsBridge.H"
-#include "boxCellLocator.H"
-#include "parallelSetup.H"
-#include "voidFractionModel.H"
-#include "dragModel.H"
-#include "momentumExchange.H"
-#include "couplingMonitor.H"
-#include "couplingTimer.H"
-#include "particleVtkWriter.H"
-#include "superficialInletVelocity.H"
+#include "coupledRun.H"
 #include "inletHbyA.H"
 #include "seriesInterpolate.H"
-#include "gasVoidFraction.H"
-#include "gasStepControl.H"
-#include "coupledWrite.H"
 
 // * * * * * * * * * * * * * * * * * * * * * * * * * * * * * * * * * * * * * //
 
@@ -58,103 +45,42 @@ int main(int argc, char *argv[])
     #include "createTime.H"
     #include "createMesh.H"
     #include "createControl.H"
-    #include "createTimeControls.H"
-
-    cfdDem::couplingTimer timer;
-    const scalar startTime = runTime.value();
 
     #include "createFields.H"
 
-    const scalar writeInterval = runTime.controlDict().get<scalar>("writeInterval");
-    const word writeControl = runTime.controlDict().get<word>("writeControl");
-    const bool writeOnTime =
-        (writeControl == "adjustableRunTime" || writeControl == "runTime");
-
-    // Initial coupling: volume fraction and forces for the first DEM steps
+    coupling.start();
+    if (!phiWasRead)
     {
-        auto s = timer.scope(cfdDem::couplingTimer::coupling);
-        exchange.depositVolume(eps);
-        gasEps.update(eps);
-        epsGas.oldTime();
-        epsf = fvc::interpolate(epsGas);
-        inletVelocity.update();
-        inletVelocity.correct(U, epsGas);
-        if (!phiWasRead)
-        {
-            phi = fvc::flux(U);
-        }
-        exchange.updateDrag(U, eps, Ksl, KslUp);
-        gradp = fvc::reconstruct(fvc::snGrad(p)*mesh.magSf());
-        exchange.updateForces(U, eps, gradp);
+        phi = fvc::flux(U);
     }
-    Info<< "Particle volume " << exchange.particleVolume()
-        << ", solid volume in cells " << exchange.solidVolumeInCells()
-        << ", min voidfraction " << gMin(eps.primitiveField()) << nl << endl;
-
-    monitors.start(startTime);
-    label dumpIndex = dumpInterval > 0
-        ? label(std::floor(startTime/dumpInterval + 1e-6)) : -1;
-    if (dumpInterval > 0 && startTime == 0)
-    {
-        auto s = timer.scope(cfdDem::couplingTimer::io);
-        particleWriter.write(dem, 0, 0);
-    }
-
-    label nGasSteps = 0;
-    cfdDem::gasStepControl stepControl(demTimeStep, runTime.deltaTValue());
 
     Info<< "\nStarting time loop\n" << endl;
 
     while (runTime.run())
     {
-        #include "readTimeControls.H"
-
         // Free-running step from the Courant number of the interstitial gas
-        // velocity; the step taken lands on write times and endTime
-        const scalar CoRate = 0.5*gMax
+        // velocity (cfdDem::gasStepControl)
+        coupling.setDeltaT
         (
-            fvc::surfaceSum(mag(phi))().primitiveField()/mesh.V().field()
+            0.5*gMax
+            (
+                fvc::surfaceSum(mag(phi))().primitiveField()/mesh.V().field()
+            )
         );
-        const scalar t0 = runTime.value();
-        const scalar nextWrite = writeOnTime
-            ? (std::floor((t0 - startTime)/writeInterval + 1e-6) + 1)*writeInterval + startTime
-            : GREAT;
-        const label nDem = stepControl.nextSteps
-        (
-            adjustTimeStep, CoRate, maxCo, maxDeltaT,
-            runTime.controlDict().get<scalar>("deltaT"), t0,
-            {runTime.endTime().value(), nextWrite}
-        );
-        const scalar CoNum = stepControl.CoNum();
-        runTime.setDeltaT(nDem*demTimeStep, false);
 
         ++runTime;
-        ++nGasSteps;
 
-        Info<< "Courant Number max: " << CoNum << "  deltaT = "
-            << runTime.deltaTValue() << " (" << nDem << " DEM steps)" << nl;
         Info<< "Time = " << runTime.timeName() << nl << endl;
 
         // 1. DEM substeps with the last fluid forces
-        {
-            auto s = timer.scope(cfdDem::couplingTimer::dem);
-            dem.run(nDem);
-        }
+        coupling.evolveParticles();
 
         // 2. Particle state -> volume fraction and drag coefficients
-        {
-            auto s = timer.scope(cfdDem::couplingTimer::coupling);
-            exchange.depositVolume(eps);
-            gasEps.update(eps);
-            epsf = fvc::interpolate(epsGas);
-            inletVelocity.update();
-            inletVelocity.correct(U, epsGas);
-            exchange.updateDrag(U, eps, Ksl, KslUp);
-        }
+        coupling.couple();
 
         // 3. Gas
         {
-            auto s = timer.scope(cfdDem::couplingTimer::gas);
+            auto s = coupling.timer().scope(cfdDem::couplingTimer::gas);
             while (pimple.loop())
             {
                 #include "UEqn.H"
@@ -169,7 +95,7 @@ int main(int argc, char *argv[])
                 // solved U and p (the last outer iteration's is logged)
                 if (conservationLog.valid())
                 {
-                    exchange.sumImpulses
+                    coupling.exchange().sumImpulses
                     (
                         dragEqn, rhoGas.value(), U, p, rhoGas*Dp/rAUf,
                         runTime.deltaTValue()
@@ -179,65 +105,33 @@ int main(int argc, char *argv[])
         }
 
         // 4. Fluid forces on the particles for the next DEM steps
-        {
-            auto s = timer.scope(cfdDem::couplingTimer::coupling);
-            gradp = fvc::reconstruct(fvc::snGrad(p)*mesh.magSf());
-            exchange.updateForces(U, eps, gradp);
-        }
+        coupling.updateForces();
 
-        // 5. Monitors and output
+        // 5. Conservation log, monitors, dumps, restart and gas fields
+        if (conservationLog.valid())
         {
-            auto s = timer.scope(cfdDem::couplingTimer::io);
-            if (conservationLog.valid())
-            {
-                const vector& F = exchange.fluidForce();
-                const vector& Jp = exchange.particleImpulse();
-                const vector& Jg = exchange.gasImpulse();
-                conservationLog->row
-                (
-                    runTime.value(),
-                    scalarList
-                    {
-                        exchange.particleVolume(), exchange.solidVolumeInCells(),
-                        F.x(), F.y(), F.z(),
-                        Jp.x(), Jp.y(), Jp.z(), Jg.x(), Jg.y(), Jg.z()
-                    }
-                );
-            }
-            monitors.sample(runTime.value());
-
-            if (dumpInterval > 0)
-            {
-                const label index =
-                    label(std::floor(runTime.value()/dumpInterval + 1e-6));
-                if (index > dumpIndex)
+            auto s = coupling.timer().scope(cfdDem::couplingTimer::io);
+            const cfdDem::momentumExchange& exchange = coupling.exchange();
+            const vector& F = exchange.fluidForce();
+            const vector& Jp = exchange.particleImpulse();
+            const vector& Jg = exchange.gasImpulse();
+            conservationLog->row
+            (
+                runTime.value(),
+                scalarList
                 {
-                    dumpIndex = index;
-                    particleWriter.write(dem, index, runTime.value());
+                    exchange.particleVolume(), exchange.solidVolumeInCells(),
+                    F.x(), F.y(), F.z(),
+                    Jp.x(), Jp.y(), Jp.z(), Jg.x(), Jg.y(), Jg.z()
                 }
-            }
-
-            if (runTime.writeTime())
-            {
-                // Restart first, then gas, then the marker (coupledWrite.H)
-                cfdDem::writeCoupledTime(runTime, dem);
-                Info<< "Wrote LIGGGHTS restart and gas fields at "
-                    << runTime.timeName() << endl;
-            }
+            );
         }
+        coupling.write();
 
-        runTime.printExecutionTime(Info);
+    runTime.printExecutionTime(Info);
     }
 
-    timer.write
-    (
-        caseDir/"timing.json", nGasSteps, dem.nStepsRun(), startTime,
-        runTime.value()
-    );
-    Info<< "Timing: dem " << timer.seconds(cfdDem::couplingTimer::dem)
-        << " s, gas " << timer.seconds(cfdDem::couplingTimer::gas)
-        << " s, coupling " << timer.seconds(cfdDem::couplingTimer::coupling)
-        << " s, io " << timer.seconds(cfdDem::couplingTimer::io) << " s" << nl;
+    coupling.end();
 
     Info<< "End\n" << endl;
     return 0;
