@@ -99,49 +99,6 @@ const bool solveSpecies
 
 #include "readGravitationalAcceleration.H"
 
-// Coupling dictionary
-IOdictionary couplingProperties
-(
-    IOobject
-    (
-        "couplingProperties", runTime.constant(), mesh,
-        IOobject::MUST_READ, IOobject::NO_WRITE
-    )
-);
-{
-    wordList allowed
-    {
-        "demScript", "demTimeStep", "dragModel", "voidFractionModel",
-        "couplingInterval", "conservationLog", "dumpInterval", "monitors",
-        "thermalLogInterval"
-    };
-    allowed.append(couplingProperties.get<word>("dragModel") + "Coeffs");
-    allowed.append(couplingProperties.get<word>("voidFractionModel") + "Coeffs");
-    cfdDem::checkKeys(couplingProperties, allowed);
-}
-const fileName demScript(couplingProperties.get<fileName>("demScript"));
-const scalar demTimeStep(couplingProperties.get<scalar>("demTimeStep"));
-const label couplingInterval(couplingProperties.getOrDefault<label>("couplingInterval", 1));
-const scalar dumpInterval(couplingProperties.getOrDefault<scalar>("dumpInterval", 0));
-// monitors/thermal.csv every this many seconds (0: every gas step)
-const scalar thermalLogInterval
-(
-    couplingProperties.getOrDefault<scalar>("thermalLogInterval", 0)
-);
-if (couplingInterval != 1)
-{
-    FatalIOErrorInFunction(couplingProperties)
-        << "couplingInterval " << couplingInterval
-        << ": only 1 (couple every gas step) is implemented"
-        << exit(FatalIOError);
-}
-if (couplingProperties.getOrDefault<bool>("conservationLog", false))
-{
-    FatalIOErrorInFunction(couplingProperties)
-        << "conservationLog is a cfdDemFoam feature; cfdDemRhoFoam writes "
-        << "monitors/thermal.csv" << exit(FatalIOError);
-}
-
 Info<< "Reading field U (interstitial gas velocity; boundary values superficial)\n" << endl;
 volVectorField U
 (
@@ -149,19 +106,6 @@ volVectorField U
     mesh
 );
 cfdDem::superficialInletVelocity inletVelocity(U);
-
-volScalarField eps
-(
-    IOobject("voidfraction", runTime.timeName(), mesh, IOobject::NO_READ, IOobject::AUTO_WRITE),
-    mesh,
-    dimensionedScalar("one", dimless, 1.0),
-    zeroGradientFvPatchScalarField::typeName
-);
-// The gas equations use the deposited eps bounded below by the random close
-// packing (cfdDem::gasVoidFraction); particles, drag and monitors use eps
-cfdDem::gasVoidFraction gasEps(eps);
-const volScalarField& epsGas = gasEps.field();
-surfaceScalarField epsf("epsf", fvc::interpolate(epsGas));
 
 // Mass flux rho u . Sf (interstitial)
 Info<< "Reading/calculating face flux field phi\n" << endl;
@@ -171,27 +115,6 @@ surfaceScalarField phi
     fvc::interpolate(rho*U) & mesh.Sf()
 );
 const bool phiWasRead = phi.headerOk();
-
-// Particle momentum source fields: Ksl (kg/m^3/s) and sum_p w K_p v_p / V
-volScalarField Ksl
-(
-    IOobject("Ksl", runTime.timeName(), mesh),
-    mesh,
-    dimensionedScalar(dimDensity/dimTime, Zero),
-    zeroGradientFvPatchScalarField::typeName
-);
-volVectorField KslUp
-(
-    IOobject("KslUp", runTime.timeName(), mesh),
-    mesh,
-    dimensionedVector(dimDensity*dimVelocity/dimTime, Zero),
-    zeroGradientFvPatchVectorField::typeName
-);
-volVectorField gradp
-(
-    IOobject("gradp", runTime.timeName(), mesh),
-    fvc::reconstruct(fvc::snGrad(p)*mesh.magSf())
-);
 
 // Particle heat and mass source fields (particleThermalExchange)
 volScalarField H
@@ -228,48 +151,30 @@ volScalarField Xfeed
 
 mesh.setFluxRequired(p.name());
 
-fileName caseDir(runTime.globalPath());
-caseDir.toAbsolute();
-
-const labelVector procGrid(cfdDem::readProcessorGrid(caseDir));
-
-const fileName restartFile("dem/restart/" + runTime.timeName() + ".restart");
-fileName demRestart("none");
-if (isFile(caseDir/restartFile))
-{
-    demRestart = restartFile;
-}
-else if (runTime.value() > 0)
-{
-    FatalErrorInFunction
-        << "starting from t = " << runTime.timeName() << " but there is no "
-        << "LIGGGHTS restart file " << caseDir/restartFile
-        << exit(FatalError);
-}
-Info<< "Starting LIGGGHTS: " << demScript << ", processors " << procGrid
-    << ", restart " << demRestart << endl;
-cfdDem::liggghtsBridge dem(caseDir, demScript, procGrid, demRestart);
-if (mag(dem.timeStep() - demTimeStep) > 1e-9*demTimeStep)
-{
-    FatalErrorInFunction
-        << "demTimeStep " << demTimeStep << " in couplingProperties differs "
-        << "from the LIGGGHTS timestep " << dem.timeStep()
-        << exit(FatalError);
-}
-Info<< "LIGGGHTS: " << dem.nGlobal() << " particles" << endl;
-
-const cfdDem::boxCellLocator locator(mesh);
-cfdDem::checkAlignedDecomposition(mesh, dem);
-
-autoPtr<cfdDem::voidFractionModel> voidFraction
+// The particle side: LIGGGHTS, locator, models, exchange, coupling fields,
+// monitors, dumps, restart and timing (coupling/README.md, "Coupled run");
+// the drag law gets the local gas density at each particle
+cfdDem::coupledRun coupling
 (
-    cfdDem::voidFractionModel::New(couplingProperties, locator)
+    runTime, mesh, U, p, inletVelocity, rhoGas, muGas,
+    {"conservationLog", "thermalLogInterval"}, &rho
 );
-autoPtr<cfdDem::dragModel> drag
+if (coupling.dict().getOrDefault<bool>("conservationLog", false))
+{
+    FatalIOErrorInFunction(coupling.dict())
+        << "conservationLog is a cfdDemFoam feature; cfdDemRhoFoam writes "
+        << "monitors/thermal.csv" << exit(FatalIOError);
+}
+// monitors/thermal.csv every this many seconds (0: every gas step)
+const scalar thermalLogInterval
 (
-    cfdDem::dragModel::New(couplingProperties, rhoGas.value(), muGas.value())
+    coupling.dict().getOrDefault<scalar>("thermalLogInterval", 0)
 );
-cfdDem::momentumExchange exchange(dem, voidFraction(), drag());
+const volScalarField& eps = coupling.eps();
+const volScalarField& epsGas = coupling.epsGas();
+const surfaceScalarField& epsf = coupling.epsf();
+const volScalarField& Ksl = coupling.Ksl();
+const volVectorField& KslUp = coupling.KslUp();
 
 autoPtr<cfdDem::heatTransferModel> heatTransfer
 (
@@ -282,20 +187,13 @@ if (hasSpecies && speciesDict.found("adsorption"))
 }
 cfdDem::particleThermalExchange thermalExchange
 (
-    dem, exchange.weights(), heatTransfer(), adsorption.get(),
+    coupling.dem(), coupling.exchange().weights(), heatTransfer(), adsorption.get(),
     kappaGas, muGas.value(), CpParticle, constant::standard::Tstd.value()
-);
-
-const cfdDem::monitorContext monitorCtx{mesh, eps, dem, caseDir};
-cfdDem::couplingMonitors monitors
-(
-    couplingProperties.subOrEmptyDict("monitors"),
-    monitorCtx
 );
 
 cfdDem::csvFile thermalLog
 (
-    caseDir/"monitors"/"thermal.csv",
+    coupling.caseDir()/"monitors"/"thermal.csv",
     wordList
     {
         "particle_enthalpy", "gas_enthalpy", "particle_mass", "gas_mass",
@@ -305,5 +203,3 @@ cfdDem::csvFile thermalLog
     },
     runTime.value()
 );
-
-const cfdDem::particleVtkWriter particleWriter(caseDir/"dem");
