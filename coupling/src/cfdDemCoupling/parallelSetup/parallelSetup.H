@@ -1,6 +1,6 @@
 /*---------------------------------------------------------------------------*\
 Description
-    The shared box decomposition (DESIGN.md section 4): OpenFOAM `simple`
+    The shared box decomposition (coupling/README.md, "Parallel design"): OpenFOAM `simple`
     with n = (px py pz) and LIGGGHTS `processors px py pz` on the same box,
     so that each particle's cell is on the particle's own rank and only a
     halo (LIGGGHTS ghosts) crosses ranks.

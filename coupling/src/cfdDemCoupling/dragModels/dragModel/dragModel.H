@@ -6,8 +6,8 @@ Description
     Run-time selectable gas-particle drag law. A model returns the
     per-particle drag coefficient
         K_p = beta V_p / (1 - eps)          [kg/s]
-    so that the drag on particle p is F_p = K_p (u_g - v_p) (DESIGN.md
-    section 4), where beta is the interphase momentum exchange coefficient
+    so that the drag on particle p is F_p = K_p (u_g - v_p) (coupling/README.md,
+    "Equations as implemented"), where beta is the interphase momentum exchange coefficient
     per unit mixture volume. Returning K_p rather than beta lets a model
     cancel the (1 - eps) factor analytically (no 0/0 for a lone particle).
 

@@ -7,7 +7,7 @@ Description
     returns the Nusselt number Nu(eps, Re, Pr) of a particle, with
         Re = eps rho_g |u_g - v_p| d_p / mu_g     (superficial slip)
         Pr = c_p,g mu_g / k_g
-    and h = Nu k_g / d_p, Q_p = h pi d_p^2 (T_g - T_p) (DESIGN.md section 4).
+    and h = Nu k_g / d_p, Q_p = h pi d_p^2 (T_g - T_p) (Gunn 1978, Int. J. Heat Mass Transfer 21:467; coupling/README.md, "Thermal and reacting coupling").
 
     Selected by `heatTransferModel <name>;` in the `thermal` dictionary of
     constant/transportProperties; a model with parameters reads
