@@ -7,7 +7,6 @@ failure never leaves a half-written run folder.
 
 from __future__ import annotations
 
-import json
 import shutil
 import tempfile
 from pathlib import Path
@@ -15,14 +14,13 @@ from typing import Any
 
 from harness.derived import ResolvedRun, runs_of_tier
 from harness.progress import iterate
+from harness.run_folder_schema import RUN_SCHEMA, RunManifest, write_run_manifest
 from harness.foamcase import decomposition, write_foam_case
 from harness.liggghts_input import liggghts_script
 from harness.seeding import Bed, lattice_bed, random_bed, write_particles_data
 from harness.spec_files import load_all_specs, load_spec
 from harness.specs import (CASE_NAMES, REPO_ROOT, TIERS, CaseSpec, LatticeBed, SpecError,
                            cases_dir_from_env, spec_hash, spec_path)
-
-RUN_SCHEMA = 1
 
 
 def tier_runs(tier: str, case: str | None = None, cases_dir: Path | None = None) -> list[tuple[Path, ResolvedRun]]:
@@ -77,7 +75,7 @@ def particle_roles(r: ResolvedRun) -> list[str]:
     return ["mixed"] * len(d)
 
 
-def run_manifest(r: ResolvedRun, spec_file: Path, np_: int) -> dict[str, Any]:
+def run_manifest(r: ResolvedRun, spec_file: Path, np_: int) -> RunManifest:
     solver = r.spec.solver
     if np_ == 1:
         commands = {"prepare": [["blockMesh"]], "solve": [[solver]]}
@@ -97,7 +95,7 @@ def run_manifest(r: ResolvedRun, spec_file: Path, np_: int) -> dict[str, Any]:
             entry.update(small_type=roles.index("small") + 1, large_type=roles.index("large") + 1)
         monitors.append(entry)
     a = r.tier_spec.averaging
-    return {
+    return RunManifest.model_validate({
         "schema": RUN_SCHEMA,
         "case": r.case, "run_id": r.run_id, "tier": r.tier,
         "comparable_with_experiment": r.tier_spec.comparable_with_experiment,
@@ -126,7 +124,7 @@ def run_manifest(r: ResolvedRun, spec_file: Path, np_: int) -> dict[str, Any]:
         "estimated_cost_s": round(r.estimated_cost_s, 1),
         "tier_reductions": r.reductions,
         "expected_outputs": [m["file"] for m in monitors] + ["timing.json"],
-    }
+    })
 
 
 def write_run_folder(target: Path, r: ResolvedRun, spec_file: Path, np_: int, bed: Bed) -> Path:
@@ -139,7 +137,7 @@ def write_run_folder(target: Path, r: ResolvedRun, spec_file: Path, np_: int, be
         write_particles_data(tmp / "particles.data", bed, (r.Lx, r.Ly, r.Lz), len(r.spec.particles) + 1)
         (tmp / "monitors").mkdir()
         (tmp / "dem").mkdir()
-        (tmp / "run.json").write_text(json.dumps(run_manifest(r, spec_file, np_), indent=2) + "\n")
+        write_run_manifest(tmp, run_manifest(r, spec_file, np_))
         if target.exists():
             old = target.with_name(f".{target.name}.old")
             if old.exists():

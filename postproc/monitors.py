@@ -4,93 +4,27 @@ from __future__ import annotations
 
 import csv
 import io
-import json
 import warnings
 from dataclasses import dataclass
 from pathlib import Path
-from typing import Any
 
 import numpy as np
 import pandas as pd
 from numpy.typing import NDArray
-from pydantic import BaseModel, ConfigDict, Field
+
+# run.json's model, shared with the writers: the one harness module postproc imports
+# (it imports nothing from the harness itself, tests/test_layering.py)
+from harness.run_folder_schema import MonitorEntry as Monitor
+from harness.run_folder_schema import RunManifest, read_run_manifest
 
 FloatArray = NDArray[np.float64]
 
 MONITOR_TYPES = ("gasVolumeFraction", "particleVelocity", "particleTypeHeight", "particleScalarMean")
 
 
-class Averaging(BaseModel):
-    """run.json "averaging": start-up time dropped, batch length (s), number of batches."""
-
-    model_config = ConfigDict(extra="allow")
-    discard: float = Field(ge=0.0)
-    batch_length: float = Field(gt=0.0)
-    n_batches: int | None = Field(default=None, ge=1)
-
-
-class Monitor(BaseModel):
-    """One entry of run.json "monitors". Only type, name and file are required."""
-
-    model_config = ConfigDict(extra="allow")
-    name: str
-    type: str
-    file: str
-    interval: float | None = None
-    quantity: str | None = None
-    elevation: float | None = None
-    boxes: list[list[list[float]]] | None = None
-    x_centres: list[float] | None = None
-    field: str | None = None
-    # simulated time of the reported t = 0: Li-Janssen 4 s (the initial state, report
-    # chapter 7), Goldschmidt 2 s (end of settling, chapter 5)
-    time_origin: float | None = None
-    small_type: int | None = None
-    large_type: int | None = None
-
-
-class ParticleType(BaseModel):
-    model_config = ConfigDict(extra="allow")
-    type: int
-    diameter: float
-    density: float
-    count: int | None = None
-    role: str | None = None  # "small" | "large" (bi-disperse beds), optional
-
-
-class RunManifest(BaseModel):
-    """The parts of run.json that postproc reads; other keys are kept but not interpreted."""
-
-    model_config = ConfigDict(extra="allow")
-    schema_: int = Field(default=1, alias="schema")
-    case: str
-    run_id: str
-    tier: str | None = None
-    # harness generate copies the tier's flag (cases/README.md); a run.json that does not
-    # say so is a pipeline check: no agreement metrics
-    comparable_with_experiment: bool = False
-    spec_file: str | None = None
-    spec_hash: str | None = None
-    conditions: dict[str, Any] = Field(default_factory=dict)
-    end_time: float | None = None
-    averaging: Averaging | None = None
-    monitors: list[Monitor] = Field(default_factory=list)
-    particle_types: list[ParticleType] = Field(default_factory=list)
-    time_origin: float | None = None
-    # Replicates (Goldschmidt seeds): the seed of the random initial bed, and optionally
-    # the name of the replicate group (default: same case, same other conditions).
-    seed: int | None = None
-    replicate_group: str | None = None
-
-
 def read_manifest(run_dir: Path) -> RunManifest:
-    path = Path(run_dir) / "run.json"
-    if not path.is_file():
-        raise FileNotFoundError(f"{path}: no run.json (not a run folder, see harness/RUN_FOLDER.md)")
-    try:
-        return RunManifest.model_validate(json.loads(path.read_text()))
-    except (json.JSONDecodeError, ValueError) as err:
-        raise ValueError(f"{path}: invalid run manifest: {err}") from err
+    """The run folder's run.json through the one run-folder model (harness/run_folder_schema.py)."""
+    return read_run_manifest(run_dir)
 
 
 # Rows listed one by one in a monitor's problems; further bad rows are counted.

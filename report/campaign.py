@@ -17,6 +17,7 @@ from typing import Any
 
 import yaml
 
+from harness.run_folder_schema import RUN_JSON, RunManifest, parse_run_manifest
 from report.paths import resolve_spec_file
 
 # Order of the chapters: the order of the report's chapters 3-7; other cases follow
@@ -58,7 +59,7 @@ class Run:
     case: str
     run_id: str
     folder: Path | None
-    manifest: dict[str, Any]  # run.json ({} when absent)
+    manifest: RunManifest | None  # run.json (None when the folder has none)
     results: dict[str, Any] | None  # per-run entry of the campaign results.json
     timing: dict[str, Any] | None  # timing.json written by the solver
     state: dict[str, Any]  # the run's entry in campaign.json ({} when absent)
@@ -116,6 +117,15 @@ def read_json(path: Path) -> Any:
         raise CampaignError(f"{path}: not valid JSON ({err})") from err
 
 
+def read_run_manifest(folder: Path) -> RunManifest:
+    """A run folder's run.json through the run-folder model (harness/run_folder_schema.py)."""
+    path = folder / RUN_JSON
+    try:
+        return parse_run_manifest(path.read_bytes(), path)
+    except ValueError as err:
+        raise CampaignError(str(err)) from None
+
+
 def campaign_run_states(manifest: dict[str, Any]) -> dict[str, dict[str, Any]]:
     """Per-run entries of campaign.json keyed "case/run_id", whatever the layout:
     a list of objects with case/run_id, or a mapping keyed by "case/run_id" or by
@@ -143,14 +153,12 @@ def campaign_run_states(manifest: dict[str, Any]) -> dict[str, dict[str, Any]]:
 def find_run_folders(campaign_dir: Path) -> dict[str, Path]:
     """Run folders (those holding a run.json) keyed "case/run_id" from the run.json."""
     folders: dict[str, Path] = {}
-    for run_json in sorted(campaign_dir.glob("*/*/run.json")):
+    for run_json in sorted(campaign_dir.glob(f"*/*/{RUN_JSON}")):
         try:
-            manifest = read_json(run_json)
-        except CampaignError:
+            manifest = parse_run_manifest(run_json.read_bytes(), run_json)
+        except ValueError:
             continue
-        case = manifest.get("case", run_json.parent.parent.name)
-        run_id = manifest.get("run_id", run_json.parent.name)
-        folders[f"{case}/{run_id}"] = run_json.parent
+        folders[f"{manifest.case}/{manifest.run_id}"] = run_json.parent
     return folders
 
 
@@ -201,7 +209,7 @@ def load_campaign(campaign_dir: Path) -> Campaign:
             continue
         case, run_id = key.split("/", 1)
         folder = folders.get(key)
-        run_manifest = read_json(folder / "run.json") if folder else {}
+        run_manifest = read_run_manifest(folder) if folder else None
         timing_file = folder / "timing.json" if folder else None
         timing = read_json(timing_file) if timing_file and timing_file.is_file() else None
         runs.append(
@@ -210,7 +218,7 @@ def load_campaign(campaign_dir: Path) -> Campaign:
 
     specs: dict[str, Spec] = {}
     for run in runs:
-        spec_file = run.manifest.get("spec_file")
+        spec_file = run.manifest.spec_file if run.manifest else None
         if run.case not in specs and spec_file:
             specs[run.case] = read_spec(str(spec_file), campaign_dir)
 

@@ -77,7 +77,7 @@ PIPELINE_CHECK = "pipeline check: not comparable with the experiment"
 
 def run_comparable(run: Run) -> bool:
     """Whether the run's tier is comparable with the experiment (results.json, else run.json)."""
-    flag = (run.results or {}).get("comparable_with_experiment", run.manifest.get("comparable_with_experiment"))
+    flag = (run.results or {}).get("comparable_with_experiment", run.manifest.comparable_with_experiment if run.manifest else None)
     return flag is True
 
 
@@ -137,7 +137,7 @@ def case_summary_tables(campaign: Campaign) -> list[Table]:
         for run in campaign.runs_of(case):
             if run.run_id in grouped:
                 continue
-            tier = str((run.results or {}).get("tier") or run.manifest.get("tier") or campaign.tier)
+            tier = str((run.results or {}).get("tier") or (run.manifest.tier if run.manifest else None) or campaign.tier)
             entries.append((run.run_id, run.run_id, tier, run_comparable(run), run.quantities))
             if not run.quantities:
                 table.add([run.run_id, DASH, tier, fmt(run_comparable(run)), f"no results ({run_state(run)})", DASH], "fail")
@@ -241,14 +241,14 @@ def parameter_table(spec: Spec) -> Table:
 def conditions_table(runs: list[Run]) -> Table:
     names: list[str] = []
     for run in runs:
-        for key in (run.manifest.get("conditions") or {}):
+        for key in (run.manifest.conditions if run.manifest else {}):
             if key not in names:
                 names.append(key)
     table = Table(["run", *names, "end time (s)", "ranks", "state"])
     for run in runs:
-        cond = run.manifest.get("conditions") or {}
-        table.add([run.run_id, *(fmt(cond.get(n)) for n in names), fmt(run.manifest.get("end_time")),
-                   fmt(run.manifest.get("np")), run_state(run)], "fail" if run_state(run).startswith("failed") else "")
+        cond = (run.manifest.conditions if run.manifest else {})
+        table.add([run.run_id, *(fmt(cond.get(n)) for n in names), fmt(run.manifest.end_time if run.manifest else None),
+                   fmt(run.manifest.np if run.manifest else None), run_state(run)], "fail" if run_state(run).startswith("failed") else "")
     return table
 
 
@@ -315,8 +315,8 @@ def performance_table(campaign: Campaign) -> Table:
             p = perf.get((case, run.run_id), {})
             ratio = p.get("ratio")
             table.add(
-                [case, run.run_id, fmt(run.manifest.get("np")), fmt_seconds(run.wall_time_s),
-                 fmt_seconds(run.manifest.get("estimated_cost_s")), fmt_seconds(p.get("baseline_wall_time_s")),
+                [case, run.run_id, fmt(run.manifest.np if run.manifest else None), fmt_seconds(run.wall_time_s),
+                 fmt_seconds(run.manifest.estimated_cost_s if run.manifest else None), fmt_seconds(p.get("baseline_wall_time_s")),
                  str(p.get("verdict") or DASH) if ratio is None else f"×{ratio:.2f}", _timing_split(run.timing)],
                 str(p.get("verdict")) if p.get("verdict") in ("pass", "fail") else "",
             )
@@ -370,8 +370,8 @@ def spec_hash_table(campaign: Campaign) -> Table:
     table = Table(["case", "run", "spec file", "spec hash", "solver"])
     for case in campaign.cases():
         for run in campaign.runs_of(case):
-            h = run.manifest.get("spec_hash") or (run.results or {}).get("spec_hash")
-            table.add([case, run.run_id, str(run.manifest.get("spec_file") or DASH), fmt(h), fmt(run.manifest.get("solver"))])
+            h = (run.manifest.spec_hash if run.manifest else None) or (run.results or {}).get("spec_hash")
+            table.add([case, run.run_id, str((run.manifest.spec_file if run.manifest else None) or DASH), fmt(h), fmt(run.manifest.solver if run.manifest else None)])
     return table
 
 

@@ -25,11 +25,16 @@ PACKAGES = ("harness", "postproc", "report")
 # Modules that run a program when imported (``python -m PACKAGE``): not imported alone.
 ENTRY_POINTS = frozenset({"harness.__main__", "postproc.__main__"})
 
+# The run folder's manifest model (run.json) is the contract between the harness that
+# writes run folders and the stages that read them: postproc and the report read run.json
+# through it. It imports nothing from the project (test below), so this is no way back.
+RUN_FOLDER_SCHEMA = "harness.run_folder_schema"
+
 # package (or subpackage) -> top-level packages it must not import, and the
-# subpackages of those it may import all the same. Nothing is allowed today.
+# subpackages of those it may import all the same.
 FORBIDDEN: dict[str, tuple[set[str], set[str]]] = {
-    "postproc": ({"harness", "report"}, set()),
-    "report": ({"harness", "postproc"}, set()),
+    "postproc": ({"harness", "report"}, {RUN_FOLDER_SCHEMA}),
+    "report": ({"harness", "postproc"}, {RUN_FOLDER_SCHEMA}),
     "harness.regression": ({"harness", "postproc", "report"}, {"harness.regression"}),
 }
 
@@ -87,6 +92,11 @@ def violations(owner: str, root: Path = REPO) -> list[str]:
 @pytest.mark.parametrize("owner", sorted(FORBIDDEN))
 def test_stage_imports_no_later_stage(owner: str) -> None:
     assert violations(owner) == []
+
+
+def test_the_run_folder_schema_imports_nothing_of_the_project() -> None:
+    path = REPO.joinpath(*RUN_FOLDER_SCHEMA.split(".")).with_suffix(".py")
+    assert {t for t in imported_modules(path) if t.split(".")[0] in PACKAGES} == set()
 
 
 def test_the_import_check_sees_lazy_and_relative_imports(tmp_path: Path) -> None:

@@ -21,6 +21,7 @@ import numpy as np
 
 from harness.benchmark import muller as bed
 from harness.benchmark.dpmfoam import write_dpmfoam_case
+from harness.run_folder_schema import read_run_manifest
 from harness.toolchain_env import foam_environment
 from harness.verification.liggghts import run_liggghts
 from harness.verification.runfolder import write_run_folder
@@ -89,10 +90,11 @@ def coupled(work: Path, positions: np.ndarray, sim_time: float, np_: int) -> Leg
     # Mesh generation and decomposition are not timed, as for the gas-alone and
     # DPMFoam legs (about 1 s of the 2-rank leg): the solver process is.
     solver_path()
-    manifest = json.loads((folder / "run.json").read_text())
-    for cmd in manifest["commands"]["prepare"]:
+    commands = read_run_manifest(folder).commands
+    assert commands is not None
+    for cmd in commands.prepare:
         _run_logged(cmd, folder, folder / f"log.{cmd[0]}", None, 120.0, cmd[0])
-    (solve,) = manifest["commands"]["solve"]
+    (solve,) = commands.solve
     with _Usage() as usage:
         _run_logged(solve, folder, folder / "log.cfdDemFoam", sim_time, 900, f"coupled np{np_}")
     timing = json.loads((folder / "timing.json").read_text())

@@ -1,8 +1,8 @@
 """What the execution side reads from a run folder (harness/RUN_FOLDER.md) and the
 per-run state file it keeps there.
 
-``run.json`` is written by ``harness generate``; this module reads only the keys
-execution needs and ignores the rest (postproc and the report read those).
+``run.json`` is written by the run-folder builder and read here through its one model
+(harness/run_folder_schema.py), with the keys that running needs required.
 ``harness-run.json`` is owned by execution: whether the prepare steps ran, the
 state of the last attempt, and accumulated wall time. It lives in the run folder so
 that a run carries its own state wherever it is executed (local or Slurm node).
@@ -19,8 +19,8 @@ from pathlib import Path
 from pydantic import BaseModel, ConfigDict, Field
 
 from harness.campaign import RunState, atomic_write_json, read_state_model
+from harness.run_folder_schema import RUN_JSON, Commands, RunManifest
 
-RUN_JSON = "run.json"
 STATE_FILE = "harness-run.json"
 
 
@@ -28,45 +28,12 @@ class RunFolderError(ValueError):
     """A run folder is missing or its run.json is not what the contract says."""
 
 
-class MonitorSpec(BaseModel):
-    model_config = ConfigDict(extra="ignore")
+class RunSpec(RunManifest):
+    """run.json of a folder that is to be run: the one manifest model
+    (harness/run_folder_schema.py) with the keys that running needs required."""
 
-    name: str
-    file: str
-    interval: float = Field(gt=0)
-
-
-class Commands(BaseModel):
-    model_config = ConfigDict(extra="forbid")
-
-    prepare: list[list[str]] = Field(default_factory=list)
-    solve: list[list[str]] = Field(min_length=1)
-
-
-class RunSpec(BaseModel):
-    """The part of run.json that running a run needs."""
-
-    model_config = ConfigDict(extra="ignore")
-
-    case: str
-    run_id: str
-    tier: str | None = None
-    np: int = Field(1, ge=1)
-    solver: str | None = None
     end_time: float = Field(gt=0)
     commands: Commands
-    monitors: list[MonitorSpec] = Field(default_factory=list)
-    estimated_cost_s: float | None = None
-    expected_outputs: list[str] = Field(default_factory=list)
-
-    @property
-    def solver_name(self) -> str:
-        """Name of the solver, for its log file: run.json's ``solver``, else the
-        last word of the last solve command that is not an option."""
-        if self.solver:
-            return self.solver
-        words = [w for w in self.commands.solve[-1] if not w.startswith("-")]
-        return Path(words[-1]).name if words else "solver"
 
 
 class RunStateFile(BaseModel):

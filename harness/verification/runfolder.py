@@ -8,13 +8,13 @@ as arrays, optional frozen particles, monitors and OpenFOAM function objects
 
 from __future__ import annotations
 
-import json
 import shutil
 from dataclasses import dataclass, field
 from pathlib import Path
 
 import numpy as np
 
+from harness.run_folder_schema import RUN_SCHEMA, Commands, ParticleTypeEntry, RunManifest, write_run_manifest
 from harness.verification.liggghts import ContactSpec, ParticleType, material_block, wall_fix
 
 FOAM_HEADER = """FoamFile
@@ -286,23 +286,23 @@ boundaryField
     (folder / "in.liggghts").write_text(_in_liggghts(case))
     (folder / "particles.data").write_text(_particles_data(case))
     prepare = [["blockMesh"]] + ([["decomposePar", "-force"]] if case.n_ranks > 1 else [])
-    manifest = {
-        "schema": 1,
-        "case": f"verify_{case_name}",
-        "run_id": case_name,
-        "tier": "verification",
-        "np": case.n_ranks,
-        "solver": "cfdDemFoam",
-        "end_time": case.end_time,
-        "commands": {"prepare": prepare, "solve": [solve_command(case)]},
-        "particle_types": [
-            {"type": i + 1, "diameter": t.diameter, "density": t.density,
-             "count": int(np.sum(case.particle_type == i + 1))}
+    manifest = RunManifest(
+        schema=RUN_SCHEMA,
+        case=f"verify_{case_name}",
+        run_id=case_name,
+        tier="verification",
+        np=case.n_ranks,
+        solver="cfdDemFoam",
+        end_time=case.end_time,
+        commands=Commands(prepare=prepare, solve=[solve_command(case)]),
+        particle_types=[
+            ParticleTypeEntry(type=i + 1, diameter=t.diameter, density=t.density,
+                              count=int(np.sum(case.particle_type == i + 1)))
             for i, t in enumerate(case.types)
         ],
-        "expected_outputs": ["timing.json"],
-    }
-    (folder / "run.json").write_text(json.dumps(manifest, indent=2) + "\n")
+        expected_outputs=["timing.json"],
+    )
+    write_run_manifest(folder, manifest)
     return folder
 
 

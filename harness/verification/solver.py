@@ -3,7 +3,6 @@
 
 from __future__ import annotations
 
-import json
 import re
 import subprocess
 from pathlib import Path
@@ -11,6 +10,7 @@ from pathlib import Path
 import numpy as np
 import pandas as pd
 
+from harness.run_folder_schema import read_run_manifest, runnable_problem
 from harness.toolchain_env import foam_environment, user_appbin
 from harness.progress import Progress
 
@@ -66,11 +66,12 @@ def _run_logged(cmd: list[str], cwd: Path, log: Path, end_time: float | None, ti
 def run_case(folder: Path, timeout_s: float = 170.0, label: str | None = None) -> None:
     """Run the run.json prepare and solve commands in the folder."""
     solver_path()
-    manifest = json.loads((folder / "run.json").read_text())
-    for cmd in manifest["commands"]["prepare"]:
+    manifest = read_run_manifest(folder)
+    assert manifest.commands is not None and manifest.end_time is not None, runnable_problem(manifest)
+    for cmd in manifest.commands.prepare:
         _run_logged(cmd, folder, folder / f"log.{cmd[0]}", None, 120.0, cmd[0])
-    for cmd in manifest["commands"]["solve"]:
-        _run_logged(cmd, folder, folder / f"log.{SOLVER}", float(manifest["end_time"]), timeout_s,
+    for cmd in manifest.commands.solve:
+        _run_logged(cmd, folder, folder / f"log.{SOLVER}", manifest.end_time, timeout_s,
                     label or folder.name)
 
 

@@ -18,7 +18,6 @@ over them (0/T, 0/<species>, thermophysicalProperties, absolute p)."""
 
 from __future__ import annotations
 
-import json
 import math
 from dataclasses import dataclass
 from pathlib import Path
@@ -27,6 +26,7 @@ import numpy as np
 import pandas as pd
 from scipy.integrate import solve_ivp
 
+from harness.run_folder_schema import read_run_manifest, write_run_manifest
 from harness.verification.liggghts import ContactSpec, ParticleType
 from harness.verification.result import CheckResult, compare, not_run
 from harness.verification.runfolder import Box, VerificationCase, _foam, write_run_folder
@@ -192,12 +192,13 @@ boundaryField {{ inlet {zg if s.closed else y_in} outlet {zg if s.closed else y_
     if s.species_mass_fraction is not None:
         lig += "fix loading all property/atom loading scalar yes no no 0\n"
     (folder / "in.liggghts").write_text(lig)
-    manifest = json.loads((folder / "run.json").read_text())
-    manifest["solver"] = SOLVER
-    manifest["commands"]["solve"] = [[SOLVER] if case.n_ranks == 1 else
-                                     ["mpirun", "-np", str(case.n_ranks), SOLVER, "-parallel"]]
-    manifest["expected_outputs"] = ["monitors/thermal.csv", "timing.json"]
-    (folder / "run.json").write_text(json.dumps(manifest, indent=2) + "\n")
+    manifest = read_run_manifest(folder)
+    assert manifest.commands is not None
+    manifest.solver = SOLVER
+    manifest.commands.solve = [[SOLVER] if case.n_ranks == 1 else
+                               ["mpirun", "-np", str(case.n_ranks), SOLVER, "-parallel"]]
+    manifest.expected_outputs = ["monitors/thermal.csv", "timing.json"]
+    write_run_manifest(folder, manifest)
 
 
 def write_thermal_folder(folder: Path, case: VerificationCase, setup: ThermalSetup, name: str) -> Path:

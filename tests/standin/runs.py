@@ -3,9 +3,10 @@ whose prepare and solve commands run the test-only stand-in solver."""
 
 from __future__ import annotations
 
-import json
 import sys
 from pathlib import Path
+
+from harness.run_folder_schema import RunManifest, write_run_manifest
 
 STANDIN = Path(__file__).resolve().parent / "standin_solver.py"
 
@@ -50,7 +51,7 @@ def make_standin_run(
         "estimated_cost_s": end_time / delta_t * step_sleep,
         "expected_outputs": [f"monitors/{name}.csv" for name in monitor_intervals] + ["timing.json"],
     }
-    (run_dir / "run.json").write_text(json.dumps(run, indent=2))
+    write_run_manifest(run_dir, RunManifest.model_validate(run))
     (run_dir / "system" / "controlDict").write_text(
         "application standinFoam;\nstartFrom latestTime;\nstartTime 0;\nstopAt endTime;\n"
         f"endTime {end_time};\ndeltaT {delta_t};\nwriteControl adjustableRunTime;\n"
