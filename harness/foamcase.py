@@ -1,4 +1,5 @@
-"""The OpenFOAM half of a run folder, written with PyFoam (RUN_FOLDER.md)."""
+"""The OpenFOAM half of a run folder (system/, constant/, 0/), written with PyFoam from the
+builder's options (harness/run_folder_options.py; form: RUN_FOLDER.md)."""
 
 from __future__ import annotations
 
@@ -14,13 +15,24 @@ os.environ.setdefault("TERM", "dumb")
 from PyFoam.Basics.DataStructures import DictProxy, Dimension, Field, Vector  # noqa: E402
 from PyFoam.RunDictionary.ParsedParameterFile import ParsedParameterFile  # noqa: E402
 
-from harness.derived import MAX_COURANT, ResolvedRun, ideal_gas_density
+from PyFoam.RunDictionary.ParsedParameterFile import FoamStringParser  # noqa: E402
+
+from harness.derived import MAX_COURANT
+from harness.run_folder_options import BoxMesh, GasOptions, RunFolderOptions, Schedule, SolverTolerances, ThermalOptions
 
 
 def _dict(**items: Any) -> DictProxy:
     d = DictProxy()
     for k, v in items.items():
         d[k] = v
+    return d
+
+
+def _proxy(items: dict[str, Any]) -> DictProxy:
+    """A plain dict (nested dicts: sub-dictionaries) as PyFoam's ordered dictionary."""
+    d = DictProxy()
+    for k, v in items.items():
+        d[k] = _proxy(v) if isinstance(v, dict) else v
     return d
 
 
@@ -36,47 +48,38 @@ def write_foam_file(path: Path, content: DictProxy, cls: str = "dictionary", loc
     f.writeFile()
 
 
-def decomposition(np_: int, r: ResolvedRun) -> tuple[int, int, int]:
-    """Split across the width (x) first: beds sit at the bottom, so a split in y would
-    leave the particles on one rank; then across the depth."""
-    nx = sum(s[2] for s in r.x_segments)
-    nz = sum(s[2] for s in r.z_segments)
-    for px in range(min(np_, nx), 0, -1):
-        if np_ % px == 0 and np_ // px <= nz:
-            return px, 1, np_ // px
-    return 1, np_, 1
-
-
 # --- system/ -----------------------------------------------------------------------------
 
 
-def block_mesh_dict(r: ResolvedRun) -> DictProxy:
-    xe = [r.x_segments[0][0]] + [s[1] for s in r.x_segments]
-    ze = [r.z_segments[0][0]] + [s[1] for s in r.z_segments]
+def block_mesh_dict(mesh: BoxMesh) -> DictProxy:
+    xe = [mesh.x_segments[0][0]] + [s[1] for s in mesh.x_segments]
+    ze = [mesh.z_segments[0][0]] + [s[1] for s in mesh.z_segments]
     nx1 = len(xe)
 
     def v(i: int, j: int, k: int) -> int:
         return k * nx1 * 2 + j * nx1 + i
 
-    vertices = [Vector(x, y, z) for z in ze for y in (0.0, r.Ly) for x in xe]
+    vertices = [Vector(x + (mesh.top_shear if j == 1 else 0.0), y, z)
+                for z in ze for j, y in enumerate((0.0, mesh.height)) for x in xe]
     blocks: list[Any] = []
     inlet, jet, outlet, walls = [], [], [], []
-    for k, (z0, z1, nz) in enumerate(r.z_segments):
-        for i, (x0, x1, nx) in enumerate(r.x_segments):
+    for k, (z0, z1, nz) in enumerate(mesh.z_segments):
+        for i, (x0, x1, nx) in enumerate(mesh.x_segments):
             hexa = [v(i, 0, k), v(i + 1, 0, k), v(i + 1, 1, k), v(i, 1, k),
                     v(i, 0, k + 1), v(i + 1, 0, k + 1), v(i + 1, 1, k + 1), v(i, 1, k + 1)]
-            blocks += ["hex", hexa, Vector(nx, r.y_cells, nz), "simpleGrading", Vector(1, 1, 1)]
+            blocks += ["hex", hexa, Vector(nx, mesh.y_cells, nz), "simpleGrading", Vector(1, 1, 1)]
             bottom = [hexa[0], hexa[1], hexa[5], hexa[4]]
-            is_jet = r.jet_box is not None and abs(x0 - r.jet_box[0]) < 1e-12 and abs(z0 - r.jet_box[2]) < 1e-12
+            jc = mesh.jet_corner
+            is_jet = jc is not None and abs(x0 - jc[0]) < 1e-12 and abs(z0 - jc[1]) < 1e-12
             (jet if is_jet else inlet).append(bottom)
             outlet.append([hexa[3], hexa[7], hexa[6], hexa[2]])
             if i == 0:
                 walls.append([hexa[0], hexa[4], hexa[7], hexa[3]])
-            if i == len(r.x_segments) - 1:
+            if i == len(mesh.x_segments) - 1:
                 walls.append([hexa[1], hexa[2], hexa[6], hexa[5]])
             if k == 0:
                 walls.append([hexa[0], hexa[3], hexa[2], hexa[1]])
-            if k == len(r.z_segments) - 1:
+            if k == len(mesh.z_segments) - 1:
                 walls.append([hexa[4], hexa[5], hexa[6], hexa[7]])
     boundary: list[Any] = ["inlet", _dict(type="patch", faces=inlet)]
     if jet:
@@ -85,15 +88,19 @@ def block_mesh_dict(r: ResolvedRun) -> DictProxy:
     return _dict(scale=1, vertices=vertices, blocks=blocks, edges=[], boundary=boundary, mergePatchPairs=[])
 
 
-def control_dict(r: ResolvedRun) -> DictProxy:
-    dt0 = min(r.max_delta_t, 32 * r.contact.dem_timestep)
-    return _dict(
-        application=r.spec.solver, startFrom="latestTime", startTime=0, stopAt="endTime",
-        endTime=r.end_time, deltaT=dt0, writeControl="adjustableRunTime",
-        writeInterval=r.tier_spec.write_interval, purgeWrite=0, writeFormat="ascii",
-        writePrecision=10, writeCompression="off", timeFormat="general", timePrecision=10,
-        runTimeModifiable="false", adjustTimeStep="yes", maxCo=MAX_COURANT, maxDeltaT=r.max_delta_t,
+def control_dict(o: RunFolderOptions) -> DictProxy:
+    t = o.time
+    d = _dict(
+        application=o.solver, startFrom="latestTime", startTime=0, stopAt="endTime",
+        endTime=t.end_time, deltaT=t.first_delta_t, writeControl="adjustableRunTime",
+        writeInterval=t.write_interval, purgeWrite=0, writeFormat="ascii",
+        writePrecision=t.write_precision, writeCompression="off", timeFormat="general",
+        timePrecision=t.time_precision, runTimeModifiable="false", adjustTimeStep="yes" if t.adjust_time_step else "no",
+        maxCo=MAX_COURANT, maxDeltaT=t.max_delta_t,
     )
+    if o.function_objects.strip():
+        d["functions"] = FoamStringParser(o.function_objects).data
+    return d
 
 
 def _div_schemes() -> DictProxy:
@@ -119,59 +126,46 @@ def fv_schemes() -> DictProxy:
     )
 
 
-def fv_solution() -> DictProxy:
-    p = _dict(solver="GAMG", smoother="GaussSeidel", tolerance=1e-7, relTol=0.01)
-    p_final = _dict(solver="GAMG", smoother="GaussSeidel", tolerance=1e-7, relTol=0)
-    transported = _dict(solver="smoothSolver", smoother="symGaussSeidel", tolerance=1e-8, relTol=0)
+def fv_solution(tol: SolverTolerances) -> DictProxy:
+    p = _dict(solver="GAMG", smoother="GaussSeidel", tolerance=tol.pressure, relTol=tol.pressure_rel)
+    p_final = _dict(solver="GAMG", smoother="GaussSeidel", tolerance=tol.pressure, relTol=0)
+    if tol.transported_solver == "PBiCGStab":
+        transported = _dict(solver="PBiCGStab", preconditioner="DILU", tolerance=tol.transported, relTol=0)
+    else:
+        transported = _dict(solver="smoothSolver", smoother="symGaussSeidel", tolerance=tol.transported, relTol=0)
     solvers = DictProxy()
     solvers["p"] = p
     solvers["pFinal"] = p_final
     solvers['"(U|UFinal|T|TFinal|h|hFinal|Yi|YiFinal|rho|rhoFinal)"'] = transported
-    return _dict(
-        solvers=solvers,
-        PIMPLE=_dict(nOuterCorrectors=1, nCorrectors=2, nNonOrthogonalCorrectors=0, momentumPredictor="yes"),
-    )
+    pimple = _dict(nOuterCorrectors=1, nCorrectors=2, nNonOrthogonalCorrectors=0, momentumPredictor="yes")
+    if tol.pressure_reference:
+        pimple["pRefCell"] = 0
+        pimple["pRefValue"] = 0
+    return _dict(solvers=solvers, PIMPLE=pimple)
 
 
-def decompose_par_dict(np_: int, r: ResolvedRun) -> DictProxy:
-    px, py, pz = decomposition(np_, r)
-    return _dict(numberOfSubdomains=np_, method="simple", coeffs=_dict(n=Vector(px, py, pz)))
+def decompose_par_dict(decomposition: tuple[int, int, int]) -> DictProxy:
+    px, py, pz = decomposition
+    return _dict(numberOfSubdomains=px * py * pz, method="simple", coeffs=_dict(n=Vector(px, py, pz)))
 
 
 # --- constant/ ---------------------------------------------------------------------------
 
 
-def transport_properties(r: ResolvedRun) -> DictProxy:
-    gas = r.spec.gas
+def transport_properties(gas: GasOptions) -> DictProxy:
+    d = _dict(rhoGas=(Dimension(1, -3, 0, 0, 0, 0, 0), gas.density),
+              muGas=(Dimension(1, -1, -1, 0, 0, 0, 0), gas.viscosity))
     th = gas.thermal
-    rho = gas.density if gas.density is not None else ideal_gas_density(th.outlet_pressure, th.gas_molar_mass, th.inlet_temperature)  # type: ignore[union-attr]
-    d = _dict(rhoGas=(Dimension(1, -3, 0, 0, 0, 0, 0), rho), muGas=(Dimension(1, -1, -1, 0, 0, 0, 0), gas.viscosity))
     if th is not None:
-        d["thermal"] = _dict(
-            molarMass=th.gas_molar_mass,
-            Cp=th.gas_heat_capacity if isinstance(th.gas_heat_capacity, float) else "mixture",
-            kappa=th.gas_conductivity, pOutlet=th.outlet_pressure, TInlet=th.inlet_temperature,
-            TGasInitial=th.gas_initial_temperature, TWall=th.wall_temperature,
-            TParticleInitial=th.particle_initial_temperature, CpParticle=th.particle_heat_capacity,
-            heatTransferModel=th.heat_transfer_model,
-        )
-    sp = gas.species
-    if sp is not None and r.inlet_co2_mass_fraction is not None:
-        a = sp.adsorption
-        d["species"] = _dict(
-            names=list(sp.molar_masses), molarMasses=_dict(**sp.molar_masses),
-            carrier=sp.carrier, feed=sp.feed, diffusivity=sp.diffusivity,
-            initialStateTime=sp.initial_state_time,
-            adsorption=_dict(model="fractionalOrder", k0=a.pre_exponential, Ea=a.activation_energy, n=a.order,
-                             qeCoefficient=a.equilibrium_coefficient, qeExponent=a.equilibrium_exponent,
-                             heatOfAdsorption=a.heat_of_adsorption_per_mass),
-        )
+        d["thermal"] = _proxy(th.transport)
+        if th.species_dictionary is not None:
+            d["species"] = _proxy(th.species_dictionary)
     return d
 
 
-def coupling_properties(r: ResolvedRun) -> DictProxy:
+def coupling_properties(o: RunFolderOptions) -> DictProxy:
     monitors = DictProxy()
-    for m in r.monitors:
+    for m in o.monitors:
         md = _dict(type=m.type, interval=m.interval)
         if m.boxes:
             md["boxes"] = [[Vector(*a), Vector(*b)] for a, b in m.boxes]
@@ -179,142 +173,132 @@ def coupling_properties(r: ResolvedRun) -> DictProxy:
             md["field"] = m.field
         monitors[m.name] = md
     d = _dict(
-        demScript="in.liggghts", demTimeStep=r.contact.dem_timestep, dragModel=r.spec.gas.drag_model,
-        voidFractionModel="divided", couplingInterval=1, conservationLog="no",
-        dumpInterval=r.tier_spec.write_interval, monitors=monitors,
+        demScript="in.liggghts", demTimeStep=o.dem.dem_timestep, dragModel=o.gas.drag_model,
+        voidFractionModel="divided", couplingInterval=1, conservationLog="yes" if o.conservation_log else "no",
+        dumpInterval=o.time.write_interval, monitors=monitors,
     )
-    if r.spec.gas.thermal is not None:
-        # cfdDemRhoFoam's monitors/thermal.csv at the monitors' sampling rate
-        d["thermalLogInterval"] = min((m.interval for m in r.monitors), default=0.0)
+    if o.gas.thermal is not None:
+        # cfdDemRhoFoam's monitors/thermal.csv
+        d["thermalLogInterval"] = o.gas.thermal.log_interval
     return d
 
 
 # --- 0/ ----------------------------------------------------------------------------------
 
 
-def _table(schedule: list[tuple[float, float]]) -> tuple[str, list[list[Any]]]:
+def _table(schedule: Schedule) -> tuple[str, list[list[Any]]]:
     pts = list(schedule)
     if len(pts) == 1:
         pts.append((pts[0][0] + 1.0, pts[0][1]))  # a table needs two points to be a table
     return ("table", [[t, Vector(0, u, 0)] for t, u in pts])
 
 
-def velocity_field(r: ResolvedRun) -> DictProxy:
+def velocity_field(gas: GasOptions) -> DictProxy:
     bf = DictProxy()
-    bf["inlet"] = _dict(type="uniformFixedValue", uniformValue=_table(r.inlet_schedule))
-    if r.jet_schedule is not None:
-        bf["jet"] = _dict(type="uniformFixedValue", uniformValue=_table(r.jet_schedule))
-    bf["outlet"] = _dict(type="pressureInletOutletVelocity", value=Field(Vector(0, 0, 0)))
-    bf["walls"] = _dict(type="noSlip")
+    bf["inlet"] = _dict(type="uniformFixedValue", uniformValue=_table(gas.inlet))
+    if gas.jet is not None:
+        bf["jet"] = _dict(type="uniformFixedValue", uniformValue=_table(gas.jet))
+    bf["outlet"] = (_dict(type="noSlip") if gas.closed else
+                    _dict(type="pressureInletOutletVelocity", value=Field(Vector(0, 0, 0))))
+    bf["walls"] = _dict(type="slip" if gas.slip_walls else "noSlip")
     return _dict(dimensions=Dimension(0, 1, -1, 0, 0, 0, 0), internalField=Field(Vector(0, 0, 0)), boundaryField=bf)
 
 
-def pressure_field(r: ResolvedRun) -> DictProxy:
+def pressure_field(gas: GasOptions) -> DictProxy:
     # incompressible: relative to the outlet; ideal gas (cfdDemRhoFoam): absolute
-    th = r.spec.gas.thermal
-    p0 = th.outlet_pressure if th is not None else 0.0
+    p0 = gas.thermal.outlet_pressure if gas.thermal is not None else 0.0
     bf = DictProxy()
     bf["inlet"] = _dict(type="fixedFluxPressure", value=Field(p0))
-    if r.jet_schedule is not None:
+    if gas.jet is not None:
         bf["jet"] = _dict(type="fixedFluxPressure", value=Field(p0))
-    bf["outlet"] = _dict(type="fixedValue", value=Field(p0))
+    bf["outlet"] = _dict(type="fixedFluxPressure" if gas.closed else "fixedValue", value=Field(p0))
     bf["walls"] = _dict(type="fixedFluxPressure", value=Field(p0))
-    return _dict(dimensions=Dimension(1, -1, -2, 0, 0, 0, 0), internalField=Field(p0), boundaryField=bf)
+    dims = Dimension(0, 2, -2, 0, 0, 0, 0) if gas.kinematic_pressure else Dimension(1, -1, -2, 0, 0, 0, 0)
+    return _dict(dimensions=dims, internalField=Field(p0), boundaryField=bf)
 
 
 # --- thermal cases (cfdDemRhoFoam) ---------------------------------------------------------
 
 
-def _gas_species(r: ResolvedRun) -> list[tuple[str, float, float]]:
-    """(name, molar mass kg/mol, c_p J/kg/K) of each gas species; the carrier alone
-    when the case has no species section."""
-    th = r.spec.gas.thermal
-    sp = r.spec.gas.species
-    assert th is not None
-    if sp is None:
-        assert isinstance(th.gas_heat_capacity, float)
-        return [("N2", th.gas_molar_mass, th.gas_heat_capacity)]
-    cps = sp.heat_capacities or {}
-    out = []
-    for name, w in sp.molar_masses.items():
-        cp = cps.get(name, th.gas_heat_capacity)
-        assert isinstance(cp, float), f"species {name} has no heat capacity"
-        out.append((name, w, cp))
-    return out
-
-
-def thermophysical_properties(r: ResolvedRun) -> DictProxy:
+def thermophysical_properties(th: ThermalOptions, viscosity: float) -> DictProxy:
     """heRhoThermo / multiComponentMixture: constant c_p, mu and Pr per species, perfect
-    gas; Pr = c_p mu / k so that each species has the spec's conductivity."""
-    th = r.spec.gas.thermal
-    assert th is not None
-    mu = r.spec.gas.viscosity
+    gas; Pr = c_p mu / k so that each species has the conductivity ``transport.kappa``."""
     d = _dict(
         thermoType=_dict(type="heRhoThermo", mixture="multiComponentMixture", transport="const",
                          thermo="hConst", equationOfState="perfectGas", specie="specie",
                          energy="sensibleEnthalpy"),
     )
-    species = _gas_species(r)
-    d["species"] = [name for name, _, _ in species]
-    for name, w, cp in species:
+    d["species"] = [name for name, _, _ in th.gas_species]
+    kappa = th.transport["kappa"]
+    for name, w, cp in th.gas_species:
         d[name] = _dict(
             specie=_dict(molWeight=w * 1e3),  # kg/kmol
             thermodynamics=_dict(Cp=cp, Hf=0),
-            transport=_dict(mu=mu, Pr=cp * mu / th.gas_conductivity),
+            transport=_dict(mu=viscosity, Pr=cp * viscosity / kappa),
         )
     return d
 
 
-def temperature_field(r: ResolvedRun) -> DictProxy:
-    th = r.spec.gas.thermal
+def temperature_field(gas: GasOptions) -> DictProxy:
+    th = gas.thermal
     assert th is not None
     bf = DictProxy()
-    bf["inlet"] = _dict(type="fixedValue", value=Field(th.inlet_temperature))
-    if r.jet_schedule is not None:
-        bf["jet"] = _dict(type="fixedValue", value=Field(th.inlet_temperature))
-    bf["outlet"] = _dict(type="inletOutlet", inletValue=Field(th.inlet_temperature), value=Field(th.gas_initial_temperature))
-    bf["walls"] = _dict(type="fixedValue", value=Field(th.wall_temperature))
-    return _dict(dimensions=Dimension(0, 0, 0, 1, 0, 0, 0), internalField=Field(th.gas_initial_temperature), boundaryField=bf)
-
-
-def species_field(r: ResolvedRun, name: str) -> DictProxy:
-    """Mass fraction of one species: carrier 1 initially; the feed ramps linearly at the
-    inlet from 0 to its mass fraction over feed_ramp_start .. + feed_ramp_duration."""
-    sp = r.spec.gas.species
-    is_feed = sp is not None and name == sp.feed
-    initial = 0.0 if is_feed else 1.0
-    bf = DictProxy()
-    if sp is not None and r.inlet_co2_mass_fraction is not None:
-        x = r.inlet_co2_mass_fraction if is_feed else 1.0 - r.inlet_co2_mass_fraction
-        t0, t1 = sp.feed_ramp_start, sp.feed_ramp_start + sp.feed_ramp_duration
-        inlet = _dict(type="uniformFixedValue", uniformValue=("table", [[0.0, initial], [t0, initial], [t1, x]]))
+    if gas.closed:
+        for patch in ("inlet", "outlet", "walls"):
+            bf[patch] = _dict(type="zeroGradient")  # adiabatic
     else:
-        inlet = _dict(type="fixedValue", value=Field(initial))
-    bf["inlet"] = inlet
-    if r.jet_schedule is not None:
-        bf["jet"] = inlet
-    bf["outlet"] = _dict(type="inletOutlet", inletValue=Field(initial), value=Field(initial))
-    bf["walls"] = _dict(type="zeroGradient")
-    return _dict(dimensions=Dimension(0, 0, 0, 0, 0, 0, 0), internalField=Field(initial), boundaryField=bf)
+        bf["inlet"] = _dict(type="fixedValue", value=Field(th.inlet_temperature))
+        if gas.jet is not None:
+            bf["jet"] = _dict(type="fixedValue", value=Field(th.inlet_temperature))
+        bf["outlet"] = _dict(type="inletOutlet", inletValue=Field(th.inlet_temperature),
+                             value=Field(th.initial_temperature))
+        bf["walls"] = (_dict(type="zeroGradient") if gas.adiabatic_walls else
+                       _dict(type="fixedValue", value=Field(th.wall_temperature)))
+    return _dict(dimensions=Dimension(0, 0, 0, 1, 0, 0, 0), internalField=Field(th.initial_temperature), boundaryField=bf)
 
 
-def write_foam_case(folder: Path, r: ResolvedRun, np_: int) -> None:
-    write_foam_file(folder / "system" / "blockMeshDict", block_mesh_dict(r), location="system")
-    write_foam_file(folder / "system" / "controlDict", control_dict(r), location="system")
+def species_field(gas: GasOptions, name: str) -> DictProxy:
+    """Mass fraction of one species: its initial value, at the inlet that value or a
+    ramp table ((t, Y), ...)."""
+    th = gas.thermal
+    assert th is not None
+    sf = next(f for f in th.species_fields if f.name == name)
+    bf = DictProxy()
+    if gas.closed:
+        for patch in ("inlet", "outlet", "walls"):
+            bf[patch] = _dict(type="zeroGradient")
+    else:
+        if sf.inlet_ramp is not None:
+            inlet = _dict(type="uniformFixedValue", uniformValue=("table", [list(p) for p in sf.inlet_ramp]))
+        else:
+            inlet = _dict(type="fixedValue", value=Field(sf.initial))
+        bf["inlet"] = inlet
+        if gas.jet is not None:
+            bf["jet"] = inlet
+        bf["outlet"] = _dict(type="inletOutlet", inletValue=Field(sf.initial), value=Field(sf.initial))
+        bf["walls"] = _dict(type="zeroGradient")
+    return _dict(dimensions=Dimension(0, 0, 0, 0, 0, 0, 0), internalField=Field(sf.initial), boundaryField=bf)
+
+
+def write_foam_case(folder: Path, o: RunFolderOptions) -> None:
+    write_foam_file(folder / "system" / "blockMeshDict", block_mesh_dict(o.mesh), location="system")
+    write_foam_file(folder / "system" / "controlDict", control_dict(o), location="system")
     write_foam_file(folder / "system" / "fvSchemes", fv_schemes(), location="system")
-    write_foam_file(folder / "system" / "fvSolution", fv_solution(), location="system")
-    write_foam_file(folder / "system" / "decomposeParDict", decompose_par_dict(np_, r), location="system")
+    write_foam_file(folder / "system" / "fvSolution", fv_solution(o.tolerances), location="system")
+    write_foam_file(folder / "system" / "decomposeParDict", decompose_par_dict(o.decomposition), location="system")
     write_foam_file(
         folder / "constant" / "g",
         _dict(dimensions=Dimension(0, 1, -2, 0, 0, 0, 0), value=Vector(0, -9.81, 0)),
         cls="uniformDimensionedVectorField", location="constant",
     )
-    write_foam_file(folder / "constant" / "transportProperties", transport_properties(r), location="constant")
-    write_foam_file(folder / "constant" / "couplingProperties", coupling_properties(r), location="constant")
-    write_foam_file(folder / "0" / "U", velocity_field(r), cls="volVectorField", location="0")
-    write_foam_file(folder / "0" / "p", pressure_field(r), cls="volScalarField", location="0")
-    if r.spec.gas.thermal is not None:
-        write_foam_file(folder / "constant" / "thermophysicalProperties", thermophysical_properties(r), location="constant")
-        write_foam_file(folder / "0" / "T", temperature_field(r), cls="volScalarField", location="0")
-        for name, _, _ in _gas_species(r):
-            write_foam_file(folder / "0" / name, species_field(r, name), cls="volScalarField", location="0")
+    write_foam_file(folder / "constant" / "transportProperties", transport_properties(o.gas), location="constant")
+    write_foam_file(folder / "constant" / "couplingProperties", coupling_properties(o), location="constant")
+    write_foam_file(folder / "0" / "U", velocity_field(o.gas), cls="volVectorField", location="0")
+    write_foam_file(folder / "0" / "p", pressure_field(o.gas), cls="volScalarField", location="0")
+    th = o.gas.thermal
+    if th is not None:
+        write_foam_file(folder / "constant" / "thermophysicalProperties",
+                        thermophysical_properties(th, o.gas.viscosity), location="constant")
+        write_foam_file(folder / "0" / "T", temperature_field(o.gas), cls="volScalarField", location="0")
+        for name, _, _ in th.gas_species:
+            write_foam_file(folder / "0" / name, species_field(o.gas, name), cls="volScalarField", location="0")

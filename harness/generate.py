@@ -1,23 +1,23 @@
 """Specs -> run folders (harness/RUN_FOLDER.md).
 
-Everything is validated and resolved before the first file is written; each run
-folder is written in a hidden temporary sibling and renamed into place, so a
-failure never leaves a half-written run folder.
+Everything is validated and resolved before the first file is written; each run is
+turned into the run-folder builder's explicit options (harness/run_folder_options.py)
+and written by the builder (harness/run_folder_builder.py), which writes it whole in a
+hidden temporary sibling and renames it into place.
 """
 
 from __future__ import annotations
 
-import shutil
-import tempfile
 from pathlib import Path
 from typing import Any
 
-from harness.derived import ResolvedRun, runs_of_tier
+from harness.derived import ResolvedRun, ideal_gas_density, runs_of_tier
 from harness.progress import iterate
 from harness.run_folder_schema import RUN_SCHEMA, RunManifest, write_run_manifest
-from harness.foamcase import decomposition, write_foam_case
-from harness.liggghts_input import liggghts_script
-from harness.seeding import Bed, lattice_bed, random_bed, write_particles_data
+from harness.run_folder_builder import build_run_folder
+from harness.run_folder_options import (BoxMesh, DemOptions, GasOptions, MonitorOption, RunFolderOptions, SpeciesField,
+                                        ThermalOptions, TimeControl)
+from harness.seeding import Bed, lattice_bed, random_bed
 from harness.spec_files import load_all_specs, load_spec
 from harness.specs import (CASE_NAMES, REPO_ROOT, TIERS, CaseSpec, LatticeBed, SpecError,
                            cases_dir_from_env, spec_hash, spec_path)
@@ -127,30 +127,111 @@ def run_manifest(r: ResolvedRun, spec_file: Path, np_: int) -> RunManifest:
     })
 
 
+def decomposition(np_: int, r: ResolvedRun) -> tuple[int, int, int]:
+    """Split across the width (x) first: beds sit at the bottom, so a split in y would
+    leave the particles on one rank; then across the depth."""
+    nx = sum(s[2] for s in r.x_segments)
+    nz = sum(s[2] for s in r.z_segments)
+    for px in range(min(np_, nx), 0, -1):
+        if np_ % px == 0 and np_ // px <= nz:
+            return px, 1, np_ // px
+    return 1, np_, 1
+
+
+def neighbor_skin(r: ResolvedRun) -> float:
+    """Skin of a tenth of the largest diameter (LIGGGHTS rebuilds lists on demand)."""
+    return 0.1 * max(p.diameter for p in r.spec.particles)
+
+
+def _thermal_options(r: ResolvedRun) -> ThermalOptions | None:
+    """The ideal-gas part of a case (cfdDemRhoFoam): transportProperties' thermal and
+    species sub-dictionaries, thermophysical species, 0/T and the species fields."""
+    gas = r.spec.gas
+    th, sp = gas.thermal, gas.species
+    if th is None:
+        return None
+    transport = dict(
+        molarMass=th.gas_molar_mass,
+        Cp=th.gas_heat_capacity if isinstance(th.gas_heat_capacity, float) else "mixture",
+        kappa=th.gas_conductivity, pOutlet=th.outlet_pressure, TInlet=th.inlet_temperature,
+        TGasInitial=th.gas_initial_temperature, TWall=th.wall_temperature,
+        TParticleInitial=th.particle_initial_temperature, CpParticle=th.particle_heat_capacity,
+        heatTransferModel=th.heat_transfer_model,
+    )
+    species_dictionary = None
+    if sp is not None and r.inlet_co2_mass_fraction is not None:
+        a = sp.adsorption
+        species_dictionary = dict(
+            names=list(sp.molar_masses), molarMasses=dict(sp.molar_masses),
+            carrier=sp.carrier, feed=sp.feed, diffusivity=sp.diffusivity,
+            initialStateTime=sp.initial_state_time,
+            adsorption=dict(model="fractionalOrder", k0=a.pre_exponential, Ea=a.activation_energy, n=a.order,
+                            qeCoefficient=a.equilibrium_coefficient, qeExponent=a.equilibrium_exponent,
+                            heatOfAdsorption=a.heat_of_adsorption_per_mass),
+        )
+    # (name, molar mass, c_p) per species; the carrier alone when the case has no species
+    if sp is None:
+        assert isinstance(th.gas_heat_capacity, float)
+        gas_species = [("N2", th.gas_molar_mass, th.gas_heat_capacity)]
+    else:
+        cps = sp.heat_capacities or {}
+        gas_species = []
+        for name, w in sp.molar_masses.items():
+            cp = cps.get(name, th.gas_heat_capacity)
+            assert isinstance(cp, float), f"species {name} has no heat capacity"
+            gas_species.append((name, w, cp))
+    # mass fractions: carrier 1 initially; the feed ramps linearly at the inlet from 0
+    # to its mass fraction over feed_ramp_start .. + feed_ramp_duration
+    fields = []
+    for name, _, _ in gas_species:
+        is_feed = sp is not None and name == sp.feed
+        initial = 0.0 if is_feed else 1.0
+        ramp = None
+        if sp is not None and r.inlet_co2_mass_fraction is not None:
+            x = r.inlet_co2_mass_fraction if is_feed else 1.0 - r.inlet_co2_mass_fraction
+            t0, t1 = sp.feed_ramp_start, sp.feed_ramp_start + sp.feed_ramp_duration
+            ramp = ((0.0, initial), (t0, initial), (t1, x))
+        fields.append(SpeciesField(name, initial, ramp))
+    return ThermalOptions(
+        transport=transport, gas_species=tuple(gas_species), outlet_pressure=th.outlet_pressure,
+        inlet_temperature=th.inlet_temperature, initial_temperature=th.gas_initial_temperature,
+        wall_temperature=th.wall_temperature, particle_temperature=th.particle_initial_temperature,
+        # monitors/thermal.csv at the monitors' sampling rate
+        log_interval=min((m.interval for m in r.monitors), default=0.0),
+        species_dictionary=species_dictionary, species_fields=tuple(fields),
+        adsorption=sp is not None,
+    )
+
+
+def run_folder_options(r: ResolvedRun, spec_file: Path, np_: int, bed: Bed) -> RunFolderOptions:
+    """The builder's options for one run of a case (tolerances: the builder's defaults)."""
+    gas = r.spec.gas
+    th = gas.thermal
+    density = gas.density if gas.density is not None else ideal_gas_density(th.outlet_pressure, th.gas_molar_mass, th.inlet_temperature)  # type: ignore[union-attr]
+    c = r.contact
+    return RunFolderOptions(
+        solver=r.spec.solver,
+        mesh=BoxMesh(tuple(r.x_segments), tuple(r.z_segments), r.Ly, r.y_cells,
+                     None if r.jet_box is None else (r.jet_box[0], r.jet_box[2])),
+        time=TimeControl(end_time=r.end_time, max_delta_t=r.max_delta_t,
+                         first_delta_t=min(r.max_delta_t, 32 * c.dem_timestep),
+                         write_interval=r.tier_spec.write_interval),
+        gas=GasOptions(density=density, viscosity=gas.viscosity, drag_model=gas.drag_model,
+                       inlet=tuple(r.inlet_schedule),
+                       jet=None if r.jet_schedule is None else tuple(r.jet_schedule),
+                       thermal=_thermal_options(r)),
+        dem=DemOptions(bed=bed, n_types=len(r.spec.particles), dem_timestep=c.dem_timestep, k_n=c.k_n,
+                       gamma_n=c.gamma_n, friction=c.friction, neighbour_skin=neighbor_skin(r),
+                       title=f"{r.case} {r.run_id} ({r.tier}): written by harness generate"),
+        manifest=run_manifest(r, spec_file, np_),
+        decomposition=decomposition(np_, r),
+        monitors=tuple(MonitorOption(m.name, m.type, m.interval, tuple(m.boxes), m.field) for m in r.monitors),
+    )
+
+
 def write_run_folder(target: Path, r: ResolvedRun, spec_file: Path, np_: int, bed: Bed) -> Path:
-    """Write into a temporary sibling, then rename into place (replacing an old one)."""
-    target.parent.mkdir(parents=True, exist_ok=True)
-    tmp = Path(tempfile.mkdtemp(prefix=f".{target.name}.", suffix=".tmp", dir=target.parent))
-    try:
-        write_foam_case(tmp, r, np_)
-        (tmp / "in.liggghts").write_text(liggghts_script(r))
-        write_particles_data(tmp / "particles.data", bed, (r.Lx, r.Ly, r.Lz), len(r.spec.particles) + 1)
-        (tmp / "monitors").mkdir()
-        (tmp / "dem").mkdir()
-        write_run_manifest(tmp, run_manifest(r, spec_file, np_))
-        if target.exists():
-            old = target.with_name(f".{target.name}.old")
-            if old.exists():
-                shutil.rmtree(old)
-            target.rename(old)
-            tmp.rename(target)
-            shutil.rmtree(old)
-        else:
-            tmp.rename(target)
-    except BaseException:
-        shutil.rmtree(tmp, ignore_errors=True)
-        raise
-    return target
+    """Write one run folder with the run-folder builder (replacing an old one)."""
+    return build_run_folder(target, run_folder_options(r, spec_file, np_, bed))
 
 
 def generate_campaign(tier: str, out: Path, case: str | None = None, np: int = 1,

@@ -1,26 +1,21 @@
-"""The run folder's `in.liggghts` (form fixed by harness/RUN_FOLDER.md)."""
+"""The run folder's `in.liggghts` (form fixed by harness/RUN_FOLDER.md), from the
+builder's options (harness/run_folder_options.py)."""
 
 from __future__ import annotations
 
 from harness import contact_lines
-from harness.derived import ResolvedRun
+from harness.run_folder_options import RunFolderOptions
 
-
-def neighbor_skin(r: ResolvedRun) -> float:
-    """Skin of a tenth of the largest diameter (LIGGGHTS rebuilds lists on demand)."""
-    return 0.1 * max(p.diameter for p in r.spec.particles)
-
-
-def liggghts_script(r: ResolvedRun) -> str:
-    c = r.contact
-    n = c.k_n.shape[0]
-    wall = n
-    walls = [("x0", "xplane", 0.0), ("x1", "xplane", r.Lx), ("y0", "yplane", 0.0),
-             ("z0", "zplane", 0.0), ("z1", "zplane", r.Lz)]
+def liggghts_script(o: RunFolderOptions) -> str:
+    dem = o.dem
+    wall = dem.n_types + 1
+    lx, _, lz = o.mesh.lengths
+    walls = [("x0", "xplane", 0.0), ("x1", "xplane", lx), ("y0", "yplane", 0.0),
+             ("z0", "zplane", 0.0), ("z1", "zplane", lz)]
     lines = [
-        f"# {r.case} {r.run_id} ({r.tier}): written by harness generate; no run command",
+        f"# {dem.title}; no run command",
         "# (the coupled solver drives the DEM steps). Contact parameters from report eq. 2,",
-        f"# k_n = {c.k_n[0, 0]:.6g} N/m for all pairs, gamman = eta_n/m_eff per pair from e;",
+        f"# k_n = {dem.k_n[0, 0]:.6g} N/m for all pairs, gamman = eta_n/m_eff per pair from e;",
         "# Coulomb sliding friction: gammat = (2/7)/dt_DEM, kt unused (coupling/README.md).",
         "atom_style      granular",
         "atom_modify     map array",
@@ -30,23 +25,24 @@ def liggghts_script(r: ResolvedRun) -> str:
         "units           si",
         "processors      ${px} ${py} ${pz}",
         'if "${restarted} == 1" then "read_restart ${restart}" else "read_data particles.data"',
-        f"neighbor        {neighbor_skin(r):.6g} bin",
+        f"neighbor        {dem.neighbour_skin:.6g} bin",
         "neigh_modify    delay 0",
-        f"# materials: particle types 1..{n - 1}, wall type {wall}",
-        *contact_lines.property_lines(c.k_n, c.gamma_n, c.dem_timestep, c.friction),
+        f"# materials: particle types 1..{dem.n_types}, wall type {wall}",
+        *contact_lines.property_lines(dem.k_n, dem.gamma_n, dem.dem_timestep, dem.friction),
     ]
     for name, plane, value in walls:
         lines.append(contact_lines.wall_fix(f"wall_{name}", wall, f"{plane} {value!r}"))
     lines += [
-        f"timestep        {c.dem_timestep:.10g}",
+        f"timestep        {dem.dem_timestep:.10g}",
         "fix gravity all gravity 9.81 vector 0 -1 0",
-        "fix integrate all nve/sphere",
+        "# frozen bed: no time integration, the particles stay where they are" if dem.frozen
+        else "fix integrate all nve/sphere",
     ]
-    th = r.spec.gas.thermal
+    th = o.gas.thermal
     if th is not None:
         # cfdDemRhoFoam's per-particle state; restart yes: read_restart restores it
         lines.append("# per-particle temperature (K) and CO2 loading q (kg/kg), set by the coupled solver")
-        lines.append(f"fix temperature all property/atom temperature scalar yes no no {th.particle_initial_temperature!r}")
-        if r.spec.gas.species is not None:
+        lines.append(f"fix temperature all property/atom temperature scalar yes no no {th.particle_temperature!r}")
+        if th.adsorption:
             lines.append("fix loading all property/atom loading scalar yes no no 0")
     return "\n".join(lines) + "\n"

@@ -1,0 +1,54 @@
+"""The one run-folder builder (harness/RUN_FOLDER.md): explicit options
+(harness/run_folder_options.py) -> system/, constant/, 0/, in.liggghts,
+particles.data and run.json.
+
+``harness generate``, the verification checks, the bench and the solver test
+fixture all write their folders here. A folder is written whole in a hidden
+temporary sibling and renamed into place, replacing an older one: a failure never
+leaves a half-written folder, no left-over time folder makes the solver resume,
+and nothing is patched afterwards.
+"""
+
+from __future__ import annotations
+
+import shutil
+import tempfile
+from pathlib import Path
+
+from harness.foamcase import write_foam_case
+from harness.liggghts_input import liggghts_script
+from harness.run_folder_options import RunFolderOptions
+from harness.run_folder_schema import write_run_manifest
+from harness.seeding import write_particles_data
+
+
+def write_contents(folder: Path, options: RunFolderOptions) -> None:
+    """Every file of the run folder into an existing empty folder."""
+    write_foam_case(folder, options)
+    (folder / "in.liggghts").write_text(liggghts_script(options))
+    write_particles_data(folder / "particles.data", options.dem.bed, options.mesh.lengths, options.dem.n_types + 1)
+    (folder / "monitors").mkdir()
+    (folder / "dem").mkdir()
+    write_run_manifest(folder, options.manifest)
+
+
+def build_run_folder(target: Path, options: RunFolderOptions) -> Path:
+    """Write the run folder ``target`` (replacing an old one); returns it."""
+    target = Path(target)
+    target.parent.mkdir(parents=True, exist_ok=True)
+    tmp = Path(tempfile.mkdtemp(prefix=f".{target.name}.", suffix=".tmp", dir=target.parent))
+    try:
+        write_contents(tmp, options)
+        if target.exists():
+            old = target.with_name(f".{target.name}.old")
+            if old.exists():
+                shutil.rmtree(old)
+            target.rename(old)
+            tmp.rename(target)
+            shutil.rmtree(old)
+        else:
+            tmp.rename(target)
+    except BaseException:
+        shutil.rmtree(tmp, ignore_errors=True)
+        raise
+    return target
