@@ -41,11 +41,11 @@ import numpy as np
 import pandas as pd
 import pytest
 
-from harness.execution.runfolder import gas_roots, latest_written_time, load_run_state, written_times
+from harness.execution.run_state import gas_roots, latest_written_time, load_run_state, written_times
 from harness.toolchain_env import foam_environment, user_appbin
 from harness.verification import thermal
 from harness.verification.liggghts import ContactSpec, ParticleType
-from harness.verification.runfolder import Box, VerificationCase, lattice_positions, write_run_folder
+from harness.verification.verification_case import Box, VerificationCase, lattice_positions, write_run_folder
 
 pytestmark = pytest.mark.integration
 

@@ -15,7 +15,7 @@ import pytest
 from standin.runs import expected_sample_times, make_standin_run, monitor_times
 
 from harness.execution.resume import discard_incomplete_writes, truncate_monitor_csv
-from harness.execution.runfolder import latest_written_time, load_run_state
+from harness.execution.run_state import latest_written_time, load_run_state
 
 REPO_ROOT = Path(__file__).resolve().parent.parent
 

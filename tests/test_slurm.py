@@ -16,7 +16,7 @@ import pytest
 from slurm_cluster import SlurmCluster, slurm_cluster  # noqa: F401  (fixture)
 from standin.runs import expected_sample_times, make_standin_run, monitor_times
 
-from harness.execution.runfolder import latest_written_time
+from harness.execution.run_state import latest_written_time
 from harness.execution.slurm import batch_script, check_time_limit
 
 REPO_ROOT = Path(__file__).resolve().parent.parent

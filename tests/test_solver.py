@@ -14,6 +14,7 @@ import numpy as np
 import pytest
 
 from fixtures.solver_case import SolverCase, write_case
+from harness.run_folder_options import MonitorOption
 from fixtures.solver_run import prepare_and_solve, read_csv, read_internal_scalar_field
 
 pytestmark = pytest.mark.integration
@@ -21,15 +22,14 @@ pytestmark = pytest.mark.integration
 CELLS = (8, 20, 4)
 DX = 1.38e-3
 D_P = 1.2e-3
-MONITORS = """
-    voidfraction_low { type gasVolumeFraction; interval 0.001;
-                       boxes ( ((0 0 0) (0.00552 0.00552 0.00552)) ((0.00552 0 0) (0.01104 0.00552 0.00552))
-                               ((0 0.025 0) (0.01104 0.0276 0.00552)) ); }
-    velocity_low     { type particleVelocity; interval 0.001;
-                       boxes ( ((0 0 0) (0.01104 0.004 0.00552)) ((0 0.025 0) (0.01104 0.0276 0.00552)) ); }
-    typeHeights      { type particleTypeHeight; interval 0.001; }
-"""
-
+MONITORS = (
+    MonitorOption("voidfraction_low", "gasVolumeFraction", 0.001,
+                  (((0, 0, 0), (0.00552, 0.00552, 0.00552)), ((0.00552, 0, 0), (0.01104, 0.00552, 0.00552)),
+                   ((0, 0.025, 0), (0.01104, 0.0276, 0.00552)))),
+    MonitorOption("velocity_low", "particleVelocity", 0.001,
+                  (((0, 0, 0), (0.01104, 0.004, 0.00552)), ((0, 0.025, 0), (0.01104, 0.0276, 0.00552)))),
+    MonitorOption("typeHeights", "particleTypeHeight", 0.001),
+)
 
 def _bed() -> SolverCase:
     """About 170 particles on a loose lattice with two types, fluidized at 3 U_mf."""

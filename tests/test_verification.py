@@ -108,7 +108,7 @@ def test_verification_run_folders_are_readable(module: str, tmp_path: Path) -> N
 
     from harness.toolchain_env import foam_environment
     from harness.verification.liggghts import run_liggghts
-    from harness.verification.runfolder import write_run_folder
+    from harness.verification.verification_case import write_run_folder
 
     built = importlib.import_module(f"harness.verification.{module}").build_case()
     case = built[0] if isinstance(built, tuple) else built

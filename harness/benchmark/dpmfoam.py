@@ -16,14 +16,15 @@ speed (2 max|U_p|) is 1 m/s.
 from __future__ import annotations
 
 import math
-import re
+from dataclasses import replace
 from pathlib import Path
 
 import numpy as np
 
 from harness.benchmark import muller as bed
 from harness.verification import references as ref
-from harness.verification.runfolder import write_run_folder
+from harness.run_folder_builder import build_run_folder
+from harness.verification.verification_case import run_folder_options
 
 POISSON = 0.35
 WALL_POISSON = 0.3
@@ -59,15 +60,14 @@ def _header(cls: str, obj: str) -> str:
 
 def write_dpmfoam_case(folder: Path, positions: np.ndarray, sim_time: float, grid: tuple[int, int, int]) -> dict[str, object]:
     case = bed.bench_case(np.zeros((0, 3)), sim_time, grid)
-    write_run_folder(folder, case, "dpmfoam")
+    # the bench bed's mesh and controlDict from the run-folder builder, with DPMFoam's
+    # application and time steps given up front; the coupled-run files are not DPMFoam's
+    options = run_folder_options(case, "dpmfoam")
+    build_run_folder(folder, replace(options, solver="DPMFoam", time=replace(
+        options.time, first_delta_t=bed.TAU_COLL / 32, max_delta_t=DPM_MAX_DELTA_T)))
     for name in ("in.liggghts", "particles.data", "constant/couplingProperties", "0/U", "run.json"):
         (folder / name).unlink()
     c = contact_coefficients()
-    ctrl = folder / "system/controlDict"
-    text = ctrl.read_text().replace("application     cfdDemFoam;", "application     DPMFoam;")
-    text = re.sub(r"deltaT\s+\S+;", f"deltaT          {bed.TAU_COLL / 32:.10g};", text, count=1)
-    text = re.sub(r"maxDeltaT\s+\S+;", f"maxDeltaT       {DPM_MAX_DELTA_T:.10g};", text, count=1)
-    ctrl.write_text(text)
     (folder / "system/fvSolution").write_text(_header("dictionary", "fvSolution") + """
 solvers
 {

@@ -14,7 +14,7 @@ import resource
 import shutil
 import subprocess
 import time
-from dataclasses import dataclass, field
+from dataclasses import dataclass, field, replace
 from pathlib import Path
 
 import numpy as np
@@ -24,7 +24,8 @@ from harness.benchmark.dpmfoam import write_dpmfoam_case
 from harness.run_folder_schema import read_run_manifest
 from harness.toolchain_env import foam_environment
 from harness.verification.liggghts import run_liggghts
-from harness.verification.runfolder import write_run_folder
+from harness.run_folder_builder import build_run_folder
+from harness.verification.verification_case import run_folder_options, write_run_folder
 from harness.verification.solver import _run_logged, solver_path
 
 GRID = {1: (1, 1, 1), 2: (2, 1, 1)}
@@ -138,13 +139,12 @@ def gas_alone(work: Path, sim_time: float, gas_steps: int, np_: int) -> LegResul
     folder = work / f"gas_alone_np{np_}"
     shutil.rmtree(folder, ignore_errors=True)
     case = bed.bench_case(np.zeros((0, 3)), sim_time, GRID[np_])
-    write_run_folder(folder, case, f"gas_np{np_}")
     dt = sim_time / gas_steps
-    ctrl = folder / "system/controlDict"
-    text = ctrl.read_text().replace("application     cfdDemFoam;", "application     pimpleFoam;")
-    text = re.sub(r"deltaT\s+\S+;", f"deltaT          {dt:.10g};", text, count=1)
-    text = text.replace("adjustTimeStep  yes;", "adjustTimeStep  no;")
-    ctrl.write_text(text)
+    # pimpleFoam's application, fixed step and kinematic p given to the builder up front
+    options = run_folder_options(case, f"gas_np{np_}")
+    build_run_folder(folder, replace(options, solver="pimpleFoam",
+                                     time=replace(options.time, first_delta_t=dt, adjust_time_step=False),
+                                     gas=replace(options.gas, kinematic_pressure=True)))
     nu = bed.MU_GAS / bed.RHO_GAS
     (folder / "constant/transportProperties").write_text(
         "FoamFile { version 2.0; format ascii; class dictionary; object transportProperties; }\n"
@@ -152,8 +152,6 @@ def gas_alone(work: Path, sim_time: float, gas_steps: int, np_: int) -> LegResul
     (folder / "constant/turbulenceProperties").write_text(
         "FoamFile { version 2.0; format ascii; class dictionary; object turbulenceProperties; }\n"
         "simulationType laminar;\n")
-    p = folder / "0/p"
-    p.write_text(p.read_text().replace("[1 -1 -2 0 0 0 0]", "[0 2 -2 0 0 0 0]"))
     _foam(["blockMesh"], folder, "log.blockMesh")
     if np_ > 1:
         _foam(["decomposePar", "-force"], folder, "log.decomposePar")

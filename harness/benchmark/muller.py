@@ -16,7 +16,7 @@ import numpy as np
 
 from harness.toolchain_env import REPO_ROOT
 from harness.verification.liggghts import ContactSpec, ParticleType, material_block, run_liggghts
-from harness.verification.runfolder import Box, VerificationCase, write_run_folder
+from harness.verification.verification_case import Box, VerificationCase, write_run_folder
 
 BOX = Box(0.044, 0.176, 0.010, 32, 128, 8)
 PARTICLE = ParticleType(1.2e-3, 1000.0)

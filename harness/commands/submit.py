@@ -15,7 +15,7 @@ from harness.execution.discover import (
 )
 from harness.execution.integrity import check_campaign_state
 from harness.execution.local import TierMismatch, prepare_manifest
-from harness.execution.runfolder import RunFolderError, load_run_spec, load_run_state, run_key
+from harness.execution.run_state import RunFolderError, load_run_spec, load_run_state, run_key
 from harness.execution.slurm import (
     ACTIVE_STATES,
     SlurmError,

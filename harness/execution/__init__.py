@@ -1,2 +1,2 @@
 """Running campaigns: one run (task), many runs locally (local), through Slurm (slurm),
-resume (resume), reading solver logs (logwatch) and run folders (runfolder)."""
+resume (resume), reading solver logs (logwatch) and run folders (run_state)."""

@@ -5,7 +5,7 @@ from __future__ import annotations
 import importlib
 from pathlib import Path
 
-from harness.execution.runfolder import find_run_folders, load_run_spec
+from harness.execution.run_state import find_run_folders, load_run_spec
 
 
 class GenerateUnavailable(RuntimeError):

@@ -27,7 +27,7 @@ from typing import TextIO
 from harness import progress as progress_output
 from harness.campaign import Manifest, RunRecord, RunState, new_manifest, now_iso, update_manifest
 from harness.execution.logwatch import LogWatcher, log_tail
-from harness.execution.runfolder import (
+from harness.execution.run_state import (
     RunSpec,
     latest_written_time,
     load_run_spec,

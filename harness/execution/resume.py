@@ -9,7 +9,7 @@ appends exactly the samples after the restart time: no duplicates and no gaps.
 
 The restart time is the latest time with both parts of a coupled write: the DEM
 restart and a complete gas time folder on every rank
-(``harness.execution.runfolder.latest_written_time``). The solver writes the restart
+(``harness.execution.run_state.latest_written_time``). The solver writes the restart
 first (under ``.tmp``, then renamed), then the gas folders, then their completion
 markers, so a kill leaves at most one later time half written: a restart without
 gas folders, gas folders without markers, or a ``.tmp``. ``startFrom latestTime``
@@ -24,7 +24,7 @@ import shutil
 from dataclasses import dataclass
 from pathlib import Path
 
-from harness.execution.runfolder import (
+from harness.execution.run_state import (
     PARTIAL_SUFFIX,
     RESTART_DIR,
     RESTART_SUFFIX,

@@ -8,7 +8,7 @@ from pathlib import Path
 
 from harness.campaign import RunState, load_manifest
 from harness.execution.logwatch import time_in_line
-from harness.execution.runfolder import (
+from harness.execution.run_state import (
     RunFolderError,
     find_run_folders,
     latest_written_time,

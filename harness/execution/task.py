@@ -25,7 +25,7 @@ from pathlib import Path
 from harness.campaign import Manifest, RunState, now_iso, update_manifest, update_run
 from harness.execution.logwatch import LogWatcher, log_tail
 from harness.execution.resume import discard_incomplete_writes, truncate_monitors
-from harness.execution.runfolder import (
+from harness.execution.run_state import (
     RunFolderError,
     RunSpec,
     RunStateFile,

@@ -37,7 +37,7 @@ import pandas as pd
 
 from harness.verification.liggghts import ContactSpec, ParticleType
 from harness.verification.result import CheckResult, compare, not_run
-from harness.verification.runfolder import Box, VerificationCase, lattice_positions, write_run_folder
+from harness.verification.verification_case import Box, VerificationCase, lattice_positions, write_run_folder
 from harness.verification.solver import SolverMissing, read_monitor, run_case
 
 VOLUME = "conservation_volume"

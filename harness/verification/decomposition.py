@@ -20,7 +20,7 @@ import numpy as np
 
 from harness.verification.liggghts import ContactSpec, ParticleType
 from harness.verification.result import CheckResult, compare, not_run
-from harness.verification.runfolder import Box, VerificationCase, lattice_positions, write_run_folder
+from harness.verification.verification_case import Box, VerificationCase, lattice_positions, write_run_folder
 from harness.verification.solver import SolverFailed, SolverMissing, read_monitor, run_case
 
 TOL = 1e-6

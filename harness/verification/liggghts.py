@@ -68,6 +68,12 @@ def liggghts_binary() -> str:
 
 def material_block(types: list[ParticleType], contact: ContactSpec, dem_timestep: float) -> str:
     """fix property/global lines for T particle types plus wall type T+1."""
+    kn, gamma_n, cof = contact_matrices(types, contact)
+    return "\n".join(contact_lines.property_lines(kn, gamma_n, dem_timestep, cof))
+
+
+def contact_matrices(types: list[ParticleType], contact: ContactSpec) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
+    """k_n, relative gamma_n and friction per type pair, (T+1) x (T+1) with wall type T+1."""
     n = len(types) + 1
     kn = np.full((n, n), contact.k_n)
     gamma_n = np.zeros((n, n))
@@ -84,7 +90,7 @@ def material_block(types: list[ParticleType], contact: ContactSpec, dem_timestep
             e = contact.restitution_pw if wall else contact.restitution_pp
             gamma_n[i, j] = ref.normal_damping(m_eff, contact.k_n, e) / m_eff
             cof[i, j] = contact.friction_pw if wall else contact.friction_pp
-    return "\n".join(contact_lines.property_lines(kn, gamma_n, dem_timestep, cof))
+    return kn, gamma_n, cof
 
 
 def run_liggghts(script: Path, cwd: Path, timeout_s: float = 600.0, np: int = 1) -> str:

@@ -28,7 +28,7 @@ import numpy as np
 from harness.verification import references as ref
 from harness.verification.liggghts import ContactSpec, ParticleType
 from harness.verification.result import CheckResult, compare, not_run
-from harness.verification.runfolder import Box, VerificationCase, write_run_folder
+from harness.verification.verification_case import Box, VerificationCase, write_run_folder
 from harness.verification.solver import (
     SolverMissing, probes_block, solver_path, read_function_object, read_monitor, run_case, time_window_mean,
 )

@@ -23,7 +23,7 @@ import numpy as np
 from harness.verification import references as ref
 from harness.verification.liggghts import ContactSpec, ParticleType
 from harness.verification.result import CheckResult, compare, not_run
-from harness.verification.runfolder import Box, VerificationCase, write_run_folder
+from harness.verification.verification_case import Box, VerificationCase, write_run_folder
 from harness.verification.solver import (
     SolverFailed, SolverMissing, block_cell_index, read_internal_field, read_monitor, run_case,
 )

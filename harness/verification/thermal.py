@@ -12,24 +12,24 @@
    (b) closed box with the species solved: CO2 lost by the gas vs mass gained by
    the particles, relative to the mass adsorbed.
 
-The run folders are the incompressible verification folders of
-harness/verification/runfolder.py with the ideal-gas files of the thermal cases laid
-over them (0/T, 0/<species>, thermophysicalProperties, absolute p)."""
+The run folders are verification beds (harness/verification/verification_case.py) with the
+ideal-gas options of the run-folder builder given up front (``thermal_case``: 0/T,
+0/<species>, thermophysicalProperties, absolute p, cfdDemRhoFoam)."""
 
 from __future__ import annotations
 
 import math
-from dataclasses import dataclass
+from dataclasses import dataclass, replace
 from pathlib import Path
 
 import numpy as np
 import pandas as pd
 from scipy.integrate import solve_ivp
 
-from harness.run_folder_schema import read_run_manifest, write_run_manifest
+from harness.run_folder_options import SpeciesField, ThermalOptions
 from harness.verification.liggghts import ContactSpec, ParticleType
 from harness.verification.result import CheckResult, compare, not_run
-from harness.verification.runfolder import Box, VerificationCase, _foam, write_run_folder
+from harness.verification.verification_case import Box, VerificationCase, write_run_folder
 from harness.verification.solver import SolverFailed, SolverMissing, read_internal_field, read_monitor, run_case
 from harness.toolchain_env import user_appbin
 
@@ -112,99 +112,42 @@ def _species(s: ThermalSetup) -> list[tuple[str, float, float, float]]:
     return [("N2", 0.028013, 1041.0, 1.0 - y), ("CO2", 0.04401, 846.0, y)]
 
 
-def _overlay_thermal(folder: Path, case: VerificationCase, s: ThermalSetup) -> None:
-    mu = case.mu_gas
+def thermal_options(case: VerificationCase, s: ThermalSetup) -> ThermalOptions:
+    """The ideal-gas part of a thermal verification bed (the builder's ThermalOptions):
+    adiabatic walls, energy and species switchable, thermal.csv every coupling step."""
     species = _species(s)
-    blocks = "\n".join(
-        f"{n} {{ specie {{ molWeight {w * 1e3:.10g}; }} thermodynamics {{ Cp {cp:.10g}; Hf 0; }} "
-        f"transport {{ mu {mu:.10g}; Pr {cp * mu / s.kappa:.10g}; }} }}" for n, w, cp, _ in species)
-    _foam(folder / "constant/thermophysicalProperties", "dictionary", "thermophysicalProperties", f"""
-thermoType {{ type heRhoThermo; mixture multiComponentMixture; transport const; thermo hConst;
-             equationOfState perfectGas; specie specie; energy sensibleEnthalpy; }}
-species ({' '.join(n for n, *_ in species)});
-{blocks}
-""")
-    species_block = ""
+    species_dictionary = None
     if s.species_mass_fraction is not None:
         law = s.law or AdsorptionLaw()
-        species_block = f"""
-species
-{{
-    carrier N2; feed CO2; diffusivity 16e-6; solveSpecies {'yes' if s.solve_species else 'no'};
-    adsorption {{ model fractionalOrder; k0 {law.k0:.10g}; Ea {law.activation_energy:.10g}; n {law.order:.10g};
-                 qeCoefficient {law.qe_coefficient:.10g}; qeExponent {law.qe_exponent:.10g};
-                 heatOfAdsorption {law.heat_of_adsorption:.10g}; }}
-}}"""
+        species_dictionary = dict(
+            carrier="N2", feed="CO2", diffusivity=16e-6, solveSpecies="yes" if s.solve_species else "no",
+            adsorption=dict(model="fractionalOrder", k0=law.k0, Ea=law.activation_energy, n=law.order,
+                            qeCoefficient=law.qe_coefficient, qeExponent=law.qe_exponent,
+                            heatOfAdsorption=law.heat_of_adsorption),
+        )
+    return ThermalOptions(
+        transport=dict(kappa=s.kappa, CpParticle=s.cp_particle, heatTransferModel="Gunn",
+                       solveEnergy="yes" if s.solve_energy else "no"),
+        gas_species=tuple((n, w, cp) for n, w, cp, _ in species),
+        outlet_pressure=s.pressure, inlet_temperature=s.t_gas, initial_temperature=s.t_gas,
+        wall_temperature=s.t_gas, particle_temperature=s.t_particle, log_interval=0.0,
+        species_dictionary=species_dictionary,
+        species_fields=tuple(SpeciesField(n, y0) for n, _, _, y0 in species),
+        adsorption=s.species_mass_fraction is not None,
+    )
+
+
+def thermal_case(case: VerificationCase, s: ThermalSetup) -> VerificationCase:
+    """The bed as an ideal-gas case: cfdDemRhoFoam, gas density from the ideal gas law,
+    tight linear solvers (the conservation checks measure to 1e-8..1e-6)."""
+    species = _species(s)
     rho = s.pressure * (species[0][1] if len(species) == 1 else 0.028013) / (R_GAS * s.t_gas)
-    _foam(folder / "constant/transportProperties", "dictionary", "transportProperties", f"""
-rhoGas [1 -3 0 0 0 0 0] {rho:.10g};
-muGas  [1 -1 -1 0 0 0 0] {mu:.10g};
-thermal
-{{
-    kappa {s.kappa:.10g}; CpParticle {s.cp_particle:.10g}; heatTransferModel Gunn;
-    solveEnergy {'yes' if s.solve_energy else 'no'};
-}}
-{species_block}
-""")
-    wall = "{ type fixedFluxPressure; value uniform %.10g; }" % s.pressure
-    outlet_p = wall if s.closed else "{ type fixedValue; value uniform %.10g; }" % s.pressure
-    _foam(folder / "0/p", "volScalarField", "p", f"""
-dimensions [1 -1 -2 0 0 0 0];
-internalField uniform {s.pressure:.10g};
-boundaryField {{ inlet {wall} outlet {outlet_p} walls {wall} }}
-""")
-    zg = "{ type zeroGradient; }"
-    t_in = "{ type fixedValue; value uniform %.10g; }" % s.t_gas
-    t_out = "{ type inletOutlet; inletValue uniform %.10g; value uniform %.10g; }" % (s.t_gas, s.t_gas)
-    _foam(folder / "0/T", "volScalarField", "T", f"""
-dimensions [0 0 0 1 0 0 0];
-internalField uniform {s.t_gas:.10g};
-boundaryField {{ inlet {zg if s.closed else t_in} outlet {zg if s.closed else t_out} walls {zg} }}
-""")
-    for name, _, _, y0 in species:
-        y_in = "{ type fixedValue; value uniform %.10g; }" % y0
-        y_out = "{ type inletOutlet; inletValue uniform %.10g; value uniform %.10g; }" % (y0, y0)
-        _foam(folder / f"0/{name}", "volScalarField", name, f"""
-dimensions [0 0 0 0 0 0 0];
-internalField uniform {y0:.10g};
-boundaryField {{ inlet {zg if s.closed else y_in} outlet {zg if s.closed else y_out} walls {zg} }}
-""")
-    if s.closed:
-        u = (folder / "0/U").read_text()
-        u = u.replace("type pressureInletOutletVelocity; value uniform (0 0 0);", "type noSlip;")
-        (folder / "0/U").write_text(u)
-    # tight linear solvers: the conservation checks measure to 1e-8..1e-6
-    sol = (folder / "system/fvSolution").read_text()
-    sol = sol.replace('".*"   { solver smoothSolver; smoother symGaussSeidel; tolerance 1e-08; relTol 0; }',
-                      '".*"   { solver PBiCGStab; preconditioner DILU; tolerance 1e-14; relTol 0; }')
-    (folder / "system/fvSolution").write_text(sol)
-    schemes = (folder / "system/fvSchemes").read_text()
-    schemes = schemes.replace("div(epsPhi,U) Gauss limitedLinearV 1;",
-                              "div(epsPhi,U) Gauss limitedLinearV 1;\n    div(epsPhi,h) Gauss limitedLinear 1;\n"
-                              "    div(epsPhi,Yi) Gauss limitedLinear01 1;")
-    (folder / "system/fvSchemes").write_text(schemes)
-    cp = (folder / "constant/couplingProperties").read_text()
-    cp = cp.replace("conservationLog     no;", "conservationLog     no;\nthermalLogInterval  0;")
-    cp = cp.replace("conservationLog     yes;", "conservationLog     no;\nthermalLogInterval  0;")
-    (folder / "constant/couplingProperties").write_text(cp)
-    lig = (folder / "in.liggghts").read_text()
-    lig += f"fix temperature all property/atom temperature scalar yes no no {s.t_particle:.10g}\n"
-    if s.species_mass_fraction is not None:
-        lig += "fix loading all property/atom loading scalar yes no no 0\n"
-    (folder / "in.liggghts").write_text(lig)
-    manifest = read_run_manifest(folder)
-    assert manifest.commands is not None
-    manifest.solver = SOLVER
-    manifest.commands.solve = [[SOLVER] if case.n_ranks == 1 else
-                               ["mpirun", "-np", str(case.n_ranks), SOLVER, "-parallel"]]
-    manifest.expected_outputs = ["monitors/thermal.csv", "timing.json"]
-    write_run_manifest(folder, manifest)
+    return replace(case, rho_gas=rho, thermal=thermal_options(case, s), closed=s.closed,
+                   conservation_log=False, transported_solver="PBiCGStab", transported_tolerance=1e-14)
 
 
 def write_thermal_folder(folder: Path, case: VerificationCase, setup: ThermalSetup, name: str) -> Path:
-    write_run_folder(folder, case, name)
-    _overlay_thermal(folder, case, setup)
-    return folder
+    return write_run_folder(folder, thermal_case(case, setup), name)
 
 
 def _solver_missing() -> str | None:
