@@ -61,7 +61,7 @@ class VerificationCase:
     p_rel_tol: float = 0.01
     # The cases' drag law; a check of one branch (Ergun) selects GidaspowSharp
     drag_model: str = "GidaspowBlended"
-    transported_tolerance: float = 1e-8
+    transported_tolerance: float | None = None  # None: solver_tolerance, as for p
     transported_solver: str = "smoothSolver"
     # ideal-gas bed (cfdDemRhoFoam, harness/verification/thermal.py); adiabatic walls
     thermal: ThermalOptions | None = None
@@ -143,7 +143,8 @@ def run_folder_options(case: VerificationCase, case_name: str) -> RunFolderOptio
         manifest=manifest,
         decomposition=case.decomposition,
         tolerances=SolverTolerances(pressure=case.solver_tolerance, pressure_rel=case.p_rel_tol,
-                                    transported=case.transported_tolerance,
+                                    transported=(case.solver_tolerance if case.transported_tolerance is None
+                                                 else case.transported_tolerance),
                                     transported_solver=case.transported_solver, pressure_reference=True),
         monitors=tuple(_monitor(n, m) for n, m in case.monitors.items()),
         conservation_log=case.conservation_log,
