@@ -21,10 +21,12 @@ SUBCOMMANDS: tuple[str, ...] = (
     "status",
     "verify",
     "bench",
+    "calibrate",
     "data",
     "report",
     "compare",
     "history",
+    "pipeline",
 )
 
 

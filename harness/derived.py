@@ -13,49 +13,17 @@ from typing import Any
 
 import numpy as np
 
+from harness.cost_model import FALLBACK, CostCoefficients, Work, courant_limit, gas_steps, predicted_core_s
+from harness.particle_physics import lattice_axis, normal_stiffness, pair_damping, particle_mass, reduced_mass, sphere_volume
 from harness.specs import TIERS, CaseSpec, LatticeBed, RandomBed, SpecError, Tier, is_close
+from postproc.monitor_types import BOX_ROW_MONITORS
 
-# DEM cost model: seconds per particle per DEM step on one core, coupling included
-# (LIGGGHTS linear spring-dashpot without history + deposition + drag per substep).
-# Measured here (2-core machine, 2026-12): `harness bench` coupled Muller bed 1322 s
-# per simulated second for 9240 particles = 4.5e-7; smoke runs of 700-2200 particles
-# with two runs sharing the cores 5e-7 to 9e-7. 6e-7 is the planning figure.
-C_DEM_S_PER_PARTICLE_STEP = 6.0e-7
-# Gas cost: seconds per cell per PIMPLE step on one core (small term).
-C_GAS_S_PER_CELL_STEP = 2.0e-6
 MAX_COURANT = 0.9  # report ch. 2
 MIN_CFD_STEPS = 60  # maxDeltaT <= end_time / this, so every run has >= 50 CFD steps
 DEFAULT_MAX_DELTA_T = 1e-3
 
 
-# --- contact (report eq. 2) -----------------------------------------------------------
-
-
-def particle_mass(diameter: float, density: float) -> float:
-    return density * math.pi / 6.0 * diameter**3
-
-
-def reduced_mass(m_i: float, m_j: float | None) -> float:
-    """m_i m_j / (m_i + m_j); a wall (m_j None) has infinite mass, so m_i."""
-    return m_i if m_j is None else m_i * m_j / (m_i + m_j)
-
-
-def normal_stiffness(m_eff: float, restitution: float, collision_time: float) -> float:
-    """k_n giving contact duration tau for the linear spring-dashpot: from eq. 2 with
-    eta_n = 2 sqrt(m k) (-ln e) / sqrt(pi^2 + ln^2 e):  k_n = m (pi^2 + ln^2 e) / tau^2."""
-    ln_e = math.log(restitution)
-    return m_eff * (math.pi**2 + ln_e**2) / collision_time**2
-
-
-def normal_damping(m_eff: float, k_n: float, restitution: float) -> float:
-    """eta_n for restitution e of a pair with effective mass m_eff (eq. 2 inverted)."""
-    ln_e = math.log(restitution)
-    return 2.0 * math.sqrt(m_eff * k_n) * (-ln_e) / math.sqrt(math.pi**2 + ln_e**2)
-
-
-def collision_time(m_eff: float, k_n: float, eta_n: float) -> float:
-    """Report eq. 2."""
-    return math.pi / math.sqrt(k_n / m_eff - (eta_n / (2.0 * m_eff)) ** 2)
+# --- contact (report eq. 2, harness.particle_physics) ------------------------------------
 
 
 @dataclass(frozen=True)
@@ -83,19 +51,8 @@ def contact_table(spec: CaseSpec) -> ContactTable:
         mu[i, j] = mu[j, i] = pair.friction
     a, b = (t - 1 for t in c.reference_pair)
     k_n = normal_stiffness(reduced_mass(masses[a], masses[b]), e[a, b], c.collision_time)
-    eta = np.zeros((n, n))
-    gamma = np.zeros((n, n))
-    for i in range(n):
-        for j in range(n):
-            if i == wall and j == wall:
-                eta[i, j] = 0.0  # wall-wall never meets; LIGGGHTS still wants a value
-                e[i, j] = 1.0
-                continue
-            mi = masses[i] if i != wall else None
-            mj = masses[j] if j != wall else None
-            m_eff = reduced_mass(mi, mj) if mi is not None else reduced_mass(mj, None)  # type: ignore[arg-type]
-            eta[i, j] = normal_damping(m_eff, k_n, e[i, j])
-            gamma[i, j] = eta[i, j] / m_eff
+    eta, gamma = pair_damping(masses, e, k_n)
+    e[wall, wall] = 1.0  # wall-wall never meets; LIGGGHTS still wants a value
     kn = np.full((n, n), k_n)
     return ContactTable(
         k_n=kn,
@@ -140,18 +97,6 @@ def ideal_gas_density(pressure: float, molar_mass: float, temperature: float) ->
 
 
 # --- geometry helpers ---------------------------------------------------------------------
-
-
-def lattice_axis(origin: float, spacing: float, length: float, radius: float, top: float | None = None) -> np.ndarray:
-    """Sub-cell centres origin + (i + 1/2) spacing whose sphere lies strictly inside
-    (0, length); with `top`, also centre + radius <= top (the bed surface)."""
-    tol = 1e-9 * length
-    i_max = int(math.ceil((length - origin) / spacing)) + 1
-    c = origin + (np.arange(i_max) + 0.5) * spacing
-    keep = (c - radius > tol) & (c + radius < length - tol)
-    if top is not None:
-        keep &= c + radius <= top + tol
-    return c[keep]
 
 
 def split_axis(length: float, n_cells: int, cuts: list[float]) -> list[tuple[float, float, int]]:
@@ -383,7 +328,7 @@ def resolve_run(spec: CaseSpec, tier_name: str, run_index: int, seed_index: int 
         small, large = spec.particles
         n1, n2 = goldschmidt_counts(cond.X_small, bed.packing_fraction, Lx, h, Lz, small.diameter, large.diameter)
         type_counts = [n1, n2]
-        solid = sum(n * math.pi / 6 * p.diameter**3 for n, p in zip(type_counts, spec.particles))
+        solid = sum(n * sphere_volume(p.diameter) for n, p in zip(type_counts, spec.particles))
         if solid / (Lx * Ly * Lz) > 0.3:
             raise SpecError("", "initial_bed", f"random bed fills {solid / (Lx * Ly * Lz):.2f} of the domain; random placement needs < 0.3")
         seed = spec.seeds[seed_index]
@@ -394,7 +339,7 @@ def resolve_run(spec: CaseSpec, tier_name: str, run_index: int, seed_index: int 
     monitors: list[BoxMonitor] = []
     for k, m in enumerate(spec.monitors):
         interval = tier.sample_interval or m.interval
-        if m.type in ("gasVolumeFraction", "particleVelocity"):
+        if m.type in BOX_ROW_MONITORS:
             assert m.elevation is not None and m.box_width is not None and m.box_height is not None
             nbox = round(Lx / m.box_width)
             if nbox < 1 or not is_close(nbox * m.box_width, Lx, 1e-6):
@@ -429,35 +374,51 @@ def resolve_run(spec: CaseSpec, tier_name: str, run_index: int, seed_index: int 
         inlet_co2_mass_fraction=co2, estimated_cost_s=0.0, reductions=notes,
         time_origin=time_origin(spec, tier.end_time),
     )
-    return _with_cost(resolved)
+    return with_cost(resolved)
 
 
-def cost_model_text() -> str:
-    """The constants behind estimated_cost_s, for the reader of a cost figure."""
-    return (f"cost model (harness/derived.py): C_DEM_S_PER_PARTICLE_STEP = {C_DEM_S_PER_PARTICLE_STEP:g} core-s "
-            f"per particle per DEM step, C_GAS_S_PER_CELL_STEP = {C_GAS_S_PER_CELL_STEP:g} core-s per cell per "
-            "CFD step (planning figures from `harness bench`, not a calibration)")
+def first_delta_t(r: ResolvedRun) -> float:
+    """controlDict deltaT (harness/foamcase.py): one gas step of 32 DEM steps at most."""
+    return min(r.max_delta_t, 32 * r.contact.dem_timestep)
 
 
-def estimated_cfd_steps(r: ResolvedRun) -> int:
-    """Courant-limited step with the interstitial velocity at packing (eps ~ 0.4) or the jet."""
-    u = max(u for _, u in r.inlet_schedule) / 0.4
+def velocity_reached(schedule: list[tuple[float, float]], end_time: float) -> float:
+    """The largest speed of a piecewise-linear (time, speed) schedule up to end_time
+    (a run that ends inside its inlet ramp never sees the ramp's last speed)."""
+    times = [t for t, _ in schedule]
+    speeds = [u for _, u in schedule]
+    inside = [u for t, u in schedule if t <= end_time]
+    return max(inside + [float(np.interp(end_time, times, speeds))])
+
+
+def estimated_cfd_steps(r: ResolvedRun, c: CostCoefficients = FALLBACK) -> int:
+    """Gas steps: the adjustable step grows from deltaT to the Courant limit (Co 0.9 at
+    the largest gas speed, c.courant_velocity_factor x the inlet's superficial speed
+    reached by the end of the run, or the jet) or maxDeltaT, whichever is smaller
+    (harness/cost_model.gas_steps)."""
+    u = velocity_reached(r.inlet_schedule, r.end_time) * c.courant_velocity_factor
     if r.jet_schedule:
         u = max(u, max(v for _, v in r.jet_schedule))
-    dt = min(r.max_delta_t, MAX_COURANT * r.min_cell_size / max(u, 1e-6))
-    return math.ceil(r.end_time / dt)
+    dt = min(r.max_delta_t, courant_limit(MAX_COURANT, r.min_cell_size, u))
+    return int(gas_steps(r.end_time, first_delta_t(r), dt))
 
 
-def estimated_cost_s(r: ResolvedRun) -> float:
-    """cost = c_dem N_particles n_DEM_steps + c_gas N_cells n_CFD_steps (core-seconds)."""
-    n_dem = r.end_time / r.contact.dem_timestep
-    return C_DEM_S_PER_PARTICLE_STEP * r.n_particles * n_dem + C_GAS_S_PER_CELL_STEP * r.n_cells * estimated_cfd_steps(r)
+def run_work(r: ResolvedRun, np_: int, c: CostCoefficients = FALLBACK) -> Work:
+    """What the run will step, for the cost model (pairs from the packing estimate)."""
+    return Work(solver=r.spec.solver, np=np_, n_particles=r.n_particles, n_cells=r.n_cells,
+                n_dem_steps=r.end_time / r.contact.dem_timestep, n_gas_steps=estimated_cfd_steps(r, c))
 
 
-def _with_cost(r: ResolvedRun) -> ResolvedRun:
+def estimated_cost_s(r: ResolvedRun, c: CostCoefficients = FALLBACK, np_: int = 1) -> float:
+    """Core-seconds of the run by the cost model (harness/cost_model.py) with coefficients c:
+    the calibration of `harness calibrate`, or the documented fallback."""
+    return predicted_core_s(c, run_work(r, np_, c))
+
+
+def with_cost(r: ResolvedRun, c: CostCoefficients = FALLBACK) -> ResolvedRun:
     from dataclasses import replace
 
-    return replace(r, estimated_cost_s=estimated_cost_s(r))
+    return replace(r, estimated_cost_s=estimated_cost_s(r, c))
 
 
 def runs_of_tier(spec: CaseSpec, tier_name: str) -> list[ResolvedRun]:

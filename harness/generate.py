@@ -11,7 +11,9 @@ from __future__ import annotations
 from pathlib import Path
 from typing import Any
 
-from harness.derived import ResolvedRun, ideal_gas_density, runs_of_tier
+from harness.cost_calibration import CostCalibrationError, CostModelChoice, choose_cost_model
+from harness.cost_model import FALLBACK, predicted_core_s, predicted_wall_s
+from harness.derived import ResolvedRun, ideal_gas_density, run_work, runs_of_tier
 from harness.progress import iterate
 from harness.run_folder_schema import RUN_SCHEMA, RunManifest, write_run_manifest
 from harness.run_folder_builder import build_run_folder
@@ -19,8 +21,8 @@ from harness.run_folder_options import (BoxMesh, DemOptions, GasOptions, Monitor
                                         ThermalOptions, TimeControl)
 from harness.seeding import Bed, lattice_bed, random_bed
 from harness.spec_files import load_all_specs, load_spec
-from harness.specs import (CASE_NAMES, REPO_ROOT, TIERS, CaseSpec, LatticeBed, SpecError,
-                           cases_dir_from_env, spec_hash, spec_path)
+from harness.specs import (REPO_ROOT, TIERS, CaseSpec, LatticeBed, SpecError,
+                           case_names, cases_dir_from_env, spec_hash, spec_path)
 
 
 def tier_runs(tier: str, case: str | None = None, cases_dir: Path | None = None) -> list[tuple[Path, ResolvedRun]]:
@@ -29,8 +31,9 @@ def tier_runs(tier: str, case: str | None = None, cases_dir: Path | None = None)
         raise SpecError("(command line)", "--tier", f"unknown tier {tier!r}; one of {', '.join(TIERS)}")
     root = cases_dir or cases_dir_from_env()
     if case is not None:
-        if case not in CASE_NAMES:
-            raise SpecError("(command line)", "--case", f"unknown case {case!r}; one of {', '.join(CASE_NAMES)}")
+        known = case_names(root)
+        if case not in known:
+            raise SpecError("(command line)", "--case", f"unknown case {case!r}; one of {', '.join(known)}")
         specs = {case: load_spec(spec_path(case, root))}
     else:
         specs = load_all_specs(root)
@@ -75,7 +78,9 @@ def particle_roles(r: ResolvedRun) -> list[str]:
     return ["mixed"] * len(d)
 
 
-def run_manifest(r: ResolvedRun, spec_file: Path, np_: int) -> RunManifest:
+def run_manifest(r: ResolvedRun, spec_file: Path, np_: int, cost: CostModelChoice | None = None) -> RunManifest:
+    cost = cost or CostModelChoice(FALLBACK, None)
+    work = run_work(r, np_, cost.coefficients)
     solver = r.spec.solver
     if np_ == 1:
         commands = {"prepare": [["blockMesh"]], "solve": [[solver]]}
@@ -121,7 +126,10 @@ def run_manifest(r: ResolvedRun, spec_file: Path, np_: int) -> RunManifest:
         "n_cells": r.n_cells,
         "dem_timestep": r.contact.dem_timestep,
         "normal_stiffness": float(r.contact.k_n[0, 0]),
-        "estimated_cost_s": round(r.estimated_cost_s, 1),
+        "estimated_cost_s": round(predicted_core_s(cost.coefficients, work), 1),
+        "estimated_wall_s": round(predicted_wall_s(cost.coefficients, work), 1),
+        "estimated_steps": {"dem": round(work.n_dem_steps), "gas": round(work.n_gas_steps)},
+        "cost_model": cost.to_json(),
         "tier_reductions": r.reductions,
         "expected_outputs": [m["file"] for m in monitors] + ["timing.json"],
     })
@@ -129,11 +137,13 @@ def run_manifest(r: ResolvedRun, spec_file: Path, np_: int) -> RunManifest:
 
 def decomposition(np_: int, r: ResolvedRun) -> tuple[int, int, int]:
     """Split across the width (x) first: beds sit at the bottom, so a split in y would
-    leave the particles on one rank; then across the depth."""
+    leave the particles on one rank; then across the depth. px must divide the x cells
+    and pz the z cells (the solver's aligned-decomposition check, coupling/README.md
+    "Parallel design"): Goldschmidt's 40 x 4 cells on 16 ranks is 8 x 1 x 2, not 16 x 1 x 1."""
     nx = sum(s[2] for s in r.x_segments)
     nz = sum(s[2] for s in r.z_segments)
     for px in range(min(np_, nx), 0, -1):
-        if np_ % px == 0 and np_ // px <= nz:
+        if np_ % px == 0 and nx % px == 0 and nz % (np_ // px) == 0:
             return px, 1, np_ // px
     return 1, np_, 1
 
@@ -165,7 +175,7 @@ def _thermal_options(r: ResolvedRun) -> ThermalOptions | None:
             names=list(sp.molar_masses), molarMasses=dict(sp.molar_masses),
             carrier=sp.carrier, feed=sp.feed, diffusivity=sp.diffusivity,
             initialStateTime=sp.initial_state_time,
-            adsorption=dict(model="fractionalOrder", k0=a.pre_exponential, Ea=a.activation_energy, n=a.order,
+            adsorption=dict(model=a.model, k0=a.pre_exponential, Ea=a.activation_energy, n=a.order,
                             qeCoefficient=a.equilibrium_coefficient, qeExponent=a.equilibrium_exponent,
                             heatOfAdsorption=a.heat_of_adsorption_per_mass),
         )
@@ -203,8 +213,10 @@ def _thermal_options(r: ResolvedRun) -> ThermalOptions | None:
     )
 
 
-def run_folder_options(r: ResolvedRun, spec_file: Path, np_: int, bed: Bed) -> RunFolderOptions:
-    """The builder's options for one run of a case (tolerances: the builder's defaults)."""
+def run_folder_options(r: ResolvedRun, spec_file: Path, np_: int, bed: Bed,
+                       cost: CostModelChoice | None = None) -> RunFolderOptions:
+    """The builder's options for one run of a case (tolerances: the builder's defaults;
+    run.json priced by `cost`, default the fallback figures)."""
     gas = r.spec.gas
     th = gas.thermal
     density = gas.density if gas.density is not None else ideal_gas_density(th.outlet_pressure, th.gas_molar_mass, th.inlet_temperature)  # type: ignore[union-attr]
@@ -223,24 +235,33 @@ def run_folder_options(r: ResolvedRun, spec_file: Path, np_: int, bed: Bed) -> R
         dem=DemOptions(bed=bed, n_types=len(r.spec.particles), dem_timestep=c.dem_timestep, k_n=c.k_n,
                        gamma_n=c.gamma_n, friction=c.friction, neighbour_skin=neighbor_skin(r),
                        title=f"{r.case} {r.run_id} ({r.tier}): written by harness generate"),
-        manifest=run_manifest(r, spec_file, np_),
+        manifest=run_manifest(r, spec_file, np_, cost),
         decomposition=decomposition(np_, r),
         monitors=tuple(MonitorOption(m.name, m.type, m.interval, tuple(m.boxes), m.field) for m in r.monitors),
     )
 
 
-def write_run_folder(target: Path, r: ResolvedRun, spec_file: Path, np_: int, bed: Bed) -> Path:
+def write_run_folder(target: Path, r: ResolvedRun, spec_file: Path, np_: int, bed: Bed,
+                     cost: CostModelChoice | None = None) -> Path:
     """Write one run folder with the run-folder builder (replacing an old one)."""
-    return build_run_folder(target, run_folder_options(r, spec_file, np_, bed))
+    return build_run_folder(target, run_folder_options(r, spec_file, np_, bed, cost))
 
 
 def generate_campaign(tier: str, out: Path, case: str | None = None, np: int = 1,
-                      cases_dir: Path | None = None, progress: bool = False) -> list[Path]:
+                      cases_dir: Path | None = None, progress: bool = False,
+                      cost: CostModelChoice | None = None) -> list[Path]:
     """Write the run folders <out>/<case>/<run_id> of a tier; returns them.
 
-    Raises SpecError (nothing written) when a spec is invalid or a bed cannot be seeded."""
+    Each run.json is priced by `cost` (default: this host's cost calibration, else the
+    fallback; harness/cost_calibration.py). Raises SpecError (nothing written) when a
+    spec or the cost calibration file is invalid or a bed cannot be seeded."""
     if np < 1:
         raise SpecError("(command line)", "--np", "must be at least 1")
+    if cost is None:
+        try:
+            cost = choose_cost_model()
+        except CostCalibrationError as exc:
+            raise SpecError("(cost calibration)", "file", str(exc)) from None
     runs = tier_runs(tier, case, cases_dir)
     beds = []
     iterator: Any = runs
@@ -256,5 +277,5 @@ def generate_campaign(tier: str, out: Path, case: str | None = None, np: int = 1
     if progress:
         pairs = iterate(pairs, f"writing {tier}", unit="run")
     for (path, r), bed in pairs:
-        written.append(write_run_folder(Path(out) / r.case / r.run_id, r, path, np, bed))
+        written.append(write_run_folder(Path(out) / r.case / r.run_id, r, path, np, bed, cost))
     return written

@@ -77,6 +77,32 @@ class ParticleTypeEntry(BaseModel):
     role: str | None = None  # "small" | "large" (bi-disperse), "single", "mixed"
 
 
+class EstimatedSteps(BaseModel):
+    """What the cost model priced (README "Cost model"): DEM and gas steps of the run,
+    so that `harness submit --time auto` can price it again with another calibration."""
+
+    model_config = ConfigDict(extra="forbid")
+
+    dem: int = Field(ge=0)
+    gas: int = Field(ge=0)
+
+
+class CostModelEntry(BaseModel):
+    """Which cost calibration priced the run (harness/cost_calibration.py); ``calibration``
+    None: the documented fallback figures."""
+
+    model_config = ConfigDict(extra="forbid")
+
+    calibration: str | None = None
+    host: str | None = None
+    date: str | None = None
+    startup_s: float | None = None
+    # the machine calibration's seconds when the cost calibration was taken: the report's
+    # load factor is a campaign's machine calibration over this
+    machine_calibration_s: float | None = None
+    text: str | None = None
+
+
 class RunManifest(BaseModel):
     """run.json. Field order is the order in the file (written with ``exclude_unset``:
     a key a writer did not set is not written)."""
@@ -112,7 +138,12 @@ class RunManifest(BaseModel):
     n_cells: int | None = None
     dem_timestep: float | None = None
     normal_stiffness: float | None = None
+    # core-seconds (CPU) by the cost model, wall seconds on np ranks by the same model,
+    # the steps it priced and the calibration it priced them with (README "Cost model")
     estimated_cost_s: float | None = None
+    estimated_wall_s: float | None = None
+    estimated_steps: EstimatedSteps | None = None
+    cost_model: CostModelEntry | None = None
     tier_reductions: list[str] = Field(default_factory=list)
     expected_outputs: list[str] = Field(default_factory=list)
 

@@ -11,7 +11,7 @@ import math
 from dataclasses import dataclass, field
 from typing import Any
 
-from report.campaign import CASE_ORDER, Campaign, Run, Spec
+from report.campaign import Campaign, Run, Spec
 from report.history import History
 
 DASH = "–"
@@ -323,6 +323,86 @@ def performance_table(campaign: Campaign) -> Table:
     return table
 
 
+# A run whose measured wall time differs from the cost model's prediction by more than
+# this share is marked (issue 13: the model is good when every run is inside it).
+PREDICTION_TOLERANCE = 0.25
+
+
+def _host_calibration_s(campaign: Campaign, run: Any) -> float | None:
+    hosts = ((campaign.results.get("calibration") or {}).get("hosts") or {})
+    host = (run.results or {}).get("host")
+    entry = hosts.get(host) if host else (next(iter(hosts.values())) if len(hosts) == 1 else None)
+    value = (entry or {}).get("calibration_s")
+    return float(value) if isinstance(value, (int, float)) else None
+
+
+def _cpu_time_s(folder: Any) -> float | None:
+    """cpu_time.json of a run folder (harness/RUN_FOLDER.md), None when absent."""
+    import json
+
+    if folder is None or not (folder / "cpu_time.json").is_file():
+        return None
+    try:
+        value = json.loads((folder / "cpu_time.json").read_text()).get("cpu_s")
+    except (OSError, ValueError, AttributeError):
+        return None
+    return float(value) if isinstance(value, (int, float)) else None
+
+
+def prediction_rows(campaign: Campaign) -> list[dict[str, Any]]:
+    """Per run: the cost model's wall time (run.json estimated_wall_s, priced when the
+    run folder was generated), scaled by the load factor (this campaign's machine
+    calibration over the one timed with the cost calibration: a loaded or slower
+    machine runs everything slower), against the measured wall time."""
+    rows = []
+    for case in campaign.cases():
+        for run in campaign.runs_of(case):
+            m = run.manifest
+            cost = m.cost_model if m else None
+            predicted = m.estimated_wall_s if m else None
+            ref = cost.machine_calibration_s if cost else None
+            now = _host_calibration_s(campaign, run)
+            factor = now / ref if ref is not None and ref > 0 and now else None
+            scaled = predicted * factor if predicted is not None and factor is not None else predicted
+            measured = run.wall_time_s
+            ratio = measured / scaled if measured is not None and scaled else None
+            cpu = _cpu_time_s(run.folder)
+            ranks = m.np if m else 1
+            cpu_ratio = cpu / ranks / predicted if cpu is not None and predicted else None
+            # The model predicts CPU seconds: judged on CPU when the run recorded it
+            # (load-free), else on the wall time at the campaign's load factor.
+            judged = cpu_ratio if cpu_ratio is not None else ratio
+            rows.append({"case": case, "run_id": run.run_id, "np": m.np if m else None, "predicted_s": predicted,
+                         "load_factor": factor, "predicted_scaled_s": scaled, "measured_s": measured,
+                         "ratio": ratio, "measured_cpu_s": cpu, "cpu_ratio": cpu_ratio, "cost_model": cost.text if cost else None,
+                         "within": None if judged is None else abs(judged - 1.0) <= PREDICTION_TOLERANCE})
+    return rows
+
+
+def prediction_table(campaign: Campaign) -> Table:
+    rows = prediction_rows(campaign)
+    table = Table(["case", "run", "ranks", "predicted", "load factor", "predicted at load", "measured",
+                   "measured / predicted", "CPU per rank / predicted", f"within {PREDICTION_TOLERANCE:.0%}"])
+    for r in rows:
+        within = r["within"]
+        table.add([r["case"], r["run_id"], fmt(r["np"]), fmt_seconds(r["predicted_s"]),
+                   DASH if r["load_factor"] is None else f"{r['load_factor']:.2f}",
+                   fmt_seconds(r["predicted_scaled_s"]), fmt_seconds(r["measured_s"]),
+                   DASH if r["ratio"] is None else f"{r['ratio']:.2f}",
+                   DASH if r["cpu_ratio"] is None else f"{r['cpu_ratio']:.2f}",
+                   DASH if within is None else ("yes" if within else "OUTSIDE")],
+                  "" if within is None else ("pass" if within else "fail"))
+    models = sorted({str(r["cost_model"]) for r in rows if r["cost_model"]})
+    outside = [f"{r['case']}/{r['run_id']}" for r in rows if r["within"] is False]
+    table.caption = (("Priced by " + "; ".join(models) + ". Judged on the CPU seconds per rank "
+                      "(cpu_time.json) where the run recorded them, else on the wall time at the load factor. ")
+                     if models else
+                     "The run folders record no cost model (generated before it existed). ") + (
+        f"{len(outside)} run(s) outside {PREDICTION_TOLERANCE:.0%}: {', '.join(outside)}." if outside
+        else f"Every run with a prediction and a wall time is within {PREDICTION_TOLERANCE:.0%}.")
+    return table
+
+
 PROVENANCE_KEYS: tuple[tuple[str, tuple[str, ...]], ...] = (
     ("tier", ("tier",)),
     ("git commit", ("git_commit", "commit", "git.commit", "git.sha")),
@@ -375,9 +455,10 @@ def spec_hash_table(campaign: Campaign) -> Table:
     return table
 
 
-def comparison_table(comparison: dict[str, Any]) -> Table:
+def comparison_table(comparison: dict[str, Any], case_order: list[str]) -> Table:
+    """The compared quantities, cases in `case_order` (Campaign.cases), others after."""
     table = Table(["case", "run", "quantity", "points flagged", "max |difference|", "verdict", "reason"])
-    order = {case: i for i, case in enumerate(CASE_ORDER)}
+    order = {case: i for i, case in enumerate(case_order)}
     rows = sorted(comparison.get("quantities", []), key=lambda q: (order.get(str(q.get("case")), len(order)), str(q.get("case"))))
     for q in rows:
         table.add([str(q.get("case")), str(q.get("run_id")), str(q.get("name")),
