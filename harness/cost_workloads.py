@@ -24,6 +24,7 @@ from pathlib import Path
 from harness.cost_model import MeasuredWorkload
 from harness.derived import MAX_COURANT, MIN_CFD_STEPS, ResolvedRun, first_delta_t, velocity_reached, with_cost
 from harness.generate import initial_bed, tier_runs, write_run_folder
+from harness.run_folder_schema import read_run_manifest
 from harness.verification.liggghts import run_liggghts
 from harness.verification.solver import _run_logged
 
@@ -71,14 +72,16 @@ def measure_workload(work: Path, spec_file: Path, r: ResolvedRun, log: Callable[
     folder = work / r.case / r.run_id
     shutil.rmtree(folder, ignore_errors=True)
     write_run_folder(folder, r, spec_file, 1, initial_bed(r))
-    manifest = json.loads((folder / "run.json").read_text())
+    manifest = read_run_manifest(folder)
+    commands, solver = manifest.commands, manifest.solver
+    assert commands is not None and solver is not None  # harness generate writes both
     # Timed as `harness run` times a run (harness-run.json wall_time_s): prepare and solve;
     # and the CPU seconds the processes got (on a shared machine wall time is mostly load).
     start, cpu0 = time.monotonic(), children_cpu_s()
-    for cmd in manifest["commands"]["prepare"]:
+    for cmd in commands.prepare:
         _run_logged(cmd, folder, folder / f"log.{cmd[0]}", None, 300.0, cmd[0])
-    (solve,) = manifest["commands"]["solve"]
-    _run_logged(solve, folder, folder / f"log.{manifest['solver']}", r.end_time, 1800.0, name)
+    (solve,) = commands.solve
+    _run_logged(solve, folder, folder / f"log.{solver}", r.end_time, 1800.0, name)
     wall, cpu = time.monotonic() - start, children_cpu_s() - cpu0
     timing = json.loads((folder / "timing.json").read_text())
     restarts = sorted((folder / "dem").rglob("*.restart"), key=lambda p: p.stat().st_mtime)
@@ -88,7 +91,7 @@ def measure_workload(work: Path, spec_file: Path, r: ResolvedRun, log: Callable[
     log(f"[calibrate] {name}: {wall:.1f} s wall, {cpu:.1f} s CPU, {timing['n_gas_steps']} gas / {timing['n_dem_steps']} DEM steps, "
         f"{pairs:.0f} contact pairs (mean of start and end)")
     return MeasuredWorkload(
-        name=name, solver=manifest["solver"], np=int(timing["np"]), n_particles=r.n_particles, n_cells=r.n_cells,
+        name=name, solver=solver, np=int(timing["np"]), n_particles=r.n_particles, n_cells=r.n_cells,
         n_dem_steps=int(timing["n_dem_steps"]), n_gas_steps=int(timing["n_gas_steps"]), contact_pairs=pairs,
         dem_s=float(timing["dem_s"]), gas_s=float(timing["gas_s"]), coupling_s=float(timing["coupling_s"]),
         io_s=float(timing["io_s"]), wall_s=wall, cpu_s=cpu, end_time=r.end_time, first_delta_t=first_delta_t(r),

@@ -13,7 +13,7 @@ from harness.benchmark.legs import LegResult, processor_grid
 from harness.benchmark.scaling import CORRECTNESS_ONLY, format_table, same_bed, scaling_row
 from harness.commands.bench import _rank_counts
 from harness.derived import runs_of_tier
-from harness.foamcase import decomposition
+from harness.generate import decomposition
 from harness.spec_files import load_spec
 from harness.specs import spec_path
 

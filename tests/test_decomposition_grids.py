@@ -38,7 +38,7 @@ import pytest
 
 from harness.verification.liggghts import ContactSpec, ParticleType
 from harness.particle_physics import count_for_solid_fraction, random_sequential_addition
-from harness.verification.runfolder import Box, VerificationCase, write_run_folder
+from harness.verification.verification_case import Box, VerificationCase, write_run_folder
 from harness.verification.solver import patch_average_block, read_function_object, read_monitor, run_case
 
 pytestmark = pytest.mark.verification

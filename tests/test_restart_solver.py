@@ -41,12 +41,12 @@ import numpy as np
 import pandas as pd
 import pytest
 
-from harness.execution.runfolder import gas_roots, latest_written_time, load_run_state, written_times
+from harness.execution.run_state import gas_roots, latest_written_time, load_run_state, written_times
 from harness.toolchain_env import foam_environment, user_appbin
 from harness.verification import thermal
 from harness.verification.liggghts import ContactSpec, ParticleType
 from harness.particle_physics import box_lattice
-from harness.verification.runfolder import Box, VerificationCase, write_run_folder
+from harness.verification.verification_case import Box, VerificationCase, write_run_folder
 
 pytestmark = pytest.mark.integration
 

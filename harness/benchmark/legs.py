@@ -14,16 +14,18 @@ import resource
 import shutil
 import subprocess
 import time
-from dataclasses import dataclass, field
+from dataclasses import dataclass, field, replace
 from pathlib import Path
 
 import numpy as np
 
 from harness.benchmark import muller as bed
 from harness.benchmark.dpmfoam import write_dpmfoam_case
+from harness.run_folder_schema import read_run_manifest
 from harness.toolchain_env import foam_environment
 from harness.verification.liggghts import run_liggghts
-from harness.verification.runfolder import write_run_folder
+from harness.run_folder_builder import build_run_folder
+from harness.verification.verification_case import run_folder_options, write_run_folder
 from harness.verification.solver import _run_logged, solver_path
 
 
@@ -31,7 +33,7 @@ from harness.verification.solver import _run_logged, solver_path
 def processor_grid(np_: int, nx: int, nz: int) -> tuple[int, int, int]:
     """(px, 1, pz) with px | nx and pz | nz, px as large as possible: beds sit at the
     bottom, so the split is across the width first, then the depth (the rule of
-    harness.foamcase.decomposition)."""
+    harness.generate.decomposition)."""
     for px in range(min(np_, nx), 0, -1):
         if np_ % px == 0 and nx % px == 0 and nz % (np_ // px) == 0:
             return px, 1, np_ // px
@@ -108,10 +110,11 @@ def coupled_in(folder: Path, sim_time: float, np_: int, label: str) -> LegResult
     generation and decomposition, not timed, as for the gas-alone and DPMFoam legs:
     about 1 s of the 2-rank leg), then its solve command, timed."""
     solver_path()
-    manifest = json.loads((folder / "run.json").read_text())
-    for cmd in manifest["commands"]["prepare"]:
+    commands = read_run_manifest(folder).commands
+    assert commands is not None
+    for cmd in commands.prepare:
         _run_logged(cmd, folder, folder / f"log.{cmd[0]}", None, 600.0, cmd[0])
-    (solve,) = manifest["commands"]["solve"]
+    (solve,) = commands.solve
     with _Usage() as usage:
         _run_logged(solve, folder, folder / "log.cfdDemFoam", sim_time, 7200, label)
     timing = json.loads((folder / "timing.json").read_text())
@@ -155,13 +158,12 @@ def gas_alone(work: Path, sim_time: float, gas_steps: int, np_: int) -> LegResul
     folder = work / f"gas_alone_np{np_}"
     shutil.rmtree(folder, ignore_errors=True)
     case = bed.bench_case(np.zeros((0, 3)), sim_time, grid(np_))
-    write_run_folder(folder, case, f"gas_np{np_}")
     dt = sim_time / gas_steps
-    ctrl = folder / "system/controlDict"
-    text = ctrl.read_text().replace("application     cfdDemFoam;", "application     pimpleFoam;")
-    text = re.sub(r"deltaT\s+\S+;", f"deltaT          {dt:.10g};", text, count=1)
-    text = text.replace("adjustTimeStep  yes;", "adjustTimeStep  no;")
-    ctrl.write_text(text)
+    # pimpleFoam's application, fixed step and kinematic p given to the builder up front
+    options = run_folder_options(case, f"gas_np{np_}")
+    build_run_folder(folder, replace(options, solver="pimpleFoam",
+                                     time=replace(options.time, first_delta_t=dt, adjust_time_step=False),
+                                     gas=replace(options.gas, kinematic_pressure=True)))
     nu = bed.MU_GAS / bed.RHO_GAS
     (folder / "constant/transportProperties").write_text(
         "FoamFile { version 2.0; format ascii; class dictionary; object transportProperties; }\n"
@@ -169,8 +171,6 @@ def gas_alone(work: Path, sim_time: float, gas_steps: int, np_: int) -> LegResul
     (folder / "constant/turbulenceProperties").write_text(
         "FoamFile { version 2.0; format ascii; class dictionary; object turbulenceProperties; }\n"
         "simulationType laminar;\n")
-    p = folder / "0/p"
-    p.write_text(p.read_text().replace("[1 -1 -2 0 0 0 0]", "[0 2 -2 0 0 0 0]"))
     _foam(["blockMesh"], folder, "log.blockMesh")
     if np_ > 1:
         _foam(["decomposePar", "-force"], folder, "log.decomposePar")

@@ -17,7 +17,7 @@ import numpy as np
 from harness.particle_physics import centred_axis, lattice_points, stacked_axis
 from harness.toolchain_env import REPO_ROOT
 from harness.verification.liggghts import ContactSpec, ParticleType, material_block, run_liggghts
-from harness.verification.runfolder import Box, VerificationCase, write_run_folder
+from harness.verification.verification_case import Box, VerificationCase, write_run_folder
 
 BOX = Box(0.044, 0.176, 0.010, 32, 128, 8)
 PARTICLE = ParticleType(1.2e-3, 1000.0)

@@ -3,7 +3,6 @@
 from __future__ import annotations
 
 import argparse
-import json
 import sys
 from pathlib import Path
 
@@ -17,7 +16,7 @@ from harness.execution.discover import (
 )
 from harness.execution.integrity import check_campaign_state
 from harness.execution.local import TierMismatch, prepare_manifest
-from harness.execution.runfolder import RunFolderError, load_run_spec, load_run_state, run_key
+from harness.execution.run_state import RunFolderError, load_run_spec, load_run_state, run_key
 from harness.execution.slurm import (
     ACTIVE_STATES,
     SlurmError,
@@ -136,8 +135,8 @@ def run(args: argparse.Namespace) -> int:
             from harness.cost_calibration import choose_cost_model
 
             model = choose_cost_model(args.cost_calibration)
-            manifests = [json.loads((r / "run.json").read_text()) for r in todo]
-            time_limit = _auto_time([(k, int(m.get("np") or 1), manifest_estimate_s(m, model.coefficients))
+            manifests = [load_run_spec(r) for r in todo]
+            time_limit = _auto_time([(k, m.np, manifest_estimate_s(m, model.coefficients))
                                      for k, m in zip(keys, manifests)], args, model.describe())
         else:
             time_limit = args.time

@@ -5,9 +5,8 @@ whole minutes, so that a run is not killed by its own limit."""
 from __future__ import annotations
 
 import math
-from typing import Any
-
 from harness.cost_model import CostCoefficients, Work, predicted_wall_s
+from harness.run_folder_schema import RunManifest
 
 # 3, not 1.5: the calibration's short smoke runs under-predict a developed fluidized
 # bed (more contacts, faster bubbles: more DEM work and gas steps). The only long run
@@ -32,19 +31,18 @@ def time_limit_s(estimate_s: float, safety: float = SAFETY_FACTOR, floor_s: floa
     return max(floor_s, safety * estimate_s)
 
 
-def manifest_estimate_s(manifest: dict[str, Any], c: CostCoefficients) -> float:
+def manifest_estimate_s(manifest: RunManifest, c: CostCoefficients) -> float:
     """A run's wall time on its ranks: priced again with coefficients c from what
     run.json says it steps (estimated_steps, written by `harness generate`), else the
     estimate recorded in it (estimated_wall_s, or estimated_cost_s over its ranks)."""
-    ranks = int(manifest.get("np") or 1)
-    steps = manifest.get("estimated_steps")
-    if isinstance(steps, dict):
-        w = Work(solver=str(manifest["solver"]), np=ranks, n_particles=int(manifest["n_particles"]),
-                 n_cells=int(manifest["n_cells"]), n_dem_steps=float(steps["dem"]), n_gas_steps=float(steps["gas"]))
+    ranks = manifest.np
+    steps = manifest.estimated_steps
+    if steps is not None and manifest.solver and manifest.n_particles is not None and manifest.n_cells is not None:
+        w = Work(solver=manifest.solver, np=ranks, n_particles=manifest.n_particles,
+                 n_cells=manifest.n_cells, n_dem_steps=float(steps.dem), n_gas_steps=float(steps.gas))
         return predicted_wall_s(c, w)
-    for key, divisor in (("estimated_wall_s", 1), ("estimated_cost_s", ranks)):
-        value = manifest.get(key)
-        if isinstance(value, (int, float)) and value > 0:
+    for value, divisor in ((manifest.estimated_wall_s, 1), (manifest.estimated_cost_s, ranks)):
+        if value is not None and value > 0:
             return float(value) / divisor
-    raise ValueError(f"run {manifest.get('case')}/{manifest.get('run_id')}: run.json has no cost estimate "
+    raise ValueError(f"run {manifest.case}/{manifest.run_id}: run.json has no cost estimate "
                      "(estimated_steps, estimated_wall_s or estimated_cost_s): give --time HH:MM:SS")

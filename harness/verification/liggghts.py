@@ -68,6 +68,12 @@ def liggghts_binary() -> str:
 
 def material_block(types: list[ParticleType], contact: ContactSpec, dem_timestep: float) -> str:
     """fix property/global lines for T particle types plus wall type T+1."""
+    kn, gamma_n, cof = contact_matrices(types, contact)
+    return "\n".join(contact_lines.property_lines(kn, gamma_n, dem_timestep, cof))
+
+
+def contact_matrices(types: list[ParticleType], contact: ContactSpec) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
+    """k_n, relative gamma_n and friction per type pair, (T+1) x (T+1) with wall type T+1."""
     n = len(types) + 1
     wall = n - 1
     restitution = np.full((n, n), contact.restitution_pp)
@@ -77,7 +83,7 @@ def material_block(types: list[ParticleType], contact: ContactSpec, dem_timestep
     cof[wall, wall] = 0.0  # wall-wall never happens
     _, gamma_n = particle_physics.pair_damping([t.mass for t in types], restitution, contact.k_n)
     kn = np.full((n, n), contact.k_n)
-    return "\n".join(contact_lines.property_lines(kn, gamma_n, dem_timestep, cof))
+    return kn, gamma_n, cof
 
 
 def run_liggghts(script: Path, cwd: Path, timeout_s: float = 600.0, np: int = 1) -> str:
