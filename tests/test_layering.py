@@ -15,6 +15,7 @@ from __future__ import annotations
 import ast
 import subprocess
 import sys
+from collections.abc import Iterator
 from pathlib import Path
 
 import pytest
@@ -56,22 +57,30 @@ def package_modules(package: str) -> list[str]:
     return names
 
 
-def imported_modules(path: Path, root: Path = REPO) -> set[str]:
-    """Absolute names of every module a file imports (relative imports resolved)."""
+def import_statements(path: Path, root: Path = REPO) -> Iterator[tuple[str, list[str]]]:
+    """Each import of a file (lazy ones included) as (absolute module, names taken from
+    it): `import a.b` is ("a.b", []), `from ..m import x, y` is ("<package>.m", ["x", "y"])."""
     name = module_name(path, root)
     package = name if path.name == "__init__.py" else name.rpartition(".")[0]
-    found: set[str] = set()
     for node in ast.walk(ast.parse(path.read_text(), str(path))):
         if isinstance(node, ast.Import):
-            found.update(alias.name for alias in node.names)
+            for alias in node.names:
+                yield alias.name, []
         elif isinstance(node, ast.ImportFrom):
             if node.level:
                 base = ".".join(package.split(".")[: len(package.split(".")) - node.level + 1])
-                target = f"{base}.{node.module}" if node.module else base
+                source = f"{base}.{node.module}" if node.module else base
             else:
-                target = node.module or ""
-            found.add(target)
-            found.update(f"{target}.{alias.name}" for alias in node.names)
+                source = node.module or ""
+            yield source, [alias.name for alias in node.names]
+
+
+def imported_modules(path: Path, root: Path = REPO) -> set[str]:
+    """Absolute names of every module a file imports (relative imports resolved)."""
+    found: set[str] = set()
+    for source, names in import_statements(path, root):
+        found.add(source)
+        found.update(f"{source}.{n}" for n in names)
     return found
 
 
@@ -150,21 +159,12 @@ def import_edges(path: Path, modules: set[str], root: Path = REPO) -> set[str]:
     import of a module's own parent packages is not an edge (Python runs P/__init__.py
     first for any import of P.m, which is not a cycle)."""
     name = module_name(path, root)
-    package = name if path.name == "__init__.py" else name.rpartition(".")[0]
     targets: set[str] = set()
-    for node in ast.walk(ast.parse(path.read_text(), str(path))):
-        if isinstance(node, ast.Import):
-            targets.update(alias.name for alias in node.names)
-        elif isinstance(node, ast.ImportFrom):
-            if node.level:
-                base = ".".join(package.split(".")[: len(package.split(".")) - node.level + 1])
-                source = f"{base}.{node.module}" if node.module else base
-            else:
-                source = node.module or ""
-            submodules = [f"{source}.{a.name}" for a in node.names if f"{source}.{a.name}" in modules]
-            targets.update(submodules)
-            if len(submodules) < len(node.names):
-                targets.add(source)
+    for source, names in import_statements(path, root):
+        submodules = [f"{source}.{n}" for n in names if f"{source}.{n}" in modules]
+        targets.update(submodules)
+        if not names or len(submodules) < len(names):  # `import m`, or a name that is not a module
+            targets.add(source)
     edges = set()
     for target in targets:
         while target and target not in modules:
