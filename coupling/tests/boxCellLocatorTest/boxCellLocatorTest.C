@@ -23,8 +23,8 @@ Usage
 #include "fvCFD.H"
 #include "boxCellLocator.H"
 #include "OStringStream.H"
+#include "rankOrderedOutput.H"
 
-#include <iostream>
 
 int main(int argc, char *argv[])
 {
@@ -67,17 +67,7 @@ int main(int argc, char *argv[])
             << locator.globalCell(pts[i]) << ' ' << local << ' '
             << c.x() << ' ' << c.y() << ' ' << c.z() << nl;
     }
-    List<string> lines(Pstream::nProcs());
-    lines[Pstream::myProcNo()] = os.str();
-    Pstream::gatherList(lines);
-    if (Pstream::master())
-    {
-        for (const string& rankLines : lines)
-        {
-            std::cout<< rankLines;
-        }
-        std::cout<< std::flush;
-    }
+    printInRankOrder(os.str());
     return 0;
 }
 

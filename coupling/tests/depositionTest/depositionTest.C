@@ -28,8 +28,8 @@ Usage
 #include "liggghtsBridge.H"
 #include "parallelSetup.H"
 #include "OStringStream.H"
+#include "rankOrderedOutput.H"
 
-#include <iostream>
 
 int main(int argc, char *argv[])
 {
@@ -111,17 +111,7 @@ int main(int argc, char *argv[])
     }
     os  << prefix << "T " << owned << ' ' << sum(solid) << nl;
 
-    List<string> lines(Pstream::nProcs());
-    lines[Pstream::myProcNo()] = os.str();
-    Pstream::gatherList(lines);
-    if (Pstream::master())
-    {
-        for (const string& rankLines : lines)
-        {
-            std::cout<< rankLines;
-        }
-        std::cout<< std::flush;
-    }
+    printInRankOrder(os.str());
     return 0;
 }
 
