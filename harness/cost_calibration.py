@@ -12,12 +12,12 @@ from __future__ import annotations
 import json
 import os
 import socket
-from dataclasses import dataclass
+from dataclasses import dataclass, field
 from pathlib import Path
 
 from pydantic import BaseModel, ConfigDict, Field, ValidationError
 
-from harness.cost_model import FALLBACK, FALLBACK_TEXT, CostCoefficients, MeasuredWorkload
+from harness.cost_model import FALLBACK, FALLBACK_TEXT, BedState, CostCoefficients, MeasuredWorkload, bed_state_for
 
 SCHEMA = 1
 ENV = "HARNESS_COST_CALIBRATION"
@@ -42,6 +42,9 @@ class CostCalibration(BaseModel):
         "and after): a campaign's calibration_s (wall) over this is its load factor")
     workloads: list[MeasuredWorkload] = Field(min_length=2)
     coefficients: CostCoefficients
+    bed_states: dict[str, BedState] = Field(
+        default_factory=dict, description='"tier/case/run_id": what a finished campaign run measured about its bed '
+        "(--bed-states-from); a run without one is priced with the packing estimate")
 
 
 def default_path(host: str | None = None) -> Path:
@@ -84,17 +87,25 @@ class CostModelChoice:
     host: str | None = None
     date: str | None = None
     machine_calibration_s: float | None = None
+    bed_states: dict[str, BedState] = field(default_factory=dict)
 
     def describe(self) -> str:
         if self.path is None:
             return f"cost model: {FALLBACK_TEXT}"
-        return f"cost model: calibration {self.path} (host {self.host}, {self.date})"
+        beds = (f"; measured bed states of {len(self.bed_states)} runs" if self.bed_states
+                else "; no measured bed states (packing estimate)")
+        return f"cost model: calibration {self.path} (host {self.host}, {self.date}){beds}"
 
-    def to_json(self) -> dict[str, object]:
-        """For run.json: which calibration priced the run."""
+    def bed_state(self, case: str, run_id: str, condition_id: str, end_time: float) -> tuple[str, BedState] | None:
+        """("tier/case/run_id", state) that prices this run, None: the packing estimate."""
+        return bed_state_for(self.bed_states, case, run_id, condition_id, end_time)
+
+    def to_json(self, bed_state: str | None = None) -> dict[str, object]:
+        """For run.json: which calibration and which measured bed state (key) priced the run."""
         return {"calibration": str(self.path) if self.path else None, "host": self.host, "date": self.date,
                 "startup_s": self.coefficients.startup_s,
                 "machine_calibration_s": self.machine_calibration_s,
+                "bed_state": bed_state,
                 "text": self.describe()}
 
 
@@ -106,4 +117,4 @@ def choose_cost_model(path: Path | None = None) -> CostModelChoice:
     if not explicit and not target.exists():
         return CostModelChoice(FALLBACK, None)
     cal = read_calibration(target)
-    return CostModelChoice(cal.coefficients, target, cal.host, cal.date, cal.machine_calibration_s)
+    return CostModelChoice(cal.coefficients, target, cal.host, cal.date, cal.machine_calibration_s, cal.bed_states)

@@ -65,6 +65,56 @@ FALLBACK_TEXT = ("no cost calibration: fallback planning figures 6e-7 core-s per
                  "coupling), 2e-6 core-s per cell-step (gas), no start-up (run `harness calibrate`)")
 
 
+# A bed state prices any longer run (its bed has developed and stays developed: a nightly
+# bed of 0.75-4.5 s prices the 22-62 s release runs) and runs down to this many times
+# shorter, not a 0.05 s smoke run whose bed has not yet moved.
+BED_STATE_LENGTH_RATIO = 10.0
+
+
+class BedState(BaseModel):
+    """What a finished run measured about its bed, for pricing the next run of the same
+    case and condition (`harness calibrate --bed-states-from CAMPAIGN`). The machine
+    coefficients cannot know it: a settled or defluidized bed keeps about 2 contact
+    pairs per particle, a bubbling one 0.03-0.8, a spout almost none (the nightly beds
+    of README "Cost model"); the gas step follows the bed's own interstitial speed; and
+    a spout's fast particles rebuild the neighbour lists far more often than the 30 ms
+    calibration beds (Link: 2.5-2.9 times the DEM work per particle-step)."""
+
+    model_config = ConfigDict(extra="forbid")
+
+    contact_pairs_per_particle: float = Field(ge=0, description="time mean over the run's restarts")
+    courant_velocity_factor: float | None = Field(
+        None, gt=0, description="from the run's gas steps (courant_factor); None: maxDeltaT or a jet set the step")
+    dem_work_factor: float = Field(
+        1.0, gt=0, description="the run's DEM seconds over the model's at its steps and pairs, each relative to "
+        "its gas and coupling seconds (so the machine's load cancels): neighbour-list rebuilds of fast particles "
+        "in a spout, denser neighbour lists in a packed bed")
+    end_time: float = Field(gt=0, description="simulated seconds of the measured run")
+    source: str = Field(description="the run folder it was measured in")
+
+
+def bed_state_for(states: dict[str, BedState], case: str, run_id: str, condition_id: str,
+                  end_time: float) -> tuple[str, BedState] | None:
+    """The measured bed state that prices a run: the same case and run (any tier), else
+    the same case and condition (another seed); of several, the one whose measured run
+    was closest in length (a 0.05 s smoke bed has not fluidized, a 2.75 s nightly one
+    has); none from a run more than BED_STATE_LENGTH_RATIO times longer than this one.
+    Keys are "tier/case/run_id"."""
+    def matches(key: str, same_condition: bool) -> bool:
+        _, k_case, k_run = key.split("/", 2)
+        if k_case != case:
+            return False
+        return k_run == run_id if not same_condition else k_run.rsplit("_seed", 1)[0] == condition_id
+
+    for same_condition in (False, True):
+        keys = [k for k in states if matches(k, same_condition)
+                and states[k].end_time <= BED_STATE_LENGTH_RATIO * end_time]
+        if keys:
+            best = min(keys, key=lambda k: (abs(math.log(states[k].end_time / end_time)), k))
+            return best, states[best]
+    return None
+
+
 @dataclass(frozen=True)
 class Work:
     """What one run steps: the inputs of the model."""
@@ -76,13 +126,15 @@ class Work:
     n_dem_steps: float
     n_gas_steps: float
     contact_pairs: float | None = None  # mean particle-particle pairs; None: packing estimate
+    dem_work_factor: float = 1.0  # the bed's DEM work per step over the model's (BedState)
 
 
 def core_seconds(c: CostCoefficients, w: Work) -> dict[str, float]:
     """The model's core-seconds per phase (dem, gas, coupling)."""
     pairs = w.contact_pairs if w.contact_pairs is not None else c.contact_pairs_per_particle * w.n_particles
     return {
-        "dem": w.n_dem_steps * (c.dem_s_per_particle_step * w.n_particles + c.dem_s_per_pair_step * pairs),
+        "dem": w.n_dem_steps * (c.dem_s_per_particle_step * w.n_particles + c.dem_s_per_pair_step * pairs)
+        * w.dem_work_factor,
         "gas": w.n_gas_steps * w.n_cells * c.gas_coefficient(w.solver),
         "coupling": w.n_gas_steps * (c.coupling_s_per_cell_step * w.n_cells
                                      + c.coupling_s_per_particle_step * w.n_particles),
@@ -172,18 +224,25 @@ def courant_factor(m: MeasuredWorkload) -> float | None:
     """The velocity factor f (u = f U_inlet) that reproduces the measured gas steps,
     or None when the run was held by maxDeltaT or has a jet (then the steps say
     nothing of the bed's gas speed)."""
-    if m.jet_velocity > 0 or m.inlet_velocity <= 0:
+    return velocity_factor(m.n_gas_steps, m.end_time, m.first_delta_t, m.max_delta_t, m.min_cell_size,
+                           m.inlet_velocity, m.jet_velocity, m.max_courant)
+
+
+def velocity_factor(n_gas_steps: float, end_time: float, first_delta_t: float, max_delta_t: float,
+                    min_cell_size: float, inlet_velocity: float, jet_velocity: float, max_courant: float) -> float | None:
+    """courant_factor of a run given by its numbers."""
+    if jet_velocity > 0 or inlet_velocity <= 0:
         return None  # a jet sets the step (or there is no inlet speed to scale)
-    lo, hi = 1e-6, m.max_delta_t
-    if gas_steps(m.end_time, m.first_delta_t, hi) >= m.n_gas_steps:
+    lo, hi = 1e-6, max_delta_t
+    if gas_steps(end_time, first_delta_t, hi) >= n_gas_steps:
         return None
     for _ in range(80):  # bisection: gas_steps decreases with dt_limit
         mid = math.sqrt(lo * hi)
-        if gas_steps(m.end_time, m.first_delta_t, mid) > m.n_gas_steps:
+        if gas_steps(end_time, first_delta_t, mid) > n_gas_steps:
             lo = mid
         else:
             hi = mid
-    return m.max_courant * m.min_cell_size / hi / m.inlet_velocity
+    return max_courant * min_cell_size / hi / inlet_velocity
 
 
 def fit(workloads: list[MeasuredWorkload]) -> CostCoefficients:

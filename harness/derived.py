@@ -9,11 +9,12 @@ from __future__ import annotations
 
 import math
 from dataclasses import dataclass, field
-from typing import Any
+from typing import Any, Protocol
 
 import numpy as np
 
-from harness.cost_model import FALLBACK, CostCoefficients, Work, courant_limit, gas_steps, predicted_core_s
+from harness.cost_model import (FALLBACK, BedState, CostCoefficients, Work, courant_limit, gas_steps,
+                                predicted_core_s)
 from harness.particle_physics import lattice_axis, normal_stiffness, pair_damping, particle_mass, reduced_mass, sphere_volume
 from harness.specs import TIERS, CaseSpec, LatticeBed, RandomBed, SpecError, Tier, is_close
 from postproc.monitor_types import BOX_ROW_MONITORS
@@ -159,6 +160,11 @@ class ResolvedRun:
     @property
     def n_particles(self) -> int:
         return sum(self.type_counts)
+
+    @property
+    def condition_id(self) -> str:
+        """The run's condition without its replicate seed (run.json replicate_group)."""
+        return self.run_id.rsplit("_seed", 1)[0] if self.seed is not None else self.run_id
 
     @property
     def n_cells(self) -> int:
@@ -391,34 +397,52 @@ def velocity_reached(schedule: list[tuple[float, float]], end_time: float) -> fl
     return max(inside + [float(np.interp(end_time, times, speeds))])
 
 
-def estimated_cfd_steps(r: ResolvedRun, c: CostCoefficients = FALLBACK) -> int:
+def estimated_cfd_steps(r: ResolvedRun, c: CostCoefficients = FALLBACK, bed: BedState | None = None) -> int:
     """Gas steps: the adjustable step grows from deltaT to the Courant limit (Co 0.9 at
-    the largest gas speed, c.courant_velocity_factor x the inlet's superficial speed
-    reached by the end of the run, or the jet) or maxDeltaT, whichever is smaller
-    (harness/cost_model.gas_steps)."""
-    u = velocity_reached(r.inlet_schedule, r.end_time) * c.courant_velocity_factor
+    the largest gas speed: a velocity factor x the inlet's superficial speed reached by
+    the end of the run, or the jet) or maxDeltaT, whichever is smaller
+    (harness/cost_model.gas_steps). The factor is the bed's own when a measured bed
+    state has one, else the calibration's."""
+    factor = bed.courant_velocity_factor if bed is not None and bed.courant_velocity_factor else c.courant_velocity_factor
+    u = velocity_reached(r.inlet_schedule, r.end_time) * factor
     if r.jet_schedule:
         u = max(u, max(v for _, v in r.jet_schedule))
     dt = min(r.max_delta_t, courant_limit(MAX_COURANT, r.min_cell_size, u))
     return int(gas_steps(r.end_time, first_delta_t(r), dt))
 
 
-def run_work(r: ResolvedRun, np_: int, c: CostCoefficients = FALLBACK) -> Work:
-    """What the run will step, for the cost model (pairs from the packing estimate)."""
+def run_work(r: ResolvedRun, np_: int, c: CostCoefficients = FALLBACK, bed: BedState | None = None) -> Work:
+    """What the run will step, for the cost model: contact pairs and gas speed from a
+    measured bed state of the same case and condition, else the packing estimate and
+    the calibration's velocity factor."""
+    pairs = bed.contact_pairs_per_particle * r.n_particles if bed is not None else None
     return Work(solver=r.spec.solver, np=np_, n_particles=r.n_particles, n_cells=r.n_cells,
-                n_dem_steps=r.end_time / r.contact.dem_timestep, n_gas_steps=estimated_cfd_steps(r, c))
+                n_dem_steps=r.end_time / r.contact.dem_timestep, n_gas_steps=estimated_cfd_steps(r, c, bed),
+                contact_pairs=pairs, dem_work_factor=bed.dem_work_factor if bed is not None else 1.0)
 
 
-def estimated_cost_s(r: ResolvedRun, c: CostCoefficients = FALLBACK, np_: int = 1) -> float:
+class BedStates(Protocol):
+    """Where measured bed states come from (harness.cost_calibration.CostModelChoice)."""
+
+    def bed_state(self, case: str, run_id: str, condition_id: str, end_time: float) -> tuple[str, BedState] | None: ...
+
+
+def bed_of(model: BedStates, r: ResolvedRun) -> BedState | None:
+    """The measured bed state that prices r, None: the packing estimate."""
+    found = model.bed_state(r.case, r.run_id, r.condition_id, r.end_time)
+    return found[1] if found else None
+
+
+def estimated_cost_s(r: ResolvedRun, c: CostCoefficients = FALLBACK, np_: int = 1, bed: BedState | None = None) -> float:
     """Core-seconds of the run by the cost model (harness/cost_model.py) with coefficients c:
     the calibration of `harness calibrate`, or the documented fallback."""
-    return predicted_core_s(c, run_work(r, np_, c))
+    return predicted_core_s(c, run_work(r, np_, c, bed))
 
 
-def with_cost(r: ResolvedRun, c: CostCoefficients = FALLBACK) -> ResolvedRun:
+def with_cost(r: ResolvedRun, c: CostCoefficients = FALLBACK, bed: BedState | None = None) -> ResolvedRun:
     from dataclasses import replace
 
-    return replace(r, estimated_cost_s=estimated_cost_s(r, c))
+    return replace(r, estimated_cost_s=estimated_cost_s(r, c, bed=bed))
 
 
 def runs_of_tier(spec: CaseSpec, tier_name: str) -> list[ResolvedRun]:

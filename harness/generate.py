@@ -80,7 +80,8 @@ def particle_roles(r: ResolvedRun) -> list[str]:
 
 def run_manifest(r: ResolvedRun, spec_file: Path, np_: int, cost: CostModelChoice | None = None) -> RunManifest:
     cost = cost or CostModelChoice(FALLBACK, None)
-    work = run_work(r, np_, cost.coefficients)
+    found = cost.bed_state(r.case, r.run_id, r.condition_id, r.end_time)
+    work = run_work(r, np_, cost.coefficients, found[1] if found else None)
     solver = r.spec.solver
     if np_ == 1:
         commands = {"prepare": [["blockMesh"]], "solve": [[solver]]}
@@ -107,7 +108,7 @@ def run_manifest(r: ResolvedRun, spec_file: Path, np_: int, cost: CostModelChoic
         "spec_file": _relative(spec_file), "spec_hash": spec_hash(spec_file),
         "conditions": r.conditions,
         "seed": r.seed,
-        "replicate_group": r.run_id.rsplit("_seed", 1)[0] if r.seed is not None else None,
+        "replicate_group": r.condition_id if r.seed is not None else None,
         "time_origin": r.time_origin,
         "np": np_,
         "decomposition": list(decomposition(np_, r)),
@@ -128,8 +129,10 @@ def run_manifest(r: ResolvedRun, spec_file: Path, np_: int, cost: CostModelChoic
         "normal_stiffness": float(r.contact.k_n[0, 0]),
         "estimated_cost_s": round(predicted_core_s(cost.coefficients, work), 1),
         "estimated_wall_s": round(predicted_wall_s(cost.coefficients, work), 1),
-        "estimated_steps": {"dem": round(work.n_dem_steps), "gas": round(work.n_gas_steps)},
-        "cost_model": cost.to_json(),
+        "estimated_steps": {"dem": round(work.n_dem_steps), "gas": round(work.n_gas_steps),
+                            **({"contact_pairs": round(work.contact_pairs, 1), "dem_work_factor": round(work.dem_work_factor, 3)}
+                               if work.contact_pairs is not None else {})},
+        "cost_model": cost.to_json(found[0] if found else None),
         "tier_reductions": r.reductions,
         "expected_outputs": [m["file"] for m in monitors] + ["timing.json"],
     })

@@ -85,6 +85,10 @@ class EstimatedSteps(BaseModel):
 
     dem: int = Field(ge=0)
     gas: int = Field(ge=0)
+    # mean particle-particle contact pairs priced (a measured bed state); None: the packing estimate
+    contact_pairs: float | None = Field(None, ge=0)
+    # the measured bed's DEM work per step over the model's (harness/cost_model.BedState)
+    dem_work_factor: float | None = Field(None, gt=0)
 
 
 class CostModelEntry(BaseModel):
@@ -100,6 +104,8 @@ class CostModelEntry(BaseModel):
     # the machine calibration's seconds when the cost calibration was taken: the report's
     # load factor is a campaign's machine calibration over this
     machine_calibration_s: float | None = None
+    # "tier/case/run_id" of the measured bed state that priced the run; None: packing estimate
+    bed_state: str | None = None
     text: str | None = None
 
 

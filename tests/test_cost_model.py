@@ -11,8 +11,8 @@ from pathlib import Path
 import pytest
 
 from harness.cost_calibration import CostCalibration, CostCalibrationError, choose_cost_model, read_calibration, write_calibration
-from harness.cost_model import (FALLBACK, CostCoefficients, MeasuredWorkload, Work, courant_factor, fit, gas_steps,
-                                predicted_core_s, predicted_wall_s)
+from harness.cost_model import (FALLBACK, BedState, CostCoefficients, MeasuredWorkload, Work, courant_factor, fit, gas_steps,
+                                bed_state_for, predicted_core_s, predicted_wall_s)
 
 TRUE = CostCoefficients(
     dem_s_per_particle_step=8e-8, dem_s_per_pair_step=3e-8, contact_pairs_per_particle=1.0,
@@ -172,3 +172,98 @@ def test_cases_says_which_calibration_priced_the_runs(tmp_path: Path, capsys: py
     path.write_text('{"schema": 1}')
     code, _, err = _cases(capsys, "--tier", "nightly", "--cost-calibration", str(path))
     assert code == 2 and "cal.json: host: Field required" in err
+
+
+# --- measured bed states ------------------------------------------------------------------
+
+def _state(pairs: float, end: float, factor: float | None = 2.5) -> BedState:
+    return BedState(contact_pairs_per_particle=pairs, courant_velocity_factor=factor, end_time=end, source="x")
+
+
+def test_bed_state_lookup_same_run_then_condition_closest_length() -> None:
+    states = {"smoke/patil/M75_U1.20": _state(0.8, 0.05), "nightly/patil/M75_U1.20": _state(2.4, 0.75),
+              "nightly/goldschmidt/X1_0.25_seed1": _state(2.3, 3.1)}
+    # the nightly run is priced by the nightly bed, the smoke run by the smoke bed
+    assert bed_state_for(states, "patil", "M75_U1.20", "M75_U1.20", 0.75)[0] == "nightly/patil/M75_U1.20"
+    assert bed_state_for(states, "patil", "M75_U1.20", "M75_U1.20", 0.05)[0] == "smoke/patil/M75_U1.20"
+    # a release run 40x longer than the nightly one: the nightly bed (developed); a run
+    # 15x shorter than it (and than no smoke bed): none
+    assert bed_state_for(states, "patil", "M75_U1.20", "M75_U1.20", 30.0)[0] == "nightly/patil/M75_U1.20"
+    del states["smoke/patil/M75_U1.20"]
+    assert bed_state_for(states, "patil", "M75_U1.20", "M75_U1.20", 0.05) is None
+    # another seed of the same condition; not another condition, not another case
+    assert bed_state_for(states, "goldschmidt", "X1_0.25_seed3", "X1_0.25", 20.0)[0] == "nightly/goldschmidt/X1_0.25_seed1"
+    assert bed_state_for(states, "goldschmidt", "X1_0.75_seed1", "X1_0.75", 3.1) is None
+    assert bed_state_for(states, "muller", "M75_U1.20", "M75_U1.20", 0.75) is None
+
+
+def test_measured_bed_state_prices_the_pairs_and_the_gas_step() -> None:
+    from harness.derived import estimated_cfd_steps, run_work
+    from harness.generate import tier_runs
+
+    (r,) = [r for _, r in tier_runs("nightly", "patil") if r.run_id == "M75_U1.20"]
+    packing = run_work(r, 1, TRUE)
+    assert packing.contact_pairs is None  # the packing estimate, TRUE.contact_pairs_per_particle x N
+    dense = run_work(r, 1, TRUE, _state(2.4, r.end_time, factor=None))
+    assert dense.contact_pairs == pytest.approx(2.4 * r.n_particles)
+    assert dense.n_gas_steps == packing.n_gas_steps  # no factor measured: the calibration's
+    extra_dem = predicted_core_s(TRUE, dense) - predicted_core_s(TRUE, packing)
+    assert extra_dem == pytest.approx(TRUE.dem_s_per_pair_step * (2.4 - 1.0) * r.n_particles * packing.n_dem_steps)
+    # a slower bed (smaller velocity factor) takes fewer, longer gas steps, as gas_steps says
+    slow = estimated_cfd_steps(r, TRUE, _state(1.0, r.end_time, factor=1.5))
+    assert slow < packing.n_gas_steps
+    dt = min(r.max_delta_t, 0.9 * r.min_cell_size / (1.5 * max(u for _, u in r.inlet_schedule)))
+    assert slow == gas_steps(r.end_time, min(r.max_delta_t, 32 * r.contact.dem_timestep), dt)
+
+
+def test_velocity_factor_inverts_the_gas_steps() -> None:
+    from harness.cost_model import velocity_factor
+
+    steps = gas_steps(0.75, 1e-5, 0.9 * 1e-3 / (2.2 * 1.34))
+    assert velocity_factor(steps, 0.75, 1e-5, 5e-4, 1e-3, 1.34, 0.0, 0.9) == pytest.approx(2.2, rel=1e-3)
+    assert velocity_factor(steps, 0.75, 1e-5, 5e-4, 1e-3, 1.34, 60.0, 0.9) is None  # a jet sets the step
+
+
+def test_time_mean_of_contact_counts() -> None:
+    from harness.cost_bed_states import evenly_spread, time_mean
+
+    # 0 -> 100 linearly over [0, 1], then 100 held to 2: (50 + 100) / 2
+    assert time_mean([(0.0, 0.0), (1.0, 100.0)], 2.0) == pytest.approx(75.0)
+    assert time_mean([(0.0, 10.0)], 1.0) == 10.0
+    items = [(float(k), Path(f"{k}.restart")) for k in range(1, 31)]
+    picked = evenly_spread(items, 8)
+    assert len(picked) == 8 and picked[-1] == items[-1] and len({t for t, _ in picked}) == 8
+
+
+def test_bed_states_round_trip_and_say_where_they_came_from(tmp_path: Path, capsys: pytest.CaptureFixture[str]) -> None:
+    path = tmp_path / "cal.json"
+    cal = _calibration().model_copy(update={"bed_states": {"nightly/patil/M75_U1.20": _state(2.4, 0.75)}})
+    write_calibration(path, cal)
+    assert read_calibration(path) == cal
+    choice = choose_cost_model(path)
+    assert "measured bed states of 1 runs" in choice.describe()
+    assert choice.to_json("nightly/patil/M75_U1.20")["bed_state"] == "nightly/patil/M75_U1.20"
+    code, out, _ = _cases(capsys, "--tier", "nightly", "--case", "patil", "--cost-calibration", str(path))
+    lines = {line.split()[1]: line for line in out.splitlines() if line.startswith("patil ")}
+    assert code == 0 and "nightly/patil/M75_U1.20" in lines["M75_U1.20"] and "packing estimate" in lines["M75_U1.54"]
+
+
+def test_dem_work_factor_is_the_dem_share_over_the_model_and_cancels_the_load() -> None:
+    from dataclasses import replace
+
+    from harness.cost_bed_states import dem_work_factor
+    from harness.derived import run_work
+    from harness.cost_model import core_seconds
+    from harness.generate import tier_runs
+
+    (r,) = [r for _, r in tier_runs("nightly", "link") if r.run_id == "B2"]
+    steps = {"np": 1, "n_dem_steps": 1.1e6, "n_gas_steps": 9000.0}
+    model = core_seconds(TRUE, Work("cfdDemFoam", 1, r.n_particles, r.n_cells, 1.1e6, 9000.0, contact_pairs=40.0))
+    # a bed with 2.7x the model's DEM work, measured on an idle machine and at load 3
+    for load in (1.0, 3.0):
+        timing = {**steps, "dem_s": 2.7 * model["dem"] * load, "gas_s": model["gas"] * load,
+                  "coupling_s": model["coupling"] * load}
+        assert dem_work_factor(TRUE, r, timing, 40.0) == pytest.approx(2.7)
+    priced = run_work(r, 1, TRUE, BedState(contact_pairs_per_particle=40.0 / r.n_particles, dem_work_factor=2.7,
+                                            end_time=r.end_time, source="x"))
+    assert core_seconds(TRUE, priced)["dem"] == pytest.approx(2.7 * core_seconds(TRUE, replace(priced, dem_work_factor=1.0))["dem"])

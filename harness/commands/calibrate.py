@@ -21,6 +21,9 @@ def add_arguments(parser: argparse.ArgumentParser) -> None:
                         help="simulated seconds of each workload (default 0.03)")
     parser.add_argument("--work", type=Path, default=REPO_ROOT / ".cache" / "calibrate" / "runs",
                         help="where the workload run folders are written (kept for inspection)")
+    parser.add_argument("--bed-states-from", type=Path, action="append", default=[], metavar="CAMPAIGN",
+                        help="also measure the bed state (contact pairs, gas speed) of every finished run of this "
+                             "campaign folder, to price later runs of the same case and condition (repeatable)")
 
 
 def run(args: argparse.Namespace) -> int:
@@ -51,6 +54,15 @@ def run(args: argparse.Namespace) -> int:
     log(f"[calibrate] machine calibration: CPU {before:.2f} s before, {after:.2f} s after per copy "
         f"(wall {before_wall:.2f} s, {after_wall:.2f} s)")
     coefficients = fit(workloads)
+    bed_states = {}
+    if args.bed_states_from:
+        from harness.cost_bed_states import measure_campaign
+
+        for campaign in args.bed_states_from:
+            if not campaign.is_dir():
+                log(f"harness calibrate: error: {campaign}: no such campaign folder")
+                return 2
+            bed_states.update(measure_campaign(campaign, coefficients, log))
     cal = CostCalibration(
         host=socket.gethostname(), date=dt.datetime.now(dt.timezone.utc).isoformat(timespec="seconds"),
         commit=git_info(REPO_ROOT).commit or "unknown", cores=os.cpu_count() or 1,
@@ -62,6 +74,7 @@ def run(args: argparse.Namespace) -> int:
                   "restart, mean of the two; coefficients by non-negative least squares on relative errors "
                   "(harness/cost_model.py)"),
         machine_calibration_s=0.5 * (before + after), workloads=workloads, coefficients=coefficients,
+        bed_states=bed_states,
     )
     write_calibration(out, cal)
     c = coefficients
@@ -78,4 +91,7 @@ def run(args: argparse.Namespace) -> int:
           f"{before_wall / before:.2f}, {after_wall / after:.2f})")
     print(f"  start-up   {c.startup_s:.2f} s per solver run; Courant velocity factor "
           f"{c.courant_velocity_factor:.2f} x the superficial inlet velocity")
+    print(f"  bed states {len(bed_states)} measured runs" + (
+        f" from {', '.join(str(p) for p in args.bed_states_from)}" if bed_states else
+        " (runs priced with the packing estimate; see --bed-states-from)"))
     return 0

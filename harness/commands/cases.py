@@ -9,7 +9,7 @@ from pathlib import Path
 
 from harness.cost_calibration import CostCalibrationError, choose_cost_model
 from harness.cost_model import predicted_wall_s
-from harness.derived import run_summary, run_work, with_cost
+from harness.derived import bed_of, run_summary, run_work, with_cost
 from harness.generate import tier_runs
 from harness.specs import TIERS, SpecError
 
@@ -32,23 +32,26 @@ def _conditions(c: dict[str, float]) -> str:
 def run(args: argparse.Namespace) -> int:
     try:
         model = choose_cost_model(args.cost_calibration)
-        runs = [with_cost(r, model.coefficients) for _, r in tier_runs(args.tier, args.case)]
+        runs = [with_cost(r, model.coefficients, bed_of(model, r)) for _, r in tier_runs(args.tier, args.case)]
     except (SpecError, CostCalibrationError) as exc:
         print(f"harness cases: error: {exc}", file=sys.stderr)
         return 2
     rows = []
     for r in runs:
         row = run_summary(r)
-        row["estimated_wall_s"] = round(predicted_wall_s(model.coefficients, run_work(r, args.np, model.coefficients)), 1)
+        found = model.bed_state(r.case, r.run_id, r.condition_id, r.end_time)
+        row["estimated_wall_s"] = round(predicted_wall_s(model.coefficients, run_work(r, args.np, model.coefficients, bed_of(model, r))), 1)
         row["np"] = args.np
+        row["bed_state"] = found[0] if found else None
         rows.append(row)
     if args.json:
         print(json.dumps(rows, indent=2))
         return 0
-    print(f"{'case':<12} {'run':<16} {'particles':>9} {'end_s':>7} {'cost_s':>10} {'wall_s@np' + str(args.np):>11}  conditions")
+    print(f"{'case':<12} {'run':<16} {'particles':>9} {'end_s':>7} {'cost_s':>10} {'wall_s@np' + str(args.np):>11}  {'bed state':<28} conditions")
     for row in rows:
         print(f"{row['case']:<12} {row['run_id']:<16} {row['particles']:>9} {row['end_time']:>7g} "
-              f"{row['estimated_cost_s']:>10.0f} {row['estimated_wall_s']:>11.0f}  {_conditions(row['conditions'])}")
+              f"{row['estimated_cost_s']:>10.0f} {row['estimated_wall_s']:>11.0f}  {row['bed_state'] or 'packing estimate':<28} "
+              f"{_conditions(row['conditions'])}")
     total = sum(r["estimated_cost_s"] for r in rows)
     print(f"{len(rows)} runs, estimated {total:.0f} core-seconds ({total / 3600:.1f} core-hours)")
     comparable = {r["comparable_with_experiment"] for r in rows}

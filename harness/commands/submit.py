@@ -79,14 +79,14 @@ def _dry_run(args: argparse.Namespace) -> int:
     """What --time auto would choose for the tier's runs, from the specs alone."""
     from harness.cost_calibration import CostCalibrationError, choose_cost_model
     from harness.cost_model import predicted_wall_s
-    from harness.derived import run_work, with_cost
+    from harness.derived import bed_of, run_work, with_cost
     from harness.generate import tier_runs
     from harness.specs import SpecError
 
     try:
         model = choose_cost_model(args.cost_calibration)
-        runs = [with_cost(r, model.coefficients) for _, r in tier_runs(args.tier, args.case)]
-        estimates = [(f"{r.case}/{r.run_id}", args.np, predicted_wall_s(model.coefficients, run_work(r, args.np, model.coefficients)))
+        runs = [with_cost(r, model.coefficients, bed_of(model, r)) for _, r in tier_runs(args.tier, args.case)]
+        estimates = [(f"{r.case}/{r.run_id}", args.np, predicted_wall_s(model.coefficients, run_work(r, args.np, model.coefficients, bed_of(model, r))))
                      for r in runs]
         chosen = _auto_time(estimates, args, model.describe()) if args.time == "auto" else check_time_limit(args.time)
     except (SpecError, CostCalibrationError, ValueError) as err:

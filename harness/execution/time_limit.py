@@ -39,7 +39,8 @@ def manifest_estimate_s(manifest: RunManifest, c: CostCoefficients) -> float:
     steps = manifest.estimated_steps
     if steps is not None and manifest.solver and manifest.n_particles is not None and manifest.n_cells is not None:
         w = Work(solver=manifest.solver, np=ranks, n_particles=manifest.n_particles,
-                 n_cells=manifest.n_cells, n_dem_steps=float(steps.dem), n_gas_steps=float(steps.gas))
+                 n_cells=manifest.n_cells, n_dem_steps=float(steps.dem), n_gas_steps=float(steps.gas),
+                 contact_pairs=steps.contact_pairs, dem_work_factor=steps.dem_work_factor or 1.0)
         return predicted_wall_s(c, w)
     for value, divisor in ((manifest.estimated_wall_s, 1), (manifest.estimated_cost_s, ranks)):
         if value is not None and value > 0:

@@ -1,0 +1,57 @@
+"""Measured bed states (harness/cost_bed_states.py) on a real coupled run: the contact
+pairs are LIGGGHTS's count, time-averaged, and the campaign folder is left as it was."""
+
+from __future__ import annotations
+
+import json
+from pathlib import Path
+
+import pytest
+
+from harness.cost_bed_states import measure_campaign, restart_times, time_mean
+from harness.cost_model import FALLBACK, Work, core_seconds, gas_steps
+from harness.cost_workloads import count_contact_pairs, measure_workload, shortened
+from harness.derived import first_delta_t
+from harness.generate import tier_runs
+
+
+def _files(folder: Path) -> dict[str, float]:
+    return {str(p.relative_to(folder)): p.stat().st_mtime for p in folder.rglob("*")}
+
+
+@pytest.mark.toolchain
+@pytest.mark.timeout(900)
+def test_bed_state_of_a_real_run(tmp_path: Path) -> None:
+    (path, r) = next((p, r) for p, r in tier_runs("smoke", "patil") if r.run_id == "M75_U1.20")
+    run = shortened(r, 0.03)
+    campaign = tmp_path / "campaign"
+    measure_workload(campaign, path, run, lambda _msg: None)
+    folder = campaign / "patil" / "M75_U1.20"
+    before = _files(campaign)
+
+    states = measure_campaign(campaign, FALLBACK, lambda _msg: None)
+
+    assert _files(campaign) == before  # counted in a scratch folder: nothing written in the campaign
+    state = states["smoke/patil/M75_U1.20"]
+    # the same time mean of LIGGGHTS's own counts, recomputed here (the bed settles: pairs > 0)
+    scratch = tmp_path / "count"
+    scratch.mkdir()
+    for name in ("in.liggghts", "particles.data", "dem"):
+        (scratch / name).symlink_to(folder / name)
+    samples = [(0.0, count_contact_pairs(scratch, None))] + [
+        (t, count_contact_pairs(scratch, scratch / "dem" / "restart" / f.name)) for t, f in restart_times(folder)]
+    assert samples[-1][1] > 0
+    assert state.contact_pairs_per_particle == pytest.approx(time_mean(samples, 0.03) / run.n_particles, rel=1e-12)
+    # the velocity factor reproduces the run's gas steps (or the step was held by maxDeltaT)
+    timing = json.loads((folder / "timing.json").read_text())
+    if state.courant_velocity_factor is not None:
+        u = state.courant_velocity_factor * max(v for _, v in run.inlet_schedule)
+        dt = 0.9 * run.min_cell_size / u
+        assert abs(gas_steps(0.03, first_delta_t(run), min(dt, run.max_delta_t)) - timing["n_gas_steps"]) <= 1
+    # priced with its bed state at its own steps, the run has its measured DEM share
+    work = Work(run.spec.solver, 1, run.n_particles, run.n_cells, timing["n_dem_steps"], timing["n_gas_steps"],
+                contact_pairs=state.contact_pairs_per_particle * run.n_particles, dem_work_factor=state.dem_work_factor)
+    model = core_seconds(FALLBACK, work)
+    assert model["dem"] / (model["gas"] + model["coupling"]) == pytest.approx(
+        timing["dem_s"] / (timing["gas_s"] + timing["coupling_s"]), rel=1e-9)
+    assert state.end_time == 0.03 and state.source == str(folder.resolve())
