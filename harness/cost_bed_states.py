@@ -101,7 +101,7 @@ def measure_run(run_dir: Path, r: ResolvedRun, scratch: Path, c: CostCoefficient
         velocity_reached(r.inlet_schedule, r.end_time),
         max((u for _, u in r.jet_schedule), default=0.0) if r.jet_schedule else 0.0, MAX_COURANT)
     return BedState(contact_pairs_per_particle=pairs / max(1, r.n_particles), courant_velocity_factor=factor,
-                    dem_work_factor=dem_work_factor(c, r, timing, pairs), end_time=r.end_time,
+                    dem_work_factor=dem_work_factor(c, r, timing, pairs), end_time=r.end_time, n_particles=r.n_particles,
                     source=str(run_dir.resolve()))
 
 

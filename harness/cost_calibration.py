@@ -96,9 +96,10 @@ class CostModelChoice:
                 else "; no measured bed states (packing estimate)")
         return f"cost model: calibration {self.path} (host {self.host}, {self.date}){beds}"
 
-    def bed_state(self, case: str, run_id: str, condition_id: str, end_time: float) -> tuple[str, BedState] | None:
+    def bed_state(self, case: str, run_id: str, condition_id: str, end_time: float,
+                  n_particles: int | None = None) -> tuple[str, BedState] | None:
         """("tier/case/run_id", state) that prices this run, None: the packing estimate."""
-        return bed_state_for(self.bed_states, case, run_id, condition_id, end_time)
+        return bed_state_for(self.bed_states, case, run_id, condition_id, end_time, n_particles)
 
     def to_json(self, bed_state: str | None = None) -> dict[str, object]:
         """For run.json: which calibration and which measured bed state (key) priced the run."""

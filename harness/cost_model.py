@@ -90,16 +90,19 @@ class BedState(BaseModel):
         "its gas and coupling seconds (so the machine's load cancels): neighbour-list rebuilds of fast particles "
         "in a spout, denser neighbour lists in a packed bed")
     end_time: float = Field(gt=0, description="simulated seconds of the measured run")
+    n_particles: int | None = Field(None, ge=0, description="the measured bed's particles")
     source: str = Field(description="the run folder it was measured in")
 
 
 def bed_state_for(states: dict[str, BedState], case: str, run_id: str, condition_id: str,
-                  end_time: float) -> tuple[str, BedState] | None:
+                  end_time: float, n_particles: int | None = None) -> tuple[str, BedState] | None:
     """The measured bed state that prices a run: the same case and run (any tier), else
-    the same case and condition (another seed); of several, the one whose measured run
-    was closest in length (a 0.05 s smoke bed has not fluidized, a 2.75 s nightly one
-    has); none from a run more than BED_STATE_LENGTH_RATIO times longer than this one.
-    Keys are "tier/case/run_id"."""
+    the same case and condition (another seed); of several, one of the same bed (particle
+    count) first, then the one whose measured run was closest in length (a 0.05 s smoke
+    bed has not fluidized, a 2.75 s nightly one has); none from a run more than
+    BED_STATE_LENGTH_RATIO times longer than this one. Keys are "tier/case/run_id".
+    A state of another bed (a reduced tier's) is a prior, not a measurement of this bed:
+    `harness cases` says so."""
     def matches(key: str, same_condition: bool) -> bool:
         _, k_case, k_run = key.split("/", 2)
         if k_case != case:
@@ -110,7 +113,8 @@ def bed_state_for(states: dict[str, BedState], case: str, run_id: str, condition
         keys = [k for k in states if matches(k, same_condition)
                 and states[k].end_time <= BED_STATE_LENGTH_RATIO * end_time]
         if keys:
-            best = min(keys, key=lambda k: (abs(math.log(states[k].end_time / end_time)), k))
+            best = min(keys, key=lambda k: (states[k].n_particles != n_particles,
+                                            abs(math.log(states[k].end_time / end_time)), k))
             return best, states[best]
     return None
 

@@ -424,12 +424,13 @@ def run_work(r: ResolvedRun, np_: int, c: CostCoefficients = FALLBACK, bed: BedS
 class BedStates(Protocol):
     """Where measured bed states come from (harness.cost_calibration.CostModelChoice)."""
 
-    def bed_state(self, case: str, run_id: str, condition_id: str, end_time: float) -> tuple[str, BedState] | None: ...
+    def bed_state(self, case: str, run_id: str, condition_id: str, end_time: float,
+                  n_particles: int | None = None) -> tuple[str, BedState] | None: ...
 
 
 def bed_of(model: BedStates, r: ResolvedRun) -> BedState | None:
     """The measured bed state that prices r, None: the packing estimate."""
-    found = model.bed_state(r.case, r.run_id, r.condition_id, r.end_time)
+    found = model.bed_state(r.case, r.run_id, r.condition_id, r.end_time, r.n_particles)
     return found[1] if found else None
 
 

@@ -80,7 +80,7 @@ def particle_roles(r: ResolvedRun) -> list[str]:
 
 def run_manifest(r: ResolvedRun, spec_file: Path, np_: int, cost: CostModelChoice | None = None) -> RunManifest:
     cost = cost or CostModelChoice(FALLBACK, None)
-    found = cost.bed_state(r.case, r.run_id, r.condition_id, r.end_time)
+    found = cost.bed_state(r.case, r.run_id, r.condition_id, r.end_time, r.n_particles)
     work = run_work(r, np_, cost.coefficients, found[1] if found else None)
     solver = r.spec.solver
     if np_ == 1:

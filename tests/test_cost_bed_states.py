@@ -54,4 +54,4 @@ def test_bed_state_of_a_real_run(tmp_path: Path) -> None:
     model = core_seconds(FALLBACK, work)
     assert model["dem"] / (model["gas"] + model["coupling"]) == pytest.approx(
         timing["dem_s"] / (timing["gas_s"] + timing["coupling_s"]), rel=1e-9)
-    assert state.end_time == 0.03 and state.source == str(folder.resolve())
+    assert state.end_time == 0.03 and state.n_particles == run.n_particles and state.source == str(folder.resolve())

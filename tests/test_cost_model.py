@@ -195,6 +195,12 @@ def test_bed_state_lookup_same_run_then_condition_closest_length() -> None:
     assert bed_state_for(states, "goldschmidt", "X1_0.25_seed3", "X1_0.25", 20.0)[0] == "nightly/goldschmidt/X1_0.25_seed1"
     assert bed_state_for(states, "goldschmidt", "X1_0.75_seed1", "X1_0.75", 3.1) is None
     assert bed_state_for(states, "muller", "M75_U1.20", "M75_U1.20", 0.75) is None
+    # the same bed first: a full-bed run is priced by a full-bed state before a closer-length reduced one
+    states = {"nightly/muller/U0.9": _state(0.6, 2.75).model_copy(update={"n_particles": 1568}),
+              "validation/muller/U0.9": _state(1.0, 8.0).model_copy(update={"n_particles": 9144})}
+    assert bed_state_for(states, "muller", "U0.9", "U0.9", 2.75, 9144)[0] == "validation/muller/U0.9"
+    assert bed_state_for(states, "muller", "U0.9", "U0.9", 2.75, 1568)[0] == "nightly/muller/U0.9"
+    assert bed_state_for(states, "muller", "U0.9", "U0.9", 2.75)[0] == "nightly/muller/U0.9"
 
 
 def test_measured_bed_state_prices_the_pairs_and_the_gas_step() -> None:

@@ -39,18 +39,20 @@ def run(args: argparse.Namespace) -> int:
     rows = []
     for r in runs:
         row = run_summary(r)
-        found = model.bed_state(r.case, r.run_id, r.condition_id, r.end_time)
+        found = model.bed_state(r.case, r.run_id, r.condition_id, r.end_time, r.n_particles)
         row["estimated_wall_s"] = round(predicted_wall_s(model.coefficients, run_work(r, args.np, model.coefficients, bed_of(model, r))), 1)
         row["np"] = args.np
         row["bed_state"] = found[0] if found else None
+        if found and found[1].n_particles is not None and found[1].n_particles != r.n_particles:
+            row["bed_state"] += f" ({found[1].n_particles}-particle bed)"  # a prior from another bed
         rows.append(row)
     if args.json:
         print(json.dumps(rows, indent=2))
         return 0
-    print(f"{'case':<12} {'run':<16} {'particles':>9} {'end_s':>7} {'cost_s':>10} {'wall_s@np' + str(args.np):>11}  {'bed state':<28} conditions")
+    print(f"{'case':<12} {'run':<16} {'particles':>9} {'end_s':>7} {'cost_s':>10} {'wall_s@np' + str(args.np):>11}  {'bed state':<46} conditions")
     for row in rows:
         print(f"{row['case']:<12} {row['run_id']:<16} {row['particles']:>9} {row['end_time']:>7g} "
-              f"{row['estimated_cost_s']:>10.0f} {row['estimated_wall_s']:>11.0f}  {row['bed_state'] or 'packing estimate':<28} "
+              f"{row['estimated_cost_s']:>10.0f} {row['estimated_wall_s']:>11.0f}  {row['bed_state'] or 'packing estimate':<46} "
               f"{_conditions(row['conditions'])}")
     total = sum(r["estimated_cost_s"] for r in rows)
     print(f"{len(rows)} runs, estimated {total:.0f} core-seconds ({total / 3600:.1f} core-hours)")
