@@ -9,6 +9,7 @@ from pathlib import Path
 import pytest
 
 from harness.cost_bed_states import measure_campaign, restart_times, time_mean
+from harness.cost_calibration import CostCalibration, read_calibration, write_calibration
 from harness.cost_model import FALLBACK, Work, core_seconds, gas_steps
 from harness.cost_workloads import count_contact_pairs, measure_workload, shortened
 from harness.derived import first_delta_t
@@ -25,7 +26,7 @@ def test_bed_state_of_a_real_run(tmp_path: Path) -> None:
     (path, r) = next((p, r) for p, r in tier_runs("smoke", "patil") if r.run_id == "M75_U1.20")
     run = shortened(r, 0.03)
     campaign = tmp_path / "campaign"
-    measure_workload(campaign, path, run, lambda _msg: None)
+    workload = measure_workload(campaign, path, run, lambda _msg: None)
     folder = campaign / "patil" / "M75_U1.20"
     before = _files(campaign)
 
@@ -55,3 +56,32 @@ def test_bed_state_of_a_real_run(tmp_path: Path) -> None:
     assert model["dem"] / (model["gas"] + model["coupling"]) == pytest.approx(
         timing["dem_s"] / (timing["gas_s"] + timing["coupling_s"]), rel=1e-9)
     assert state.end_time == 0.03 and state.n_particles == run.n_particles and state.source == str(folder.resolve())
+
+    # `harness calibrate --bed-states-only` adds the state to a calibration and keeps its coefficients
+    cal_file = tmp_path / "cal.json"
+    write_calibration(cal_file, CostCalibration(
+        host="h", date="2026-12-16T18:00:00+00:00", commit="abc", cores=2, load_average_1min=[0.0, 0.0],
+        measured="one workload twice", workloads=[workload, workload], coefficients=FALLBACK,
+        bed_states={"nightly/muller/U0.6": state}))
+    assert _calibrate("--bed-states-only", "--out", str(cal_file), "--bed-states-from", str(campaign)) == 0
+    updated = read_calibration(cal_file)
+    assert updated.coefficients == FALLBACK and set(updated.bed_states) == {"nightly/muller/U0.6", "smoke/patil/M75_U1.20"}
+    assert updated.bed_states["smoke/patil/M75_U1.20"] == state
+    assert _files(campaign) == before
+
+
+def _calibrate(*argv: str) -> int:
+    import argparse
+
+    from harness.commands import calibrate
+
+    parser = argparse.ArgumentParser()
+    calibrate.add_arguments(parser)
+    return calibrate.run(parser.parse_args(list(argv)))
+
+
+def test_bed_states_only_needs_a_calibration_and_a_campaign(tmp_path: Path, capsys: pytest.CaptureFixture[str]) -> None:
+    assert _calibrate("--bed-states-only", "--out", str(tmp_path / "cal.json")) == 2
+    assert "--bed-states-only needs --bed-states-from" in capsys.readouterr().err
+    assert _calibrate("--bed-states-only", "--out", str(tmp_path / "cal.json"), "--bed-states-from", str(tmp_path)) == 2
+    assert "no calibration to add bed states to" in capsys.readouterr().err

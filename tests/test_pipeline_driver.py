@@ -51,7 +51,7 @@ def test_stage_plans() -> None:
     assert stage_plan("release", "slurm") == ("submit", "wait", "verify", "compare", "report")
     # the night is in the history before its own report
     assert stage_plan("nightly", "local", verify=False) == ("run", "compare", "postprocess", "record night",
-                                                            "report")
+                                                            "bed states", "report")
 
 
 def test_campaign_folders(tmp_path: Path) -> None:
@@ -90,8 +90,10 @@ def test_regression_fail_is_recorded_and_is_the_exit_status(tmp_path: Path) -> N
     p = resolve("nightly", "local", "exit", root=tmp_path / "nights", baseline=_baseline(tmp_path),
                 repo=tmp_path)
     assert run_pipeline(p, run=runner) == 1
-    assert runner.stages() == ["run", "verify", "compare", "postproc", "harness.pipeline.history", "report"]
+    assert runner.stages() == ["run", "verify", "compare", "postproc", "harness.pipeline.history", "calibrate",
+                               "report"]
     assert runner.calls[4][-2:] == ["--verdict-status", "1"]
+    assert runner.calls[5][3:] == ["calibrate", "--bed-states-only", "--bed-states-from", str(p.campaign)]
     p_print = resolve("smoke", "local", "print", baseline=p.baseline, repo=tmp_path)
     assert run_pipeline(p_print, run=ScriptedRunner({"compare": 1})) == 0
 

@@ -7,6 +7,7 @@ import datetime as dt
 import os
 import socket
 import sys
+from collections.abc import Callable
 from pathlib import Path
 
 from harness.cost_calibration import CostCalibration, default_path, write_calibration
@@ -24,6 +25,9 @@ def add_arguments(parser: argparse.ArgumentParser) -> None:
     parser.add_argument("--bed-states-from", type=Path, action="append", default=[], metavar="CAMPAIGN",
                         help="also measure the bed state (contact pairs, gas speed) of every finished run of this "
                              "campaign folder, to price later runs of the same case and condition (repeatable)")
+    parser.add_argument("--bed-states-only", action="store_true",
+                        help="keep the calibration file's coefficients and only add (or replace) the bed states of "
+                             "--bed-states-from (what `make nightly` does after each night)")
 
 
 def run(args: argparse.Namespace) -> int:
@@ -35,6 +39,8 @@ def run(args: argparse.Namespace) -> int:
         print(msg, file=sys.stderr, flush=True)
 
     out: Path = args.out or default_path()
+    if args.bed_states_only:
+        return _update_bed_states(out, args.bed_states_from, log)
     from harness.calibration import measure as machine_measure
     from harness.cost_workloads import children_cpu_s
 
@@ -94,4 +100,29 @@ def run(args: argparse.Namespace) -> int:
     print(f"  bed states {len(bed_states)} measured runs" + (
         f" from {', '.join(str(p) for p in args.bed_states_from)}" if bed_states else
         " (runs priced with the packing estimate; see --bed-states-from)"))
+    return 0
+
+
+def _update_bed_states(out: Path, campaigns: list[Path], log: Callable[[str], None]) -> int:
+    """The bed states of campaigns into an existing calibration, its coefficients kept."""
+    from harness.cost_bed_states import measure_campaign
+    from harness.cost_calibration import CostCalibrationError, read_calibration
+
+    if not campaigns:
+        log("harness calibrate: error: --bed-states-only needs --bed-states-from CAMPAIGN")
+        return 2
+    try:
+        cal = read_calibration(out)
+    except CostCalibrationError as exc:
+        log(f"harness calibrate: error: no calibration to add bed states to: {exc}")
+        return 2
+    states = dict(cal.bed_states)
+    for campaign in campaigns:
+        if not campaign.is_dir():
+            log(f"harness calibrate: error: {campaign}: no such campaign folder")
+            return 2
+        states.update(measure_campaign(campaign, cal.coefficients, log))
+    write_calibration(out, cal.model_copy(update={"bed_states": states}))
+    print(f"bed states of {', '.join(str(c) for c in campaigns)} written to {out} "
+          f"({len(states)} runs in all; coefficients of {cal.date} kept)")
     return 0

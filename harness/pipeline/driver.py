@@ -82,14 +82,15 @@ def stage_plan(tier: str, scheduler: Scheduler, *, verify: bool = True) -> tuple
     ``compare`` is always there: without a baseline it says so and removes an earlier
     comparison.json. A nightly campaign is post-processed and recorded in the history
     before its report, so that the report's trend plots (regression chapter, last 30
-    nights of history.jsonl) end with this night.
+    nights of history.jsonl) end with this night; its runs' bed states then go into
+    this machine's cost calibration, so that the next night is priced from this one.
     """
     stages: list[str] = ["submit", "wait"] if scheduler == "slurm" else ["run"]
     if verify:
         stages.append("verify")
     stages.append("compare")
     if tier == NIGHTLY_TIER:
-        stages += ["postprocess", "record night"]
+        stages += ["postprocess", "record night", "bed states"]
     stages.append("report")
     return tuple(stages)
 
@@ -261,6 +262,17 @@ def record_night(p: Pipeline, verdict: Verdict, run: Runner) -> int:
     return status
 
 
+def record_bed_states(p: Pipeline, run: Runner) -> int:
+    """This campaign's bed states into this machine's cost calibration (README "Cost model")."""
+    argv = harness_command("calibrate", "--bed-states-only", "--bed-states-from", str(p.campaign))
+    status = run(argv)
+    if status != 0:
+        stage_failed("bed states", argv, status,
+                     "the next campaign is priced with the bed states it had (without a calibration: run "
+                     "`harness calibrate` once)")
+    return status
+
+
 def write_report(p: Pipeline, run: Runner) -> int:
     """The HTML (and PDF) report -> report/out/<campaign name>/ or --report-out."""
     progress("harness report")
@@ -295,6 +307,8 @@ def run_pipeline(p: Pipeline, run: Runner | None = None) -> int:
             postprocess(p, run)
         elif stage == "record night":
             record_night(p, verdict, run)
+        elif stage == "bed states":
+            record_bed_states(p, run)
         elif stage == "report" and write_report(p, run) != 0:
             return EXIT_NO_REPORT
     progress(f"report: {p.report_dir / 'index.html'}" + (" (and report.pdf)" if p.pdf else ""))
