@@ -17,7 +17,8 @@ same case and condition:
   split), divided by the same ratio of the model at the run's own steps and pairs:
   what the model's DEM per particle-step and per pair-step miss of this bed (a spout
   rebuilds its neighbour lists often), with the machine's speed and load cancelled by
-  the ratio.
+  the ratio; measured on one-rank runs only (on several, the gas seconds include
+  waiting for the other ranks, which a loaded machine makes most of them).
 
 The counting reads the campaign's files and writes only in a scratch folder, so a
 finished campaign is not changed.
@@ -101,7 +102,8 @@ def measure_run(run_dir: Path, r: ResolvedRun, scratch: Path, c: CostCoefficient
         velocity_reached(r.inlet_schedule, r.end_time),
         max((u for _, u in r.jet_schedule), default=0.0) if r.jet_schedule else 0.0, MAX_COURANT)
     return BedState(contact_pairs_per_particle=pairs / max(1, r.n_particles), courant_velocity_factor=factor,
-                    dem_work_factor=dem_work_factor(c, r, timing, pairs), end_time=r.end_time, n_particles=r.n_particles,
+                    dem_work_factor=dem_work_factor(c, r, timing, pairs) if int(timing.get("np", 1)) == 1 else None,
+                    end_time=r.end_time, n_particles=r.n_particles,
                     source=str(run_dir.resolve()))
 
 
@@ -130,5 +132,6 @@ def measure_campaign(campaign: Path, c: CostCoefficients, log: Callable[[str], N
             out[key] = state = measure_run(run_dir, r, Path(tmp) / key.replace("/", "_"), c)
             log(f"[bed states] {key}: {state.contact_pairs_per_particle:.3f} contact pairs per particle, velocity factor "
                 + ("none (maxDeltaT or jet)" if state.courant_velocity_factor is None else f"{state.courant_velocity_factor:.2f}")
-                + f", DEM work factor {state.dem_work_factor:.2f}")
+                + ", DEM work factor " + ("not measured (several ranks)" if state.dem_work_factor is None
+                                          else f"{state.dem_work_factor:.2f}"))
     return out

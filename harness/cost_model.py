@@ -85,10 +85,11 @@ class BedState(BaseModel):
     contact_pairs_per_particle: float = Field(ge=0, description="time mean over the run's restarts")
     courant_velocity_factor: float | None = Field(
         None, gt=0, description="from the run's gas steps (courant_factor); None: maxDeltaT or a jet set the step")
-    dem_work_factor: float = Field(
+    dem_work_factor: float | None = Field(
         1.0, gt=0, description="the run's DEM seconds over the model's at its steps and pairs, each relative to "
         "its gas and coupling seconds (so the machine's load cancels): neighbour-list rebuilds of fast particles "
-        "in a spout, denser neighbour lists in a packed bed")
+        "in a spout, denser neighbour lists in a packed bed; None: not measured (a multi-rank run, whose gas "
+        "seconds include waiting for the other ranks), priced as 1")
     end_time: float = Field(gt=0, description="simulated seconds of the measured run")
     n_particles: int | None = Field(None, ge=0, description="the measured bed's particles")
     source: str = Field(description="the run folder it was measured in")

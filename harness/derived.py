@@ -418,7 +418,7 @@ def run_work(r: ResolvedRun, np_: int, c: CostCoefficients = FALLBACK, bed: BedS
     pairs = bed.contact_pairs_per_particle * r.n_particles if bed is not None else None
     return Work(solver=r.spec.solver, np=np_, n_particles=r.n_particles, n_cells=r.n_cells,
                 n_dem_steps=r.end_time / r.contact.dem_timestep, n_gas_steps=estimated_cfd_steps(r, c, bed),
-                contact_pairs=pairs, dem_work_factor=bed.dem_work_factor if bed is not None else 1.0)
+                contact_pairs=pairs, dem_work_factor=(bed.dem_work_factor or 1.0) if bed is not None else 1.0)
 
 
 class BedStates(Protocol):

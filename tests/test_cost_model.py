@@ -273,3 +273,13 @@ def test_dem_work_factor_is_the_dem_share_over_the_model_and_cancels_the_load() 
     priced = run_work(r, 1, TRUE, BedState(contact_pairs_per_particle=40.0 / r.n_particles, dem_work_factor=2.7,
                                             end_time=r.end_time, source="x"))
     assert core_seconds(TRUE, priced)["dem"] == pytest.approx(2.7 * core_seconds(TRUE, replace(priced, dem_work_factor=1.0))["dem"])
+
+
+def test_a_bed_state_without_dem_work_factor_prices_it_as_one() -> None:
+    from harness.derived import run_work
+    from harness.generate import tier_runs
+
+    (r,) = [r for _, r in tier_runs("validation", "muller") if r.run_id == "U0.9"]
+    unmeasured = BedState(contact_pairs_per_particle=0.05, courant_velocity_factor=3.9, dem_work_factor=None,
+                          end_time=8.0, n_particles=r.n_particles, source="x")
+    assert run_work(r, 2, TRUE, unmeasured).dem_work_factor == 1.0
