@@ -18,7 +18,8 @@ from PyFoam.RunDictionary.ParsedParameterFile import ParsedParameterFile  # noqa
 from PyFoam.RunDictionary.ParsedParameterFile import FoamStringParser  # noqa: E402
 
 from harness.derived import MAX_COURANT
-from harness.run_folder_options import BoxMesh, GasOptions, RunFolderOptions, Schedule, SolverTolerances, ThermalOptions
+from harness.dpmfoam_files import write_dpmfoam_files
+from harness.run_folder_options import BoxMesh, DemOptions, GasOptions, RunFolderOptions, Schedule, SolverTolerances, ThermalOptions
 
 
 def _dict(**items: Any) -> DictProxy:
@@ -163,7 +164,13 @@ def transport_properties(gas: GasOptions) -> DictProxy:
     return d
 
 
-def coupling_properties(o: RunFolderOptions) -> DictProxy:
+def kinematic_transport_properties(gas: GasOptions) -> DictProxy:
+    """OpenFOAM's incompressible solvers (pimpleFoam): a Newtonian gas of kinematic
+    viscosity nu = mu / rho."""
+    return _dict(transportModel="Newtonian", nu=float(f"{gas.viscosity / gas.density:.10g}"))
+
+
+def coupling_properties(o: RunFolderOptions, dem: DemOptions) -> DictProxy:
     monitors = DictProxy()
     for m in o.monitors:
         md = _dict(type=m.type, interval=m.interval)
@@ -173,7 +180,7 @@ def coupling_properties(o: RunFolderOptions) -> DictProxy:
             md["field"] = m.field
         monitors[m.name] = md
     d = _dict(
-        demScript="in.liggghts", demTimeStep=o.dem.dem_timestep, dragModel=o.gas.drag_model,
+        demScript="in.liggghts", demTimeStep=dem.dem_timestep, dragModel=o.gas.drag_model,
         voidFractionModel="divided", couplingInterval=1, conservationLog="yes" if o.conservation_log else "no",
         dumpInterval=o.time.write_interval, monitors=monitors,
     )
@@ -213,7 +220,7 @@ def pressure_field(gas: GasOptions) -> DictProxy:
         bf["jet"] = _dict(type="fixedFluxPressure", value=Field(p0))
     bf["outlet"] = _dict(type="fixedFluxPressure" if gas.closed else "fixedValue", value=Field(p0))
     bf["walls"] = _dict(type="fixedFluxPressure", value=Field(p0))
-    dims = Dimension(0, 2, -2, 0, 0, 0, 0) if gas.kinematic_pressure else Dimension(1, -1, -2, 0, 0, 0, 0)
+    dims = Dimension(0, 2, -2, 0, 0, 0, 0) if gas.kinematic_units else Dimension(1, -1, -2, 0, 0, 0, 0)
     return _dict(dimensions=dims, internalField=Field(p0), boundaryField=bf)
 
 
@@ -283,16 +290,27 @@ def species_field(gas: GasOptions, name: str) -> DictProxy:
 def write_foam_case(folder: Path, o: RunFolderOptions) -> None:
     write_foam_file(folder / "system" / "blockMeshDict", block_mesh_dict(o.mesh), location="system")
     write_foam_file(folder / "system" / "controlDict", control_dict(o), location="system")
-    write_foam_file(folder / "system" / "fvSchemes", fv_schemes(), location="system")
-    write_foam_file(folder / "system" / "fvSolution", fv_solution(o.tolerances), location="system")
     write_foam_file(folder / "system" / "decomposeParDict", decompose_par_dict(o.decomposition), location="system")
     write_foam_file(
         folder / "constant" / "g",
         _dict(dimensions=Dimension(0, 1, -2, 0, 0, 0, 0), value=Vector(0, -9.81, 0)),
         cls="uniformDimensionedVectorField", location="constant",
     )
-    write_foam_file(folder / "constant" / "transportProperties", transport_properties(o.gas), location="constant")
-    write_foam_file(folder / "constant" / "couplingProperties", coupling_properties(o), location="constant")
+    if o.cloud is not None:
+        write_dpmfoam_files(folder, o)
+        return
+    write_foam_file(folder / "system" / "fvSchemes", fv_schemes(), location="system")
+    write_foam_file(folder / "system" / "fvSolution", fv_solution(o.tolerances), location="system")
+    if o.gas.kinematic_units:
+        write_foam_file(folder / "constant" / "transportProperties", kinematic_transport_properties(o.gas),
+                        location="constant")
+        write_foam_file(folder / "constant" / "turbulenceProperties", _dict(simulationType="laminar"),
+                        location="constant")
+    else:
+        write_foam_file(folder / "constant" / "transportProperties", transport_properties(o.gas), location="constant")
+    if o.dem is not None:
+        write_foam_file(folder / "constant" / "couplingProperties", coupling_properties(o, o.dem),
+                        location="constant")
     write_foam_file(folder / "0" / "U", velocity_field(o.gas), cls="volVectorField", location="0")
     write_foam_file(folder / "0" / "p", pressure_field(o.gas), cls="volScalarField", location="0")
     th = o.gas.thermal

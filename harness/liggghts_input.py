@@ -4,10 +4,10 @@ builder's options (harness/run_folder_options.py)."""
 from __future__ import annotations
 
 from harness import contact_lines
-from harness.run_folder_options import RunFolderOptions
+from harness.run_folder_options import DemAloneScript, DemOptions, RunFolderOptions
 
-def liggghts_script(o: RunFolderOptions) -> str:
-    dem = o.dem
+
+def liggghts_script(o: RunFolderOptions, dem: DemOptions) -> str:
     wall = dem.n_types + 1
     lx, _, lz = o.mesh.lengths
     walls = [("x0", "xplane", 0.0), ("x1", "xplane", lx), ("y0", "yplane", 0.0),
@@ -49,3 +49,12 @@ def liggghts_script(o: RunFolderOptions) -> str:
         if th.adsorption:
             lines.append("fix loading all property/atom loading scalar yes no no 0")
     return "\n".join(lines) + "\n"
+
+
+def dem_alone_script(o: RunFolderOptions, dem: DemOptions, script: DemAloneScript) -> str:
+    """in.<name>: in.liggghts run by LIGGGHTS alone, with the variables the coupled
+    solver would pass (processor grid of the decomposition, a fresh start)."""
+    px, py, pz = o.decomposition
+    head = (f"variable px index {px}\nvariable py index {py}\nvariable pz index {pz}\n"
+            "variable restart index none\nvariable restarted index 0\n")
+    return head + liggghts_script(o, dem) + "".join(f"{line}\n" for line in script.commands)

@@ -2,8 +2,9 @@
 (harness/run_folder_options.py) -> system/, constant/, 0/, in.liggghts,
 particles.data and run.json.
 
-``harness generate``, the verification checks, the bench and the solver test
-fixture all write their folders here. A folder is written whole in a hidden
+``harness generate``, the verification checks, the bench (its coupled, DEM-alone,
+gas-alone and DPMFoam legs and the settling of its bed) and the solver test fixture
+all write their folders here. A folder is written whole in a hidden
 temporary sibling and renamed into place, replacing an older one: a failure never
 leaves a half-written folder, no left-over time folder makes the solver resume,
 and nothing is patched afterwards.
@@ -16,7 +17,7 @@ import tempfile
 from pathlib import Path
 
 from harness.foamcase import write_foam_case
-from harness.liggghts_input import liggghts_script
+from harness.liggghts_input import dem_alone_script, liggghts_script
 from harness.run_folder_options import RunFolderOptions
 from harness.run_folder_schema import write_run_manifest
 from harness.seeding import write_particles_data
@@ -25,11 +26,16 @@ from harness.seeding import write_particles_data
 def write_contents(folder: Path, options: RunFolderOptions) -> None:
     """Every file of the run folder into an existing empty folder."""
     write_foam_case(folder, options)
-    (folder / "in.liggghts").write_text(liggghts_script(options))
-    write_particles_data(folder / "particles.data", options.dem.bed, options.mesh.lengths, options.dem.n_types + 1)
-    (folder / "monitors").mkdir()
-    (folder / "dem").mkdir()
-    write_run_manifest(folder, options.manifest)
+    dem = options.dem
+    if dem is not None:
+        (folder / "in.liggghts").write_text(liggghts_script(options, dem))
+        for script in dem.alone_scripts:
+            (folder / f"in.{script.name}").write_text(dem_alone_script(options, dem, script))
+        write_particles_data(folder / "particles.data", dem.bed, options.mesh.lengths, dem.n_types + 1)
+        (folder / "monitors").mkdir()
+        (folder / "dem").mkdir()
+    if options.manifest is not None:
+        write_run_manifest(folder, options.manifest)
 
 
 def build_run_folder(target: Path, options: RunFolderOptions) -> Path:

@@ -15,8 +15,12 @@ from typing import Any
 
 import numpy as np
 
+from harness.coupling_models import SOLVERS
 from harness.run_folder_schema import RunManifest
 from harness.seeding import Bed
+
+# OpenFOAM's own solvers of the bench comparison legs (the coupled ones: coupling_models.SOLVERS)
+OPENFOAM_SOLVERS = ("pimpleFoam", "DPMFoam")
 
 Segment = tuple[float, float, int]  # (from, to, cells) of one blockMesh block along x or z
 Schedule = tuple[tuple[float, float], ...]  # (time s, superficial velocity m/s) points
@@ -121,8 +125,20 @@ class GasOptions:
     slip_walls: bool = False  # slip instead of no-slip gas walls (no wall shear)
     closed: bool = False  # all six faces walls: no inlet or outlet flow (thermal checks)
     adiabatic_walls: bool = False  # 0/T and species zeroGradient on the walls, not T_wall
-    kinematic_pressure: bool = False  # 0/p in m2/s2 (p / rho), for OpenFOAM's pimpleFoam
+    # OpenFOAM's own incompressible solver (pimpleFoam: the bench's gas-alone leg): 0/p in
+    # m2/s2 (p / rho), transportProperties with nu = mu / rho, a laminar turbulenceProperties
+    kinematic_units: bool = False
     thermal: ThermalOptions | None = None
+
+
+@dataclass(frozen=True)
+class DemAloneScript:
+    """in.<name>: LIGGGHTS alone on the folder's own setup (the bench's DEM-alone leg,
+    the settling of the bench bed): the variables the coupled solver would pass (the
+    processor grid of the decomposition, a fresh start), in.liggghts, then ``commands``."""
+
+    name: str
+    commands: tuple[str, ...]
 
 
 @dataclass(frozen=True)
@@ -138,23 +154,59 @@ class DemOptions:
     neighbour_skin: float  # m
     frozen: bool = False  # no time integration: a fixed bed
     title: str = ""  # first comment line of in.liggghts
+    alone_scripts: tuple[DemAloneScript, ...] = ()
+
+
+@dataclass(frozen=True)
+class KinematicCloudOptions:
+    """OpenFOAM's DPMFoam particles (the bench's DPMFoam leg): constant/kinematicCloudProperties
+    and kinematicCloudPositions, one particle per parcel of one size, pairSpringSliderDashpot
+    contacts with b = 1 (what the values mean and how they match the LIGGGHTS contact:
+    harness/benchmark/dpmfoam.py)."""
+
+    positions: np.ndarray  # (N, 3) m
+    diameter: float
+    density: float
+    restitution: float  # e of the rebound patches
+    friction: float
+    youngs_modulus: float
+    poissons_ratio: float
+    wall_youngs_modulus: float
+    wall_poissons_ratio: float
+    alpha: float  # dashpot coefficients, pair and wall
+    wall_alpha: float
+    collision_resolution_steps: float
 
 
 @dataclass(frozen=True)
 class RunFolderOptions:
-    """Everything the builder writes: system/, constant/, 0/, in.liggghts, particles.data, run.json."""
+    """Everything the builder writes: system/, constant/, 0/, in.liggghts, particles.data, run.json.
 
-    solver: str  # cfdDemFoam or cfdDemRhoFoam (controlDict application)
+    The bench's comparison legs run OpenFOAM's own solvers in folders of the same bed:
+    pimpleFoam (gas alone: ``dem`` None, ``gas.kinematic_units``) and DPMFoam (``cloud``
+    set, ``dem`` None); neither has a run.json (``manifest`` None): the harness runs them
+    itself, not through a manifest."""
+
+    solver: str  # controlDict application: cfdDemFoam, cfdDemRhoFoam; pimpleFoam or DPMFoam (bench)
     mesh: BoxMesh
     time: TimeControl
     gas: GasOptions
-    dem: DemOptions
-    manifest: RunManifest
+    dem: DemOptions | None  # None: no in.liggghts, particles.data, couplingProperties, monitors/, dem/
+    manifest: RunManifest | None  # None: no run.json
     decomposition: tuple[int, int, int] = (1, 1, 1)
     tolerances: SolverTolerances = field(default_factory=SolverTolerances)
     monitors: tuple[MonitorOption, ...] = ()
     conservation_log: bool = False  # monitors/conservation.csv every coupling step
     function_objects: str = ""  # entries of controlDict's functions { } (probes, patch averages)
+    cloud: KinematicCloudOptions | None = None  # DPMFoam's particles and its own gas files
+
+    def __post_init__(self) -> None:
+        if self.solver not in SOLVERS + OPENFOAM_SOLVERS:
+            raise ValueError(f"solver {self.solver}: not one of {', '.join(SOLVERS + OPENFOAM_SOLVERS)}")
+        if self.solver in SOLVERS and (self.dem is None or self.manifest is None):
+            raise ValueError(f"{self.solver} needs the DEM part and the run.json manifest")
+        if (self.cloud is not None) != (self.solver == "DPMFoam"):
+            raise ValueError("cloud options are DPMFoam's, and DPMFoam needs them")
 
     @property
     def n_ranks(self) -> int:

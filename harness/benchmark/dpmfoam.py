@@ -24,6 +24,7 @@ import numpy as np
 from harness.benchmark import muller as bed
 from harness.particle_physics import reduced_mass
 from harness.run_folder_builder import build_run_folder
+from harness.run_folder_options import KinematicCloudOptions, RunFolderOptions
 from harness.verification.verification_case import run_folder_options
 
 POISSON = 0.35
@@ -54,131 +55,22 @@ def contact_coefficients() -> dict[str, float]:
     }
 
 
-def _header(cls: str, obj: str) -> str:
-    return f"FoamFile {{ version 2.0; format ascii; class {cls}; object {obj}; }}\n"
+def dpmfoam_options(positions: np.ndarray, sim_time: float, grid: tuple[int, int, int]) -> RunFolderOptions:
+    """The bench bed's mesh, controlDict (DPMFoam's application and time steps) and
+    decomposition, with DPMFoam's gas and cloud files in place of the coupled run's."""
+    options = run_folder_options(bed.bench_case(np.zeros((0, 3)), sim_time, grid), "dpmfoam")
+    c = contact_coefficients()
+    cloud = KinematicCloudOptions(
+        positions=positions, diameter=bed.PARTICLE.diameter, density=bed.PARTICLE.density,
+        restitution=bed.RESTITUTION, friction=bed.FRICTION,
+        youngs_modulus=c["youngsModulus"], poissons_ratio=POISSON,
+        wall_youngs_modulus=c["wallYoungsModulus"], wall_poissons_ratio=WALL_POISSON,
+        alpha=c["alpha"], wall_alpha=c["wallAlpha"], collision_resolution_steps=c["collisionResolutionSteps"],
+    )
+    return replace(options, solver="DPMFoam", dem=None, manifest=None, cloud=cloud, time=replace(
+        options.time, first_delta_t=bed.TAU_COLL / 32, max_delta_t=DPM_MAX_DELTA_T))
 
 
 def write_dpmfoam_case(folder: Path, positions: np.ndarray, sim_time: float, grid: tuple[int, int, int]) -> dict[str, object]:
-    case = bed.bench_case(np.zeros((0, 3)), sim_time, grid)
-    # the bench bed's mesh and controlDict from the run-folder builder, with DPMFoam's
-    # application and time steps given up front; the coupled-run files are not DPMFoam's
-    options = run_folder_options(case, "dpmfoam")
-    build_run_folder(folder, replace(options, solver="DPMFoam", time=replace(
-        options.time, first_delta_t=bed.TAU_COLL / 32, max_delta_t=DPM_MAX_DELTA_T)))
-    for name in ("in.liggghts", "particles.data", "constant/couplingProperties", "0/U", "run.json"):
-        (folder / name).unlink()
-    c = contact_coefficients()
-    (folder / "system/fvSolution").write_text(_header("dictionary", "fvSolution") + """
-solvers
-{
-    "(p|kinematicCloud:theta)"      { solver GAMG; tolerance 1e-8; relTol 0.01; smoother GaussSeidel; }
-    "(p|kinematicCloud:theta)Final" { solver GAMG; tolerance 1e-8; relTol 0; smoother GaussSeidel; }
-    "U.air.*" { solver smoothSolver; smoother symGaussSeidel; tolerance 1e-8; relTol 0; }
-}
-PIMPLE { nOuterCorrectors 1; nCorrectors 2; momentumPredictor yes; nNonOrthogonalCorrectors 0; pRefCell 0; pRefValue 0; }
-""")
-    (folder / "system/fvSchemes").write_text(_header("dictionary", "fvSchemes") + """
-ddtSchemes { default Euler; }
-gradSchemes { default Gauss linear; }
-divSchemes
-{
-    default none;
-    div(alphaPhi.air,U.air) Gauss limitedLinearV 1;
-    div(((alpha.air*nuEff.air)*dev2(T(grad(U.air))))) Gauss linear;
-}
-laplacianSchemes { default Gauss linear corrected; }
-interpolationSchemes { default linear; }
-snGradSchemes { default corrected; }
-""")
-    (folder / "constant/transportProperties").write_text(_header("dictionary", "transportProperties") + f"""
-continuousPhase air;
-rho.air {bed.RHO_GAS};
-transportModel Newtonian;
-nu {bed.MU_GAS / bed.RHO_GAS:.10g};
-""")
-    (folder / "constant/turbulenceProperties.air").write_text(
-        _header("dictionary", "turbulenceProperties") + "simulationType laminar;\n")
-    u = bed.U_IN
-    (folder / "0/U.air").write_text(_header("volVectorField", "U.air") + f"""
-dimensions [0 1 -1 0 0 0 0];
-internalField uniform (0 0 0);
-boundaryField
-{{
-    inlet  {{ type interstitialInletVelocity; inletVelocity uniform (0 {u} 0); value uniform (0 {u} 0); phi phi.air; alpha alpha.air; }}
-    outlet {{ type pressureInletOutletVelocity; phi phi.air; inletValue uniform (0 0 0); value uniform (0 0 0); }}
-    walls  {{ type noSlip; }}
-}}
-""")
-    (folder / "0/p").write_text(_header("volScalarField", "p") + """
-dimensions [0 2 -2 0 0 0 0];
-internalField uniform 0;
-boundaryField
-{
-    inlet  { type fixedFluxPressure; value uniform 0; }
-    outlet { type fixedValue; value uniform 0; }
-    walls  { type fixedFluxPressure; value uniform 0; }
-}
-""")
-    pts = "\n".join(f"({x:.10g} {y:.10g} {z:.10g})" for x, y, z in positions)
-    (folder / "constant/kinematicCloudPositions").write_text(
-        _header("vectorField", "kinematicCloudPositions") + f"(\n{pts}\n)\n")
-    d, e, mu = bed.PARTICLE.diameter, bed.RESTITUTION, bed.FRICTION
-    (folder / "constant/kinematicCloudProperties").write_text(_header("dictionary", "kinematicCloudProperties") + f"""
-solution
-{{
-    active true; coupled true; transient yes; cellValueSourceCorrection off;
-    interpolationSchemes {{ rho.air cell; U.air cellPoint; mu.air cell; }}
-    integrationSchemes {{ U Euler; }}
-    sourceTerms {{ schemes {{ U semiImplicit 1; }} }}
-}}
-constantProperties
-{{
-    parcelTypeId 1; rhoMin 1e-15; minParcelMass 1e-15; rho0 {bed.PARTICLE.density};
-    youngsModulus {c['youngsModulus']:.10g}; poissonsRatio {POISSON}; constantVolume false; alphaMax 0.99;
-}}
-subModels
-{{
-    particleForces {{ ErgunWenYuDrag {{ alphac alpha.air; }} gravity; }}
-    injectionModels
-    {{
-        bed
-        {{
-            type manualInjection; massTotal 0; parcelBasisType fixed; nParticle 1; SOI 0;
-            positionsFile "kinematicCloudPositions"; U0 (0 0 0);
-            sizeDistribution {{ type fixedValue; fixedValueDistribution {{ value {d}; }} }}
-        }}
-    }}
-    dispersionModel none;
-    patchInteractionModel localInteraction;
-    localInteractionCoeffs
-    {{
-        patches ( inlet {{ type rebound; e {e}; mu {mu}; }} outlet {{ type rebound; e {e}; mu {mu}; }} walls {{ type rebound; e {e}; mu {mu}; }} );
-    }}
-    heatTransferModel none;
-    surfaceFilmModel none;
-    collisionModel pairCollision;
-    pairCollisionCoeffs
-    {{
-        maxInteractionDistance {d};
-        writeReferredParticleCloud no;
-        pairModel pairSpringSliderDashpot;
-        pairSpringSliderDashpotCoeffs
-        {{
-            useEquivalentSize no; alpha {c['alpha']:.10g}; b 1; mu {mu}; cohesionEnergyDensity 0;
-            collisionResolutionSteps {c['collisionResolutionSteps']:.10g};
-        }}
-        wallModel wallSpringSliderDashpot;
-        wallSpringSliderDashpotCoeffs
-        {{
-            useEquivalentSize no; collisionResolutionSteps {c['collisionResolutionSteps']:.10g};
-            youngsModulus {c['wallYoungsModulus']:.10g}; poissonsRatio {WALL_POISSON};
-            alpha {c['wallAlpha']:.10g}; b 1; mu {mu}; cohesionEnergyDensity 0;
-        }}
-        U U.air;
-    }}
-    stochasticCollisionModel none;
-    radiation off;
-}}
-cloudFunctions {{}}
-""")
-    return {"contact": c, "max_delta_t": DPM_MAX_DELTA_T}
+    build_run_folder(folder, dpmfoam_options(positions, sim_time, grid))
+    return {"contact": contact_coefficients(), "max_delta_t": DPM_MAX_DELTA_T}

@@ -25,9 +25,9 @@ from harness.run_folder_schema import read_run_manifest
 from harness.toolchain_env import foam_environment
 from harness.verification.liggghts import run_liggghts
 from harness.run_folder_builder import build_run_folder
+from harness.run_folder_options import DemAloneScript, RunFolderOptions
 from harness.verification.verification_case import run_folder_options, write_run_folder
 from harness.verification.solver import _run_logged, solver_path
-
 
 
 def processor_grid(np_: int, nx: int, nz: int) -> tuple[int, int, int]:
@@ -125,19 +125,27 @@ def coupled_in(folder: Path, sim_time: float, np_: int, label: str) -> LegResult
     )
 
 
+def dem_steps(sim_time: float) -> int:
+    """DEM steps in sim_time at the bench bed's step tau_coll / 32."""
+    return int(round(sim_time / (bed.TAU_COLL / 32.0)))
+
+
+def dem_alone_options(positions: np.ndarray, sim_time: float, np_: int) -> RunFolderOptions:
+    """The bench run folder with in.dem_alone: LIGGGHTS alone for sim_time, a thermo line
+    every 1000 steps."""
+    case = bed.bench_case(positions, sim_time, grid(np_))
+    options = run_folder_options(case, f"dem_np{np_}")
+    script = DemAloneScript("dem_alone", ("thermo 1000", f"run {dem_steps(sim_time)}"))
+    assert options.dem is not None
+    return replace(options, dem=replace(options.dem, alone_scripts=(script,)))
+
+
 def dem_alone(work: Path, positions: np.ndarray, sim_time: float, np_: int) -> LegResult:
     """(b) LIGGGHTS alone: the same in.liggghts, particles, contacts and DEM step, no gas."""
     folder = work / f"dem_alone_np{np_}"
     shutil.rmtree(folder, ignore_errors=True)
-    case = bed.bench_case(positions, sim_time, grid(np_))
-    write_run_folder(folder, case, f"dem_np{np_}")
-    n_steps = int(round(sim_time / case.dem_time_step))
-    px, py, pz = grid(np_)
-    (folder / "in.dem_alone").write_text(
-        f"variable px index {px}\nvariable py index {py}\nvariable pz index {pz}\n"
-        "variable restart index none\nvariable restarted index 0\n"
-        + (folder / "in.liggghts").read_text() + f"thermo 1000\nrun {n_steps}\n"
-    )
+    build_run_folder(folder, dem_alone_options(positions, sim_time, np_))
+    n_steps = dem_steps(sim_time)
     with _Usage() as usage:
         log = run_liggghts(folder / "in.dem_alone", folder, timeout_s=900, np=np_)
     loop = re.search(r"Loop time of (\S+) on", log)
@@ -152,25 +160,23 @@ def _foam(cmd: list[str], cwd: Path, log: str, timeout: float = 900) -> None:
         raise RuntimeError(f"{' '.join(cmd)} failed in {cwd}:\n{(proc.stdout + proc.stderr)[-2500:]}")
 
 
+def gas_alone_options(sim_time: float, gas_steps: int, np_: int) -> RunFolderOptions:
+    """The bench bed's mesh and gas for OpenFOAM's pimpleFoam: fixed step
+    sim_time/gas_steps, kinematic p and nu, no particles (no DEM part, no run.json)."""
+    case = bed.bench_case(np.zeros((0, 3)), sim_time, grid(np_))
+    options = run_folder_options(case, f"gas_np{np_}")
+    return replace(options, solver="pimpleFoam", dem=None, manifest=None,
+                   time=replace(options.time, first_delta_t=sim_time / gas_steps, adjust_time_step=False),
+                   gas=replace(options.gas, kinematic_units=True))
+
+
 def gas_alone(work: Path, sim_time: float, gas_steps: int, np_: int) -> LegResult:
     """(c) the gas solve alone: OpenFOAM's pimpleFoam (Debian binary), same mesh,
     same PIMPLE settings and fixed step sim_time/gas_steps, empty column at U."""
     folder = work / f"gas_alone_np{np_}"
     shutil.rmtree(folder, ignore_errors=True)
-    case = bed.bench_case(np.zeros((0, 3)), sim_time, grid(np_))
     dt = sim_time / gas_steps
-    # pimpleFoam's application, fixed step and kinematic p given to the builder up front
-    options = run_folder_options(case, f"gas_np{np_}")
-    build_run_folder(folder, replace(options, solver="pimpleFoam",
-                                     time=replace(options.time, first_delta_t=dt, adjust_time_step=False),
-                                     gas=replace(options.gas, kinematic_pressure=True)))
-    nu = bed.MU_GAS / bed.RHO_GAS
-    (folder / "constant/transportProperties").write_text(
-        "FoamFile { version 2.0; format ascii; class dictionary; object transportProperties; }\n"
-        f"transportModel Newtonian;\nnu {nu:.10g};\n")
-    (folder / "constant/turbulenceProperties").write_text(
-        "FoamFile { version 2.0; format ascii; class dictionary; object turbulenceProperties; }\n"
-        "simulationType laminar;\n")
+    build_run_folder(folder, gas_alone_options(sim_time, gas_steps, np_))
     _foam(["blockMesh"], folder, "log.blockMesh")
     if np_ > 1:
         _foam(["decomposePar", "-force"], folder, "log.decomposePar")

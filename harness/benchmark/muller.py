@@ -10,14 +10,17 @@ from __future__ import annotations
 import hashlib
 import json
 import shutil
+from dataclasses import replace
 from pathlib import Path
 
 import numpy as np
 
 from harness.particle_physics import centred_axis, lattice_points, stacked_axis
+from harness.run_folder_builder import build_run_folder
+from harness.run_folder_options import DemAloneScript, RunFolderOptions
 from harness.toolchain_env import REPO_ROOT
 from harness.verification.liggghts import ContactSpec, ParticleType, material_block, run_liggghts
-from harness.verification.verification_case import Box, VerificationCase, write_run_folder
+from harness.verification.verification_case import Box, VerificationCase, run_folder_options
 
 BOX = Box(0.044, 0.176, 0.010, 32, 128, 8)
 PARTICLE = ParticleType(1.2e-3, 1000.0)
@@ -67,6 +70,18 @@ def _cache_key() -> str:
     return hashlib.sha256(json.dumps(inputs, sort_keys=True).encode()).hexdigest()[:16]
 
 
+def settle_options() -> RunFolderOptions:
+    """The lattice bed's run folder with in.settle: LIGGGHTS alone for SETTLE_TIME with
+    a light viscous damping, then the settled positions and velocities to settled.dump."""
+    options = run_folder_options(bench_case(lattice(), SETTLE_TIME), "settle")
+    assert options.dem is not None
+    n_steps = int(round(SETTLE_TIME / (TAU_COLL / 32)))
+    script = DemAloneScript("settle", (
+        f"fix settle_damping all viscous {SETTLE_DAMPING}", f"run {n_steps}",
+        'write_dump all custom settled.dump id x y z vx vy vz modify sort id format "%d %.12g %.12g %.12g %.6g %.6g %.6g"'))
+    return replace(options, dem=replace(options.dem, alone_scripts=(script,)))
+
+
 def settled_bed(log=print) -> np.ndarray:
     """Positions (N, 3) of the bed after SETTLE_TIME s under gravity, from cache if there."""
     path = CACHE / f"settled_bed_{_cache_key()}.npy"
@@ -75,15 +90,7 @@ def settled_bed(log=print) -> np.ndarray:
     log(f"[bench] settling the bed with LIGGGHTS alone ({SETTLE_TIME} s, cached to {path}) ...")
     work = CACHE / "settle_run"
     shutil.rmtree(work, ignore_errors=True)
-    write_run_folder(work, bench_case(lattice(), SETTLE_TIME), "settle")
-    n_steps = int(round(SETTLE_TIME / (TAU_COLL / 32)))
-    (work / "in.settle").write_text(
-        "variable px index 1\nvariable py index 1\nvariable pz index 1\n"
-        "variable restart index none\nvariable restarted index 0\n"
-        + (work / "in.liggghts").read_text()
-        + f"fix settle_damping all viscous {SETTLE_DAMPING}\n"
-        + f"run {n_steps}\nwrite_dump all custom settled.dump id x y z vx vy vz modify sort id format \"%d %.12g %.12g %.12g %.6g %.6g %.6g\"\n"
-    )
+    build_run_folder(work, settle_options())
     run_liggghts(work / "in.settle", work, timeout_s=1800)
     pos, speed = read_dump(work / "settled.dump")
     log(f"[bench] settled: bed top {pos[:, 1].max() * 1e3:.2f} mm, particle speed mean {speed.mean():.2e} max {speed.max():.2e} m/s")
