@@ -25,9 +25,9 @@ import subprocess
 import tempfile
 from collections.abc import Callable, Iterator
 from pathlib import Path
-from typing import Any, TypeVar
+from typing import Any, ClassVar, TypeVar
 
-from pydantic import BaseModel, ConfigDict, Field, ValidationError
+from pydantic import BaseModel, ConfigDict, Field, SerializerFunctionWrapHandler, ValidationError, model_serializer
 
 ModelT = TypeVar("ModelT", bound=BaseModel)
 
@@ -46,24 +46,63 @@ class RunState(str, enum.Enum):
     failed = "failed"
 
 
-class RunRecord(BaseModel):
-    """The manifest's view of one run (key: run folder relative to the campaign)."""
+class LastAttempt(BaseModel):
+    """How a run's last attempt went: the fields that a run's own state file
+    (``harness-run.json``, harness.execution.run_state.RunStateFile) and its record in
+    the campaign manifest (RunRecord) share, defined once for both.
+
+    Each file keeps its own key order (``key_order``, field names), so that the
+    files read and written before the two models shared these fields stay the same
+    byte for byte."""
 
     model_config = ConfigDict(extra="forbid")
 
-    case: str
-    run_id: str
-    np: int = 1
     state: RunState = RunState.pending
     attempts: int = 0
-    host: str | None = None
+    host: str | None = None  # where the last attempt ran
     started: str | None = None
     ended: str | None = None
     wall_time_s: float = 0.0
     exit_status: int | None = None
     failure: str | None = None
     log_tail: str | None = None
+
+    key_order: ClassVar[tuple[str, ...]] = ()
+
+    @classmethod
+    def __pydantic_init_subclass__(cls, **kwargs: Any) -> None:
+        super().__pydantic_init_subclass__(**kwargs)
+        if sorted(cls.key_order) != sorted(cls.model_fields):
+            raise TypeError(f"{cls.__name__}.key_order must name each field once: {sorted(cls.model_fields)}")
+
+    @model_serializer(mode="wrap")
+    def _in_key_order(self, handler: SerializerFunctionWrapHandler) -> dict[str, Any]:
+        data = handler(self)
+        fields = type(self).model_fields
+        ordered: dict[str, Any] = {}
+        for name in self.key_order or fields:
+            key = name if name in data else fields[name].alias  # by_alias: "schema" for schema_
+            if key in data:  # not excluded
+                ordered[key] = data[key]
+        return ordered
+
+    def last_attempt(self) -> dict[str, Any]:
+        """The values of the shared fields (a state file's, to copy into its run record)."""
+        return {name: getattr(self, name) for name in LastAttempt.model_fields}
+
+
+ATTEMPT_FIELDS: tuple[str, ...] = tuple(LastAttempt.model_fields)
+
+
+class RunRecord(LastAttempt):
+    """The manifest's view of one run (key: run folder relative to the campaign)."""
+
+    case: str
+    run_id: str
+    np: int = 1
     job_id: str | None = None
+
+    key_order = ("case", "run_id", "np", *ATTEMPT_FIELDS, "job_id")
 
 
 class Submission(BaseModel):

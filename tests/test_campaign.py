@@ -112,3 +112,84 @@ def test_atomic_write_leaves_no_temp_files(tmp_path: Path) -> None:
     atomic_write_json(tmp_path / "x.json", {"a": 2})
     assert [p.name for p in tmp_path.iterdir()] == ["x.json"]
     assert json.loads((tmp_path / "x.json").read_text()) == {"a": 2}
+
+
+# harness-run.json and the campaign.json record of one run of a real nightly campaign
+# (2026-12-16, commit 26c28b2), as the models wrote them before they shared LastAttempt
+STATE_FILE_TEXT = """{
+  "schema": 1,
+  "prepared": true,
+  "prepared_at": "2026-12-16T19:29:00+00:00",
+  "state": "finished",
+  "attempts": 1,
+  "host": "vm",
+  "pid": 6557,
+  "started": "2026-12-16T19:28:57+00:00",
+  "ended": "2026-12-16T19:41:56+00:00",
+  "wall_time_s": 778.8741255269997,
+  "exit_status": 0,
+  "failure": null,
+  "log_tail": null
+}
+"""
+MANIFEST_TEXT = """{
+  "schema": 1,
+  "tier": "nightly",
+  "git": {
+    "commit": "26c28b267c90c83416b9a7293952b358e469e50d",
+    "dirty": false
+  },
+  "versions": {
+    "openfoam": "1912.200626-1+b1",
+    "liggghts": "3.8.0+repack1-9+b2",
+    "openmpi-bin": "4.1.4-3+b1"
+  },
+  "host": "vm",
+  "cores": 2,
+  "started": "2026-12-16T19:27:43+00:00",
+  "ended": "2026-12-16T20:25:16+00:00",
+  "runs": {
+    "goldschmidt/X1_0.25_seed1": {
+      "case": "goldschmidt",
+      "run_id": "X1_0.25_seed1",
+      "np": 1,
+      "state": "finished",
+      "attempts": 1,
+      "host": "vm",
+      "started": "2026-12-16T19:28:57+00:00",
+      "ended": "2026-12-16T19:41:56+00:00",
+      "wall_time_s": 778.874,
+      "exit_status": 0,
+      "failure": null,
+      "log_tail": null,
+      "job_id": null
+    }
+  },
+  "submissions": []
+}
+"""
+
+
+def test_state_file_and_run_record_keep_their_files_byte_for_byte(tmp_path: Path) -> None:
+    """RunStateFile and RunRecord share the last attempt's fields (LastAttempt); each
+    file keeps its keys and their order: read and written again, it is unchanged."""
+    from harness.campaign import ATTEMPT_FIELDS, LastAttempt, RunRecord
+    from harness.execution.run_state import RunStateFile, load_run_state, save_run_state
+
+    run = tmp_path / "goldschmidt" / "X1_0.25_seed1"
+    run.mkdir(parents=True)
+    (run / "harness-run.json").write_text(STATE_FILE_TEXT)
+    (tmp_path / "campaign.json").write_text(MANIFEST_TEXT)
+    state = load_run_state(run)
+    save_run_state(run, state)
+    update_manifest(tmp_path, lambda m: m)
+    assert (run / "harness-run.json").read_text() == STATE_FILE_TEXT
+    assert (tmp_path / "campaign.json").read_text() == MANIFEST_TEXT
+    # one definition: the nine shared fields come from LastAttempt in both models
+    assert len(ATTEMPT_FIELDS) == 9 and issubclass(RunStateFile, LastAttempt) and issubclass(RunRecord, LastAttempt)
+    for model in (RunStateFile, RunRecord):
+        assert not set(model.__dict__.get("__annotations__", {})) & set(ATTEMPT_FIELDS), model
+    # the task copies the shared fields of the state into the record
+    record = load_manifest(tmp_path).runs["goldschmidt/X1_0.25_seed1"]  # type: ignore[union-attr]
+    assert {k: v for k, v in state.last_attempt().items() if k != "wall_time_s"} == \
+        {k: v for k, v in record.last_attempt().items() if k != "wall_time_s"}

@@ -16,9 +16,9 @@ import socket
 from dataclasses import dataclass
 from pathlib import Path
 
-from pydantic import BaseModel, ConfigDict, Field
+from pydantic import Field
 
-from harness.campaign import RunState, atomic_write_json, read_state_model
+from harness.campaign import ATTEMPT_FIELDS, LastAttempt, RunState, atomic_write_json, read_state_model
 from harness.run_folder_schema import RUN_JSON, Commands, RunManifest
 
 STATE_FILE = "harness-run.json"
@@ -36,24 +36,18 @@ class RunSpec(RunManifest):
     commands: Commands
 
 
-class RunStateFile(BaseModel):
-    """Contents of ``harness-run.json``."""
-
-    model_config = ConfigDict(extra="forbid")
+class RunStateFile(LastAttempt):
+    """Contents of ``harness-run.json``: whether the prepare steps ran, the task
+    process of the last attempt and how that attempt went (the fields shared with
+    the campaign manifest's run record)."""
 
     schema_: int = Field(1, alias="schema")
     prepared: bool = False
     prepared_at: str | None = None
-    state: RunState = RunState.pending
-    attempts: int = 0
-    host: str | None = None  # where the last attempt ran
-    pid: int | None = None  # its task process, to tell a live run from a killed one
-    started: str | None = None
-    ended: str | None = None
-    wall_time_s: float = 0.0
-    exit_status: int | None = None
-    failure: str | None = None
-    log_tail: str | None = None
+    pid: int | None = None  # the task process of the last attempt, to tell a live run from a killed one
+
+    # pid after host, as harness-run.json has always had it
+    key_order = ("schema_", "prepared", "prepared_at", *ATTEMPT_FIELDS[:3], "pid", *ATTEMPT_FIELDS[3:])
 
 
 def task_is_alive(state: RunStateFile) -> bool | None:

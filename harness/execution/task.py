@@ -131,14 +131,7 @@ class RunExecutor:
                 case=self.spec.case,
                 run_id=self.spec.run_id,
                 np=self.spec.np,
-                state=self.state.state,
-                attempts=self.state.attempts,
-                started=self.state.started,
-                ended=self.state.ended,
-                wall_time_s=round(self.state.wall_time_s, 3),
-                exit_status=self.state.exit_status,
-                failure=self.state.failure,
-                log_tail=self.state.log_tail,
+                **{**self.state.last_attempt(), "wall_time_s": round(self.state.wall_time_s, 3)},
                 **manifest_fields,
             )
 
@@ -244,7 +237,7 @@ class RunExecutor:
         self.state.failure = None
         self.state.log_tail = None
         self.state.exit_status = None
-        self._record(host=socket.gethostname(), job_id=_job_id())
+        self._record(job_id=_job_id())  # and the host, from the state (set above)
         t0, cpu0 = time.monotonic(), _children_cpu_s()
         previous = {s: signal.signal(s, _raise_interrupted) for s in (signal.SIGTERM,)}
         try:
