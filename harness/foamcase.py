@@ -167,7 +167,7 @@ def transport_properties(gas: GasOptions) -> DictProxy:
 def kinematic_transport_properties(gas: GasOptions) -> DictProxy:
     """OpenFOAM's incompressible solvers (pimpleFoam): a Newtonian gas of kinematic
     viscosity nu = mu / rho."""
-    return _dict(transportModel="Newtonian", nu=float(f"{gas.viscosity / gas.density:.10g}"))
+    return _dict(transportModel="Newtonian", nu=gas.viscosity / gas.density)
 
 
 def coupling_properties(o: RunFolderOptions, dem: DemOptions) -> DictProxy:

@@ -11,6 +11,9 @@ is chosen to give the linear eta_n at the peak overlap of a 0.5 m/s collision:
 restitution is matched only near that speed. collisionResolutionSteps is set so
 that DPMFoam's collision sub-step equals tau_coll/32 when its worst-case relative
 speed (2 max|U_p|) is 1 m/s.
+
+These values are the builder's ``cloud`` options (dpmfoam_options); the one run-folder
+builder writes the folder, DPMFoam's files through harness/dpmfoam_files.py.
 """
 
 from __future__ import annotations
