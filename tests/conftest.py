@@ -15,3 +15,15 @@ def artifacts_dir() -> Path:
     """A kept folder for files a person may want to look at after the run."""
     ARTIFACTS.mkdir(parents=True, exist_ok=True)
     return ARTIFACTS
+
+
+@pytest.fixture(autouse=True, scope="session")
+def _without_this_machines_cost_calibration(tmp_path_factory: pytest.TempPathFactory):  # type: ignore[no-untyped-def]
+    """Every test prices runs as a fresh machine does (harness/cost_calibration.py: no
+    default file, the documented fallback) unless it names a calibration itself, so the
+    suite does not depend on whatever `harness calibrate` last wrote on this machine."""
+    patch = pytest.MonkeyPatch()
+    patch.setenv("XDG_CACHE_HOME", str(tmp_path_factory.mktemp("xdg-cache")))
+    patch.delenv("HARNESS_COST_CALIBRATION", raising=False)
+    yield
+    patch.undo()
