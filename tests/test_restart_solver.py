@@ -334,7 +334,10 @@ def _saved_particles(run_dir: Path, name: str, scratch: Path) -> pd.DataFrame:
     back by LIGGGHTS alone (serial) with the run's own script."""
     scratch.mkdir(parents=True)
     shutil.copy(run_dir / "dem/restart" / f"{name}.restart", scratch / "saved.restart")
-    script = (run_dir / "in.liggghts").read_text().replace("dem/state_", "saved_") + "run 0\n"
+    run_script = (run_dir / "in.liggghts").read_text()
+    # a scratch reader, not the run folder: its dump goes to saved_*; fail loudly if the run's dump moved
+    assert "dem/state_" in run_script, "in.liggghts no longer dumps dem/state_*: update this reader"
+    script = run_script.replace("dem/state_", "saved_") + "run 0\n"
     (scratch / "in.extract").write_text(script)
     shutil.copy(run_dir / "particles.data", scratch / "particles.data")
     cmd = ["liggghts", "-in", "in.extract", "-log", "log.extract", "-screen", "none",
