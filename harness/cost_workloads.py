@@ -16,6 +16,7 @@ import json
 import re
 import resource
 import shutil
+import subprocess
 import time
 from collections.abc import Callable
 from dataclasses import replace
@@ -25,6 +26,7 @@ from harness.cost_model import MeasuredWorkload
 from harness.derived import MAX_COURANT, MIN_CFD_STEPS, ResolvedRun, first_delta_t, velocity_reached, with_cost
 from harness.generate import initial_bed, tier_runs, write_run_folder
 from harness.run_folder_schema import read_run_manifest
+from harness.toolchain_env import foam_environment
 from harness.verification.liggghts import run_liggghts
 from harness.verification.solver import _run_logged
 
@@ -67,7 +69,28 @@ def count_contact_pairs(folder: Path, restart: Path | None) -> float:
     return float(m.group(1)) / 2.0
 
 
-def measure_workload(work: Path, spec_file: Path, r: ResolvedRun, log: Callable[[str], None]) -> MeasuredWorkload:
+def start_companions(folder: Path, n: int) -> list[subprocess.Popen[bytes]]:
+    """n copies of a freshly written run folder, prepared, their solvers started: the
+    other cores busy while the workload is timed, as a campaign keeps them (two runs
+    side by side on two cores share the caches and the memory bandwidth)."""
+    manifest = read_run_manifest(folder)
+    assert manifest.commands is not None and manifest.solver is not None
+    procs = []
+    for k in range(n):
+        copy = folder.parent / f"{folder.name}.companion{k}"
+        shutil.rmtree(copy, ignore_errors=True)
+        shutil.copytree(folder, copy)
+        for cmd in manifest.commands.prepare:
+            _run_logged(cmd, copy, copy / f"log.{cmd[0]}", None, 300.0, cmd[0])
+        (solve,) = manifest.commands.solve
+        with (copy / f"log.{manifest.solver}").open("wb") as out:
+            procs.append(subprocess.Popen(solve, cwd=copy, env=foam_environment(), stdout=out,
+                                          stderr=subprocess.STDOUT))
+    return procs
+
+
+def measure_workload(work: Path, spec_file: Path, r: ResolvedRun, log: Callable[[str], None],
+                     companions: int = 0) -> MeasuredWorkload:
     name = f"{r.case}/{r.run_id}"
     folder = work / r.case / r.run_id
     shutil.rmtree(folder, ignore_errors=True)
@@ -75,20 +98,28 @@ def measure_workload(work: Path, spec_file: Path, r: ResolvedRun, log: Callable[
     manifest = read_run_manifest(folder)
     commands, solver = manifest.commands, manifest.solver
     assert commands is not None and solver is not None  # harness generate writes both
+    others = start_companions(folder, companions)
     # Timed as `harness run` times a run (harness-run.json wall_time_s): prepare and solve;
     # and the CPU seconds the processes got (on a shared machine wall time is mostly load).
+    # The companions are not reaped before the measurement, so their CPU is not counted.
     start, cpu0 = time.monotonic(), children_cpu_s()
-    for cmd in commands.prepare:
-        _run_logged(cmd, folder, folder / f"log.{cmd[0]}", None, 300.0, cmd[0])
-    (solve,) = commands.solve
-    _run_logged(solve, folder, folder / f"log.{solver}", r.end_time, 1800.0, name)
-    wall, cpu = time.monotonic() - start, children_cpu_s() - cpu0
+    try:
+        for cmd in commands.prepare:
+            _run_logged(cmd, folder, folder / f"log.{cmd[0]}", None, 300.0, cmd[0])
+        (solve,) = commands.solve
+        _run_logged(solve, folder, folder / f"log.{solver}", r.end_time, 1800.0, name)
+        wall, cpu = time.monotonic() - start, children_cpu_s() - cpu0
+    finally:
+        for proc in others:
+            if proc.wait(timeout=1800) != 0:
+                log(f"[calibrate] {name}: a companion run exited {proc.returncode} (its log is beside the workload)")
     timing = json.loads((folder / "timing.json").read_text())
     restarts = sorted((folder / "dem").rglob("*.restart"), key=lambda p: p.stat().st_mtime)
     if not restarts:
         raise RuntimeError(f"{folder}: the coupled solver wrote no LIGGGHTS restart to count contacts in")
     pairs = 0.5 * (count_contact_pairs(folder, None) + count_contact_pairs(folder, restarts[-1]))
-    log(f"[calibrate] {name}: {wall:.1f} s wall, {cpu:.1f} s CPU, {timing['n_gas_steps']} gas / {timing['n_dem_steps']} DEM steps, "
+    log(f"[calibrate] {name}: {wall:.1f} s wall, {cpu:.1f} s CPU beside {companions} companion run(s), "
+        f"{timing['n_gas_steps']} gas / {timing['n_dem_steps']} DEM steps, "
         f"{pairs:.0f} contact pairs (mean of start and end)")
     return MeasuredWorkload(
         name=name, solver=solver, np=int(timing["np"]), n_particles=r.n_particles, n_cells=r.n_cells,
@@ -103,12 +134,12 @@ def measure_workload(work: Path, spec_file: Path, r: ResolvedRun, log: Callable[
 
 
 def measure(work: Path, sim_time: float, workloads: tuple[tuple[str, str], ...] = DEFAULT_WORKLOADS,
-            log: Callable[[str], None] = print) -> list[MeasuredWorkload]:
+            log: Callable[[str], None] = print, companions: int = 0) -> list[MeasuredWorkload]:
     runs = {(r.case, r.run_id): (path, r) for path, r in tier_runs("smoke")}
     out = []
     for key in workloads:
         if key not in runs:
             raise ValueError(f"no smoke run {key[0]}/{key[1]}; one of {', '.join('/'.join(k) for k in runs)}")
         path, r = runs[key]
-        out.append(measure_workload(work, path, shortened(r, sim_time), log))
+        out.append(measure_workload(work, path, shortened(r, sim_time), log, companions))
     return out

@@ -85,3 +85,18 @@ def test_bed_states_only_needs_a_calibration_and_a_campaign(tmp_path: Path, caps
     assert "--bed-states-only needs --bed-states-from" in capsys.readouterr().err
     assert _calibrate("--bed-states-only", "--out", str(tmp_path / "cal.json"), "--bed-states-from", str(tmp_path)) == 2
     assert "no calibration to add bed states to" in capsys.readouterr().err
+
+
+@pytest.mark.toolchain
+@pytest.mark.timeout(900)
+def test_a_workload_is_timed_beside_a_companion_copy_whose_cpu_is_not_counted(tmp_path: Path) -> None:
+    (path, r) = next((p, r) for p, r in tier_runs("smoke", "li_janssen") if r.run_id == "Y0.4")
+    run = shortened(r, 0.03)
+    m = measure_workload(tmp_path, path, run, lambda _msg: None, companions=1)
+    primary = tmp_path / "li_janssen" / "Y0.4"
+    companion = tmp_path / "li_janssen" / "Y0.4.companion0"
+    mine, theirs = (json.loads((f / "timing.json").read_text()) for f in (primary, companion))
+    assert theirs["n_dem_steps"] == mine["n_dem_steps"] == m.n_dem_steps  # the same work, run to its end
+    # one single-threaded solver (and blockMesh) was counted: never more CPU than wall;
+    # with the companion's CPU added it would be about twice the wall on a free 2-core machine
+    assert m.cpu_s is not None and m.cpu_s <= 1.05 * m.wall_s

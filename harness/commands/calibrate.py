@@ -22,6 +22,9 @@ def add_arguments(parser: argparse.ArgumentParser) -> None:
                         help="simulated seconds of each workload (default 0.03)")
     parser.add_argument("--work", type=Path, default=REPO_ROOT / ".cache" / "calibrate" / "runs",
                         help="where the workload run folders are written (kept for inspection)")
+    parser.add_argument("--alone", action="store_true",
+                        help="time each workload alone on the machine (default: beside one copy of it per other "
+                             "core, all cores busy, as a campaign runs)")
     parser.add_argument("--bed-states-from", type=Path, action="append", default=[], metavar="CAMPAIGN",
                         help="also measure the bed state (contact pairs, gas speed) of every finished run of this "
                              "campaign folder, to price later runs of the same case and condition (repeatable)")
@@ -54,7 +57,8 @@ def run(args: argparse.Namespace) -> int:
     load_start = os.getloadavg()[0]
     log("[calibrate] machine calibration (harness/calibration.py) before the workloads ...")
     before_wall, before = machine_calibration()
-    workloads = measure(args.work, args.sim_time, DEFAULT_WORKLOADS, log)
+    companions = 0 if args.alone else max(0, (os.cpu_count() or 1) - 1)
+    workloads = measure(args.work, args.sim_time, DEFAULT_WORKLOADS, log, companions)
     log("[calibrate] machine calibration after the workloads ...")
     after_wall, after = machine_calibration()
     log(f"[calibrate] machine calibration: CPU {before:.2f} s before, {after:.2f} s after per copy "
@@ -74,7 +78,9 @@ def run(args: argparse.Namespace) -> int:
         commit=git_info(REPO_ROOT).commit or "unknown", cores=os.cpu_count() or 1,
         load_average_1min=[load_start, os.getloadavg()[0]],
         measured=(f"one smoke-tier run per case ({', '.join('/'.join(k) for k in DEFAULT_WORKLOADS)}), "
-                  f"{args.sim_time:g} s simulated each on 1 rank, timing.json split of the coupled solver times the "
+                  f"{args.sim_time:g} s simulated each on 1 rank beside {companions} companion cop"
+                  f"{'y' if companions == 1 else 'ies'} of it (the other cores busy, as in a campaign), "
+                  "timing.json split of the coupled solver times the "
                   "CPU share the run got (CPU s / wall s); "
                   "contact pairs: LIGGGHTS compute contact/atom (sum / 2) on the initial bed and the final "
                   "restart, mean of the two; coefficients by non-negative least squares on relative errors "
