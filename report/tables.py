@@ -375,6 +375,7 @@ def prediction_rows(campaign: Campaign) -> list[dict[str, Any]]:
             rows.append({"case": case, "run_id": run.run_id, "np": m.np if m else None, "predicted_s": predicted,
                          "load_factor": factor, "predicted_scaled_s": scaled, "measured_s": measured,
                          "ratio": ratio, "measured_cpu_s": cpu, "cpu_ratio": cpu_ratio, "cost_model": cost.text if cost else None,
+                         "bed_state": (cost.bed_state or "packing estimate") if cost else None,
                          "within": None if judged is None else abs(judged - 1.0) <= PREDICTION_TOLERANCE})
     return rows
 
@@ -382,7 +383,8 @@ def prediction_rows(campaign: Campaign) -> list[dict[str, Any]]:
 def prediction_table(campaign: Campaign) -> Table:
     rows = prediction_rows(campaign)
     table = Table(["case", "run", "ranks", "predicted", "load factor", "predicted at load", "measured",
-                   "measured / predicted", "CPU per rank / predicted", f"within {PREDICTION_TOLERANCE:.0%}"])
+                   "measured / predicted", "CPU per rank / predicted", "bed state",
+                   f"within {PREDICTION_TOLERANCE:.0%}"])
     for r in rows:
         within = r["within"]
         table.add([r["case"], r["run_id"], fmt(r["np"]), fmt_seconds(r["predicted_s"]),
@@ -390,12 +392,15 @@ def prediction_table(campaign: Campaign) -> Table:
                    fmt_seconds(r["predicted_scaled_s"]), fmt_seconds(r["measured_s"]),
                    DASH if r["ratio"] is None else f"{r['ratio']:.2f}",
                    DASH if r["cpu_ratio"] is None else f"{r['cpu_ratio']:.2f}",
+                   r["bed_state"] or DASH,
                    DASH if within is None else ("yes" if within else "OUTSIDE")],
                   "" if within is None else ("pass" if within else "fail"))
     models = sorted({str(r["cost_model"]) for r in rows if r["cost_model"]})
     outside = [f"{r['case']}/{r['run_id']}" for r in rows if r["within"] is False]
     table.caption = (("Priced by " + "; ".join(models) + ". Judged on the CPU seconds per rank "
-                      "(cpu_time.json) where the run recorded them, else on the wall time at the load factor. ")
+                      "(cpu_time.json) where the run recorded them, else on the wall time at the load factor. "
+                      "Bed state: the measured run whose contact pairs, gas speed and DEM work priced this one "
+                      "(README \"Cost model\"), or the packing estimate. ")
                      if models else
                      "The run folders record no cost model (generated before it existed). ") + (
         f"{len(outside)} run(s) outside {PREDICTION_TOLERANCE:.0%}: {', '.join(outside)}." if outside

@@ -34,6 +34,7 @@ def _priced_campaign(root: Path) -> Path:
         manifest["estimated_wall_s"] = wall / 2.0 * skew
         manifest["cost_model"] = {"calibration": "/x/cost-calibration-vm.json", "host": "vm",
                                   "date": "2026-12-16T18:00:00+00:00", "machine_calibration_s": 1.0,
+                                  "bed_state": f"nightly/{case}/{run_id}" if i == 0 else None,
                                   "text": "cost model: calibration /x/cost-calibration-vm.json (host vm, 2026-12-16)"}
         path.write_text(json.dumps(manifest))
     ensure_results(campaign)
@@ -61,6 +62,8 @@ def test_performance_chapter_shows_predicted_vs_measured(tmp_path: Path) -> None
                     section.split("Cost model:")[1], re.S)
     assert row is not None, section[-3000:]
     assert "1.50" in row.group(1) and "OUTSIDE" in row.group(1)
+    assert f"nightly/{case}/{run_id}" in row.group(1)  # the bed state that priced it
+    assert section.count("packing estimate") >= 14
     assert "1 run(s) outside 25%" in section and f"{case}/{run_id}" in section
     assert "calibration /x/cost-calibration-vm.json (host vm, 2026-12-16)" in section
 
