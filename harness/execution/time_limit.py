@@ -8,10 +8,10 @@ import math
 from harness.cost_model import CostCoefficients, Work, predicted_wall_s
 from harness.run_folder_schema import RunManifest
 
-# 3, not 1.5: the calibration's short smoke runs under-predict a developed fluidized
-# bed (more contacts, faster bubbles: more DEM work and gas steps). The only long run
-# measured here, the Muller validation run U0.9 (README "Cost model"), took 2.2x its
-# prediction at its load; 3 covers that with a 1.35 margin.
+# 3, not 1.5: the model assumes ideal scaling (the 2-rank efficiency measured here is
+# 0.61: 1.6x) and prices most full release beds from a reduced nightly bed's state,
+# which for the one full bed measured (Muller, README "Cost model") under-counted the
+# gas steps 1.4-1.6x; 1.6 x 1.6 = 2.6, and 3 covers it.
 SAFETY_FACTOR = 3.0
 FLOOR_S = 15 * 60.0
 
