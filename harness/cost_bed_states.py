@@ -32,7 +32,7 @@ from collections.abc import Callable
 from pathlib import Path
 
 from harness.cost_model import BedState, CostCoefficients, Work, core_seconds, velocity_factor
-from harness.cost_workloads import count_contact_pairs, shortened
+from harness.cost_workloads import count_contact_pairs, counting_folder, shortened
 from harness.derived import MAX_COURANT, ResolvedRun, first_delta_t, velocity_reached
 from harness.generate import tier_runs
 from harness.run_folder_schema import read_run_manifest
@@ -69,14 +69,6 @@ def time_mean(samples: list[tuple[float, float]], end_time: float) -> float:
     return area / (max(end_time, samples[-1][0]) - samples[0][0])
 
 
-def _scratch_copy(run_dir: Path, scratch: Path) -> Path:
-    """A folder where LIGGGHTS can read the run's inputs and restarts and write its log."""
-    scratch.mkdir(parents=True)
-    for name in ("in.liggghts", "particles.data", "dem"):
-        (scratch / name).symlink_to((run_dir / name).resolve())
-    return scratch
-
-
 def dem_work_factor(c: CostCoefficients, r: ResolvedRun, timing: dict[str, float], pairs: float) -> float:
     """(measured DEM / measured gas + coupling) / (model DEM / model gas + coupling), at
     the run's measured steps and contact pairs."""
@@ -92,7 +84,7 @@ def dem_work_factor(c: CostCoefficients, r: ResolvedRun, timing: dict[str, float
 
 def measure_run(run_dir: Path, r: ResolvedRun, scratch: Path, c: CostCoefficients) -> BedState:
     timing = json.loads((run_dir / "timing.json").read_text())
-    folder = _scratch_copy(run_dir, scratch)
+    folder = counting_folder(run_dir, scratch)
     samples = [(0.0, count_contact_pairs(folder, None))]  # particles.data: the bed at t = 0
     for t, f in evenly_spread(restart_times(run_dir), MAX_SAMPLES):
         samples.append((t, count_contact_pairs(folder, folder / "dem" / "restart" / f.name)))

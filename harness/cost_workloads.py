@@ -7,7 +7,8 @@ solvers, lattice and random beds and a jet are in the fit), shortened to
 commands (run.json). The particle-particle contact pairs are counted by Debian's
 LIGGGHTS (`compute contact/atom`, summed, halved: each pair touches two
 particles) on the initial particles.data and on the final restart the coupled
-solver writes; their mean is the run's contact-pair count.
+solver writes; their mean is the run's contact-pair count. LIGGGHTS counts in a
+scratch folder (counting_folder), so a run folder is not changed after its run.
 """
 
 from __future__ import annotations
@@ -17,6 +18,7 @@ import re
 import resource
 import shutil
 import subprocess
+import tempfile
 import time
 from collections.abc import Callable
 from dataclasses import replace
@@ -48,6 +50,15 @@ def shortened(r: ResolvedRun, sim_time: float) -> ResolvedRun:
     """The run with end time sim_time (maxDeltaT recomputed as derived.resolve_run does)."""
     max_dt = min(r.tier_spec.max_delta_t or r.max_delta_t, sim_time / MIN_CFD_STEPS)
     return with_cost(replace(r, end_time=sim_time, max_delta_t=max_dt))
+
+
+def counting_folder(run_dir: Path, scratch: Path) -> Path:
+    """A scratch folder where LIGGGHTS reads a run's inputs and restarts (links) and
+    writes its own script and log, so the run folder is not changed."""
+    scratch.mkdir(parents=True)
+    for name in ("in.liggghts", "particles.data", "dem"):
+        (scratch / name).symlink_to((run_dir / name).resolve())
+    return scratch
 
 
 def count_contact_pairs(folder: Path, restart: Path | None) -> float:
@@ -117,7 +128,10 @@ def measure_workload(work: Path, spec_file: Path, r: ResolvedRun, log: Callable[
     restarts = sorted((folder / "dem").rglob("*.restart"), key=lambda p: p.stat().st_mtime)
     if not restarts:
         raise RuntimeError(f"{folder}: the coupled solver wrote no LIGGGHTS restart to count contacts in")
-    pairs = 0.5 * (count_contact_pairs(folder, None) + count_contact_pairs(folder, restarts[-1]))
+    with tempfile.TemporaryDirectory(prefix="contacts-") as tmp:
+        scratch = counting_folder(folder, Path(tmp) / "count")
+        pairs = 0.5 * (count_contact_pairs(scratch, None)
+                       + count_contact_pairs(scratch, scratch / restarts[-1].relative_to(folder)))
     log(f"[calibrate] {name}: {wall:.1f} s wall, {cpu:.1f} s CPU beside {companions} companion run(s), "
         f"{timing['n_gas_steps']} gas / {timing['n_dem_steps']} DEM steps, "
         f"{pairs:.0f} contact pairs (mean of start and end)")

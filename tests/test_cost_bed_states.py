@@ -100,3 +100,4 @@ def test_a_workload_is_timed_beside_a_companion_copy_whose_cpu_is_not_counted(tm
     # one single-threaded solver (and blockMesh) was counted: never more CPU than wall;
     # with the companion's CPU added it would be about twice the wall on a free 2-core machine
     assert m.cpu_s is not None and m.cpu_s <= 1.05 * m.wall_s
+    assert not (primary / "in.count_contacts").exists()  # contacts counted in a scratch folder
