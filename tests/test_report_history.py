@@ -186,5 +186,5 @@ def test_nightly_pipeline_appends_the_night_before_its_report(tmp_path: Path) ->
     assert run_pipeline(pipeline, run=logged) == 0
     order = [c[2:4] if c[2] == "harness" else c[2:3] for c in calls]
     assert order == [["harness", "run"], ["harness", "compare"], ["postproc"],
-                     ["harness.pipeline.history"], ["harness", "report"]], calls
+                     ["harness.pipeline.history"], ["harness", "calibrate"], ["harness", "report"]], calls
     assert calls[3][3:] == [str(pipeline.campaign), "--verdict-status", "0"]
