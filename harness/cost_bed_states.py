@@ -33,7 +33,7 @@ from pathlib import Path
 
 from harness.cost_model import BedState, CostCoefficients, Work, core_seconds, velocity_factor
 from harness.cost_workloads import count_contact_pairs, counting_folder, shortened
-from harness.derived import MAX_COURANT, ResolvedRun, first_delta_t, velocity_reached
+from harness.derived import MAX_COURANT, ResolvedRun, first_delta_t, jet_speed, velocity_reached
 from harness.generate import tier_runs
 from harness.run_folder_schema import read_run_manifest
 
@@ -92,7 +92,7 @@ def measure_run(run_dir: Path, r: ResolvedRun, scratch: Path, c: CostCoefficient
     factor = velocity_factor(
         float(timing["n_gas_steps"]), r.end_time, first_delta_t(r), r.max_delta_t, r.min_cell_size,
         velocity_reached(r.inlet_schedule, r.end_time),
-        max((u for _, u in r.jet_schedule), default=0.0) if r.jet_schedule else 0.0, MAX_COURANT)
+        jet_speed(r), MAX_COURANT)
     return BedState(contact_pairs_per_particle=pairs / max(1, r.n_particles), courant_velocity_factor=factor,
                     dem_work_factor=dem_work_factor(c, r, timing, pairs) if int(timing.get("np", 1)) == 1 else None,
                     end_time=r.end_time, n_particles=r.n_particles,

@@ -25,7 +25,8 @@ from dataclasses import replace
 from pathlib import Path
 
 from harness.cost_model import MeasuredWorkload
-from harness.derived import MAX_COURANT, MIN_CFD_STEPS, ResolvedRun, first_delta_t, velocity_reached, with_cost
+from harness.derived import (MAX_COURANT, MIN_CFD_STEPS, ResolvedRun, first_delta_t, jet_speed, velocity_reached,
+                             with_cost)
 from harness.generate import initial_bed, tier_runs, write_run_folder
 from harness.run_folder_schema import read_run_manifest
 from harness.toolchain_env import foam_environment
@@ -142,7 +143,7 @@ def measure_workload(work: Path, spec_file: Path, r: ResolvedRun, log: Callable[
         io_s=float(timing["io_s"]), wall_s=wall, cpu_s=cpu, end_time=r.end_time, first_delta_t=first_delta_t(r),
         max_delta_t=r.max_delta_t, min_cell_size=r.min_cell_size,
         inlet_velocity=velocity_reached(r.inlet_schedule, r.end_time),
-        jet_velocity=max((u for _, u in r.jet_schedule), default=0.0) if r.jet_schedule else 0.0,
+        jet_velocity=jet_speed(r),
         max_courant=MAX_COURANT,
     )
 

@@ -397,6 +397,11 @@ def velocity_reached(schedule: list[tuple[float, float]], end_time: float) -> fl
     return max(inside + [float(np.interp(end_time, times, speeds))])
 
 
+def jet_speed(r: ResolvedRun) -> float:
+    """The largest speed of the run's jet schedule; 0 without a jet."""
+    return max((u for _, u in r.jet_schedule), default=0.0) if r.jet_schedule else 0.0
+
+
 def estimated_cfd_steps(r: ResolvedRun, c: CostCoefficients = FALLBACK, bed: BedState | None = None) -> int:
     """Gas steps: the adjustable step grows from deltaT to the Courant limit (Co 0.9 at
     the largest gas speed: a velocity factor x the inlet's superficial speed reached by
@@ -404,9 +409,7 @@ def estimated_cfd_steps(r: ResolvedRun, c: CostCoefficients = FALLBACK, bed: Bed
     (harness/cost_model.gas_steps). The factor is the bed's own when a measured bed
     state has one, else the calibration's."""
     factor = bed.courant_velocity_factor if bed is not None and bed.courant_velocity_factor else c.courant_velocity_factor
-    u = velocity_reached(r.inlet_schedule, r.end_time) * factor
-    if r.jet_schedule:
-        u = max(u, max(v for _, v in r.jet_schedule))
+    u = max(velocity_reached(r.inlet_schedule, r.end_time) * factor, jet_speed(r))
     dt = min(r.max_delta_t, courant_limit(MAX_COURANT, r.min_cell_size, u))
     return int(gas_steps(r.end_time, first_delta_t(r), dt))
 

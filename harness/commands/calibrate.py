@@ -11,6 +11,7 @@ from collections.abc import Callable
 from pathlib import Path
 
 from harness.cost_calibration import CostCalibration, default_path, write_calibration
+from harness.cost_model import BedState, CostCoefficients
 from harness.toolchain_env import REPO_ROOT
 
 HELP = "measure this machine's cost-model coefficients (short coupled runs) -> cost calibration file"
@@ -42,6 +43,8 @@ def run(args: argparse.Namespace) -> int:
         print(msg, file=sys.stderr, flush=True)
 
     out: Path = args.out or default_path()
+    if _missing_campaign(args.bed_states_from, log):
+        return 2
     if args.bed_states_only:
         return _update_bed_states(out, args.bed_states_from, log)
     from harness.calibration import measure as machine_measure
@@ -64,15 +67,7 @@ def run(args: argparse.Namespace) -> int:
     log(f"[calibrate] machine calibration: CPU {before:.2f} s before, {after:.2f} s after per copy "
         f"(wall {before_wall:.2f} s, {after_wall:.2f} s)")
     coefficients = fit(workloads)
-    bed_states = {}
-    if args.bed_states_from:
-        from harness.cost_bed_states import measure_campaign
-
-        for campaign in args.bed_states_from:
-            if not campaign.is_dir():
-                log(f"harness calibrate: error: {campaign}: no such campaign folder")
-                return 2
-            bed_states.update(measure_campaign(campaign, coefficients, log))
+    bed_states = _measure_bed_states(args.bed_states_from, coefficients, log)
     cal = CostCalibration(
         host=socket.gethostname(), date=dt.datetime.now(dt.timezone.utc).isoformat(timespec="seconds"),
         commit=git_info(REPO_ROOT).commit or "unknown", cores=os.cpu_count() or 1,
@@ -111,7 +106,6 @@ def run(args: argparse.Namespace) -> int:
 
 def _update_bed_states(out: Path, campaigns: list[Path], log: Callable[[str], None]) -> int:
     """The bed states of campaigns into an existing calibration, its coefficients kept."""
-    from harness.cost_bed_states import measure_campaign
     from harness.cost_calibration import CostCalibrationError, read_calibration
 
     if not campaigns:
@@ -122,13 +116,28 @@ def _update_bed_states(out: Path, campaigns: list[Path], log: Callable[[str], No
     except CostCalibrationError as exc:
         log(f"harness calibrate: error: no calibration to add bed states to: {exc}")
         return 2
-    states = dict(cal.bed_states)
-    for campaign in campaigns:
-        if not campaign.is_dir():
-            log(f"harness calibrate: error: {campaign}: no such campaign folder")
-            return 2
-        states.update(measure_campaign(campaign, cal.coefficients, log))
+    states = {**cal.bed_states, **_measure_bed_states(campaigns, cal.coefficients, log)}
     write_calibration(out, cal.model_copy(update={"bed_states": states}))
     print(f"bed states of {', '.join(str(c) for c in campaigns)} written to {out} "
           f"({len(states)} runs in all; coefficients of {cal.date} kept)")
     return 0
+
+
+def _missing_campaign(campaigns: list[Path], log: Callable[[str], None]) -> bool:
+    """Said before anything is measured: a --bed-states-from folder that is not there."""
+    for campaign in campaigns:
+        if not campaign.is_dir():
+            log(f"harness calibrate: error: {campaign}: no such campaign folder")
+            return True
+    return False
+
+
+def _measure_bed_states(campaigns: list[Path], coefficients: CostCoefficients,
+                        log: Callable[[str], None]) -> dict[str, BedState]:
+    """The bed states of every finished run of the campaigns, later campaigns winning."""
+    from harness.cost_bed_states import measure_campaign
+
+    states: dict[str, BedState] = {}
+    for campaign in campaigns:
+        states.update(measure_campaign(campaign, coefficients, log))
+    return states

@@ -40,11 +40,12 @@ def run(args: argparse.Namespace) -> int:
     for r in runs:
         row = run_summary(r)
         found = model.bed_state(r.case, r.run_id, r.condition_id, r.end_time, r.n_particles)
-        row["estimated_wall_s"] = round(predicted_wall_s(model.coefficients, run_work(r, args.np, model.coefficients, bed_of(model, r))), 1)
+        bed = found[1] if found else None
+        row["estimated_wall_s"] = round(predicted_wall_s(model.coefficients, run_work(r, args.np, model.coefficients, bed)), 1)
         row["np"] = args.np
         row["bed_state"] = found[0] if found else None
-        if found and found[1].n_particles is not None and found[1].n_particles != r.n_particles:
-            row["bed_state"] += f" ({found[1].n_particles}-particle bed)"  # a prior from another bed
+        if bed is not None and bed.n_particles is not None and bed.n_particles != r.n_particles:
+            row["bed_state"] += f" ({bed.n_particles}-particle bed)"  # a prior from another bed
         rows.append(row)
     if args.json:
         print(json.dumps(rows, indent=2))
