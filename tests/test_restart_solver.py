@@ -387,6 +387,10 @@ def test_cfdDemRhoFoam_sigkill_at_a_write_keeps_temperature_and_loading(
     np.testing.assert_allclose(got["time"], want["time"], rtol=0, atol=1e-12)
     for column in ("mean_particle_temperature", "mean_loading", "particle_enthalpy"):
         np.testing.assert_allclose(got[column], want[column], rtol=RESUME_RTOL, err_msg=column)
+    # The cumulative columns continue across the restart (uniform/runningTotals), not from 0.
+    for column in ("heat_to_gas", "mass_adsorbed", "enthalpy_in", "enthalpy_out"):
+        assert want[column].abs().iloc[-1] > 0, column
+        np.testing.assert_allclose(got[column], want[column], rtol=RESUME_RTOL, err_msg=column)
 
 
 # 1 vs 2 ranks. cfdDemFoam's decomposition check gives round-off (~1e-14) at this age;

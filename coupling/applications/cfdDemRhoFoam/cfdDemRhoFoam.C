@@ -40,6 +40,8 @@ Usage
 #include "heatTransferModel.H"
 #include "adsorptionModel.H"
 #include "particleThermalExchange.H"
+#include "runningTotals.H"
+#include "boundaryHeatFlow.H"
 
 // * * * * * * * * * * * * * * * * * * * * * * * * * * * * * * * * * * * * * //
 
@@ -141,8 +143,7 @@ int main(int argc, char *argv[])
         {
             auto s = coupling.timer().scope(cfdDem::couplingTimer::coupling);
             thermalExchange.updateParticles(TLin, thermo.he(), dt);
-            heatToGasSum += thermalExchange.heatToGas();
-            massAdsorbedSum += thermalExchange.massAdsorbed();
+            addStepTotals(dt);
         }
 
         // 5. Thermal log, monitors, dumps, restart and gas fields

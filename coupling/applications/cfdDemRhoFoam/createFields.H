@@ -199,7 +199,8 @@ cfdDem::csvFile thermalLog
         "particle_enthalpy", "gas_enthalpy", "particle_mass", "gas_mass",
         "gas_feed_mass", "heat_to_gas", "mass_adsorbed",
         "mean_particle_temperature", "mean_loading", "mean_gas_temperature",
-        "outlet_feed_mole_fraction"
+        "outlet_feed_mole_fraction", "enthalpy_in", "enthalpy_out",
+        "heat_from_walls", "heat_conducted_in", "outlet_gas_temperature"
     },
     runTime.value()
 );

@@ -1,6 +1,7 @@
 // The feed mole fraction (adsorption) and monitors/thermal.csv: the energy and
-// mass balances of the thermal checks (coupling/README.md, "Thermal and
-// reacting coupling"); writeThermalLog(true) writes a row off the interval
+// mass balances of the thermal checks and of the bed (coupling/README.md,
+// "Thermal and reacting coupling"); writeThermalLog(true) writes a row off the
+// interval. Its cumulative columns are running totals that a restart continues.
 
 // Feed mole fraction X = (Y_f/W_f) / sum_i (Y_i/W_i)
 auto updateFeedMoleFraction = [&]()
@@ -15,8 +16,26 @@ auto updateFeedMoleFraction = [&]()
 };
 
 const label outletPatch = mesh.boundaryMesh().findPatchID("outlet");
-scalar heatToGasSum = 0;
-scalar massAdsorbedSum = 0;
+cfdDem::runningTotals totals
+(
+    mesh,
+    wordList
+    {
+        "heat_to_gas", "mass_adsorbed", "enthalpy_in", "enthalpy_out",
+        "heat_from_walls", "heat_conducted_in"
+    }
+);
+// The boundary flows of the last energy solve (W), integrated over each step
+cfdDem::boundaryHeatFlows gasBoundaryFlows;
+auto addStepTotals = [&](const scalar dt)
+{
+    totals["heat_to_gas"] += thermalExchange.heatToGas();
+    totals["mass_adsorbed"] += thermalExchange.massAdsorbed();
+    totals["enthalpy_in"] += gasBoundaryFlows.enthalpyIn*dt;
+    totals["enthalpy_out"] += gasBoundaryFlows.enthalpyOut*dt;
+    totals["heat_from_walls"] += gasBoundaryFlows.heatFromWalls*dt;
+    totals["heat_conducted_in"] += gasBoundaryFlows.heatConductedIn*dt;
+};
 label thermalLogIndex = -1;
 auto writeThermalLog = [&](bool force)
 {
@@ -50,9 +69,12 @@ auto writeThermalLog = [&](bool force)
         {
             thermalExchange.particleEnthalpy(), gasEnthalpy,
             thermalExchange.particleMass(), gasMass, feedMass,
-            heatToGasSum, massAdsorbedSum,
+            totals["heat_to_gas"], totals["mass_adsorbed"],
             thermalExchange.meanTemperature(), thermalExchange.meanLoading(),
-            gSum(thermo.T().primitiveField()*V)/gSum(V), outletX
+            gSum(thermo.T().primitiveField()*V)/gSum(V), outletX,
+            totals["enthalpy_in"], totals["enthalpy_out"],
+            totals["heat_from_walls"], totals["heat_conducted_in"],
+            cfdDem::outletMeanTemperature(phi, thermo.T(), outletPatch)
         }
     );
 };
