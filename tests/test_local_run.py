@@ -191,6 +191,9 @@ def test_an_empty_campaign_is_generated_first(tmp_path: Path) -> None:
     assert runs and all((r / "run.json").is_file() for r in runs)
     assert {json.loads((r / "run.json").read_text())["case"] for r in runs} == {"muller"}
     assert campaign_runs(tmp_path, "smoke", case="muller") == runs  # not generated twice
+    only = campaign_runs(tmp_path, "smoke", case="muller", run_id="U0.6")
+    assert [json.loads((r / "run.json").read_text())["run_id"] for r in only] == ["U0.6"]
+    assert campaign_runs(tmp_path, "smoke", case="muller", run_id="U9.9") == []
 
 
 # --- log reading (pure functions) -------------------------------------------

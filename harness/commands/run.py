@@ -25,6 +25,8 @@ HELP = "run a campaign locally with mpirun (resumes an interrupted one)"
 def add_arguments(parser: argparse.ArgumentParser) -> None:
     parser.add_argument("--tier", default="smoke", choices=list(TIERS))
     parser.add_argument("--case", help="only this case")
+    parser.add_argument("--run", dest="run_id", metavar="RUN",
+                        help="only the runs with this run id (e.g. M75_U1.20; with --case)")
     parser.add_argument("--np", type=int, default=1,
                         help="MPI ranks per run (used when the campaign is generated)")
     parser.add_argument("--campaign", type=Path, help="campaign folder (default campaigns/<tier>)")
@@ -40,9 +42,10 @@ def run(args: argparse.Namespace) -> int:
     try:
         if campaign.is_dir():  # before anything is generated, locked or written
             check_campaign_state(campaign)
-        runs = campaign_runs(campaign, args.tier, args.case, args.np)
+        runs = campaign_runs(campaign, args.tier, args.case, args.np, run_id=args.run_id)
         if not runs:
             what = f"case {args.case!r}" if args.case else "any case"
+            what += f", run {args.run_id!r}" if args.run_id else ""
             print(f"harness run: {campaign} has no run folders of {what}", file=sys.stderr)
             return 2
         prepare_manifest(campaign, args.tier, runs)

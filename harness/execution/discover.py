@@ -44,15 +44,17 @@ def generate_runs(tier: str, out: Path, case: str | None, np: int) -> list[Path]
 
 
 def campaign_runs(
-    campaign: Path, tier: str, case: str | None = None, np: int = 1, generate: bool = True
+    campaign: Path, tier: str, case: str | None = None, np: int = 1, generate: bool = True,
+    run_id: str | None = None,
 ) -> list[Path]:
-    """The campaign's run folders (only those of ``case`` when given), generating
-    the campaign first when it has none."""
+    """The campaign's run folders (only those of ``case`` and ``run_id`` when given),
+    generating the campaign first when it has none."""
+    def wanted(run_dir: Path) -> bool:
+        spec = load_run_spec(run_dir)
+        return (case is None or spec.case == case) and (run_id is None or spec.run_id == run_id)
+
     def selected() -> list[Path]:
-        runs = find_run_folders(campaign)
-        if case is None:
-            return runs
-        return [r for r in runs if load_run_spec(r).case == case]
+        return [r for r in find_run_folders(campaign) if wanted(r)]
 
     runs = selected()
     if not runs and generate:
