@@ -44,6 +44,9 @@ def test_cases_json_lists_tiers() -> None:
     for row in release:
         assert set(row) >= {"case", "run_id", "conditions", "particles", "end_time", "estimated_cost_s"}
         assert row["particles"] > 0 and row["estimated_cost_s"] > 0
+        # the per-phase prediction is the total, split
+        assert sum(row["estimated_core_s_by_phase"].values()) == pytest.approx(row["estimated_cost_s"], rel=1e-4)
+        assert row["estimated_steps"]["dem"] > 0 and row["estimated_steps"]["gas"] > 0
     for tier in ("smoke", "nightly"):
         rows = json.loads(_harness("cases", "--tier", tier, "--json").stdout)
         assert len(rows) == 15 and len({(r["case"], r["run_id"]) for r in rows}) == 15

@@ -8,7 +8,7 @@ import sys
 from pathlib import Path
 
 from harness.cost_calibration import CostCalibrationError, choose_cost_model
-from harness.cost_model import predicted_wall_s
+from harness.cost_model import core_seconds, predicted_wall_s
 from harness.derived import bed_of, run_summary, run_work, with_cost
 from harness.generate import tier_runs
 from harness.specs import TIERS, SpecError
@@ -41,7 +41,15 @@ def run(args: argparse.Namespace) -> int:
         row = run_summary(r)
         found = model.bed_state(r.case, r.run_id, r.condition_id, r.end_time, r.n_particles)
         bed = found[1] if found else None
-        row["estimated_wall_s"] = round(predicted_wall_s(model.coefficients, run_work(r, args.np, model.coefficients, bed)), 1)
+        work = run_work(r, args.np, model.coefficients, bed)
+        row["estimated_wall_s"] = round(predicted_wall_s(model.coefficients, work), 1)
+        # per phase, so that a finished run's timing.json can be set against each part
+        row["estimated_core_s_by_phase"] = {
+            **{k: round(v, 1) for k, v in core_seconds(model.coefficients, work).items()},
+            "startup": round(model.coefficients.startup_s * args.np, 1),
+        }
+        row["estimated_steps"] = {"dem": round(work.n_dem_steps), "gas": round(work.n_gas_steps),
+                                  "contact_pairs": None if work.contact_pairs is None else round(work.contact_pairs, 1)}
         row["np"] = args.np
         row["bed_state"] = found[0] if found else None
         if bed is not None and bed.n_particles is not None and bed.n_particles != r.n_particles:
