@@ -31,6 +31,10 @@ DATA_DIR_ENV = "HARNESS_DATA_DIR"
 # Unit suffixes of abscissa column names (x_m, x_mm, t_s, ...) -> factor to SI.
 _ABSCISSA_UNITS = {"m": 1.0, "mm": 1e-3, "cm": 1e-2, "s": 1.0, "ms": 1e-3}
 _ELEVATION_IN_NAME = re.compile(r"_y(\d+(?:\.\d+)?)mm")
+# Value units a header may name, per SI unit: suffix -> (scale, offset) to SI, value_SI = scale v + offset.
+_VALUE_UNITS: dict[str, dict[str, tuple[float, float]]] = {
+    "K": {"K": (1.0, 0.0), "C": (1.0, 273.15), "degC": (1.0, 273.15)},
+}
 
 
 @dataclass(frozen=True)
@@ -49,6 +53,9 @@ class DataSource:
     pattern: str
     tag_prefixes: tuple[str, ...] = ()
     max_elevation_gap: float = 0.003
+    # The value's SI unit when the file must name its unit in the header (temperature: K
+    # or degrees Celsius, `temperature_K` / `temperature_C`); None for unitless or SI-only values.
+    value_unit: str | None = None
 
 
 # Muller: the files of /work/shared/validation-data/README.md. The other cases have no
@@ -60,8 +67,8 @@ DATA_SOURCES: tuple[DataSource, ...] = (
     DataSource("link", "particle_vertical_velocity", "link/{tag}_velocity_y*mm.csv"),
     DataSource("link", "particle_vertical_velocity_std", "link/{tag}_velocity_std_y*mm.csv"),
     DataSource("goldschmidt", "segregation_index", "goldschmidt/{tag}_segregation_index.csv", ("X1_",)),
-    DataSource("patil", "particle_temperature", "patil/{tag}_temperature.csv"),
-    DataSource("li_janssen", "particle_temperature", "li_janssen/{tag}_temperature.csv"),
+    DataSource("patil", "particle_temperature", "patil/{tag}_temperature.csv", value_unit="K"),
+    DataSource("li_janssen", "particle_temperature", "li_janssen/{tag}_temperature.csv", value_unit="K"),
 )
 
 
@@ -78,6 +85,8 @@ class ExperimentData:
     upper: FloatArray | None = None
     interval: str | None = None  # "uncertainty" | "envelope" | None
     interval_columns: tuple[str, ...] = ()
+    value_unit: str | None = None  # SI unit of value/lower/upper after conversion (K), when the source names one
+    value_unit_in_file: str | None = None  # the unit the header gave (K, C, degC)
 
 
 def data_dir() -> Path | None:
@@ -99,10 +108,31 @@ def _role(column: str) -> str | None:
     return None
 
 
-def read_experiment_csv(path: Path, root: Path | None = None) -> ExperimentData:
+def header_value_unit(path: Path, header: Sequence[str], columns: Sequence[int], si_unit: str) -> tuple[float, float, str]:
+    """(scale, offset, unit) of the value columns, from the unit suffix the header must give
+    (`temperature_C`, `temperature_K_lower`, ...); all value and envelope columns share one unit."""
+    units = _VALUE_UNITS[si_unit]
+    pattern = re.compile(r"_(" + "|".join(map(re.escape, units)) + r")(?:_|$)")
+    found = {m.group(1) for i in columns if (m := pattern.search(header[i]))}
+    names = " or ".join(f"'<name>_{u}'" for u in units)
+    if not found:
+        raise ValueError(f"{path}: the header does not say the unit of {[header[i] for i in columns]}: "
+                         f"name it in the column ({names})")
+    if len(found) > 1:
+        raise ValueError(f"{path}: the value columns {[header[i] for i in columns]} mix units {sorted(found)}")
+    unit = found.pop()
+    scale, offset = units[unit]
+    return scale, offset, unit
+
+
+def read_experiment_csv(path: Path, root: Path | None = None, value_unit: str | None = None) -> ExperimentData:
     """Read a data CSV: header line, abscissa column (x_*/t_*, unit from its suffix), value
     column, and optionally an uncertainty column or a lower and an upper envelope column
-    (postproc/RESULTS.md). An envelope without a value column has its mid-point as value."""
+    (postproc/RESULTS.md). An envelope without a value column has its mid-point as value.
+
+    With ``value_unit`` (the SI unit of the simulated quantity, K for a temperature) the value
+    and envelope columns must name their unit (`temperature_K`, `temperature_C`) and are
+    converted to it; an uncertainty column is a difference and is only scaled."""
     with open(path, newline="") as fh:
         rows = [r for r in csv.reader(fh) if r and not r[0].lstrip().startswith("#")]
     if len(rows) < 2:
@@ -145,6 +175,15 @@ def read_experiment_csv(path: Path, root: Path | None = None) -> ExperimentData:
         interval = "envelope"
     else:
         value = data[:, col[v_col]]  # type: ignore[index]
+    unit_in_file = None
+    if value_unit is not None:
+        value_columns = ([v_col] if v_col is not None else []) + [by_role[r] for r in ("lower", "upper") if r in by_role]
+        scale, offset, unit_in_file = header_value_unit(path, header, value_columns, value_unit)
+        value = scale * value + offset
+        if interval == "uncertainty":
+            lower, upper = value - scale * u, value + scale * u
+        elif lower is not None and upper is not None:
+            lower, upper = scale * lower + offset, scale * upper + offset
     name = str(path.relative_to(root)) if root is not None else str(path)
     return ExperimentData(
         file=name,
@@ -154,6 +193,7 @@ def read_experiment_csv(path: Path, root: Path | None = None) -> ExperimentData:
         value_column=header[v_col] if v_col is not None else "mid-point of the envelope",
         lower=lower, upper=upper, interval=interval,
         interval_columns=tuple(header[i] for i in sorted(by_role.values())),
+        value_unit=value_unit, value_unit_in_file=unit_in_file,
     )
 
 
@@ -187,7 +227,7 @@ def find_experiment(
             if not files:
                 continue
             if elevation is None:
-                return read_experiment_csv(Path(files[0]), root)
+                return read_experiment_csv(Path(files[0]), root, source.value_unit)
             by_gap = []
             for f in files:
                 m = _ELEVATION_IN_NAME.search(Path(f).name)
@@ -196,7 +236,7 @@ def find_experiment(
             if by_gap:
                 gap, best = min(by_gap)
                 if gap <= source.max_elevation_gap:
-                    return read_experiment_csv(Path(best), root)
+                    return read_experiment_csv(Path(best), root, source.value_unit)
     return None
 
 
@@ -274,6 +314,8 @@ def experiment_block(exp: ExperimentData, sim_x: ArrayLike, sim_mean: ArrayLike,
         "x": exp.x.tolist(),
         "value": exp.value.tolist(),
     }
+    if exp.value_unit is not None:
+        block.update(unit=exp.value_unit, unit_in_file=exp.value_unit_in_file)
     if exp.interval is not None and exp.lower is not None and exp.upper is not None:
         block.update(interval=exp.interval, lower=exp.lower.tolist(), upper=exp.upper.tolist())
     block["comparable_with_experiment"] = comparable

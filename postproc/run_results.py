@@ -12,6 +12,8 @@ from typing import Any, Callable
 import numpy as np
 
 from postproc import agreement
+from postproc.curve_band import METHOD as CURVE_BAND_METHOD, band_warnings, curve_band
+from postproc.energy_balance import METHOD as ENERGY_BALANCE_METHOD, THERMAL_LOG, energy_balance, outlet_temperature
 from postproc.monitors import (
     Monitor,
     MonitorProblem,
@@ -41,6 +43,8 @@ METHODS = {
                  "rms_difference and mean_bias of (simulation - experiment value); fraction_inside_ci = share of points "
                  "whose simulated 95 % CI overlaps the experimental interval (uncertainty or envelope; the bare value "
                  "when the file gives none)",
+    "curve_band": CURVE_BAND_METHOD,
+    "energy_balance": ENERGY_BALANCE_METHOD,
     "segregation_index": "s = (S-1)/(S_max-1), S = ybar_small/ybar_large, S_max = (2-X_1)/(1-X_1) (report eqs. 3-4), "
                          "X_1 from particle counts, diameters and densities in run.json",
 }
@@ -53,6 +57,7 @@ UNITS = {
     "particle_mean_height": "m",
     "segregation_index": "-",
     "particle_temperature": "K",
+    "gas_outlet_temperature": "K",
 }
 
 
@@ -145,11 +150,32 @@ def _particle_velocity(manifest, monitor, frame, protocol, taken):
     return out, []
 
 
-def _curve(name: str, quantity: str, t: np.ndarray, mean: np.ndarray, inputs: dict[str, Any], **extra: Any) -> dict[str, Any]:
+def _curve(name: str, quantity: str, t: np.ndarray, mean: np.ndarray, inputs: dict[str, Any],
+           ci95: np.ndarray | None = None, **extra: Any) -> dict[str, Any]:
     return {
         "name": name, "kind": "curve", "quantity": quantity, "unit": UNITS.get(quantity, "-"),
-        "t": t.tolist(), "mean": mean.tolist(), "ci95": None, **extra, "inputs": inputs,
+        "t": t.tolist(), "mean": mean.tolist(), "ci95": None if ci95 is None else ci95.tolist(), **extra,
+        "inputs": inputs,
     }
+
+
+def batch_mean_curve(manifest: RunManifest, protocol: AveragingProtocol | None, curve: dict[str, Any],
+                     time: np.ndarray, values: np.ndarray) -> list[dict[str, Any]]:
+    """The curve's batch means with their 95 % band (postproc/curve_band.py) as the quantity
+    `<curve name>_batch_means`, under averaging method "curve"; nothing under any other.
+    ``time`` is the simulated time (the protocol's), the quantity's t the curve's axis."""
+    if protocol is None or manifest.averaging is None or manifest.averaging.method != "curve":
+        return []
+    band = curve_band(time, values, protocol)
+    origin = curve.get("time_origin") or 0.0
+    ci = np.full(len(band.t_mid), np.nan if band.ci95 is None else band.ci95)
+    ci[~np.isfinite(band.batch_means)] = np.nan
+    extra = {k: curve[k] for k in ("field", "time_origin") if k in curve}
+    inputs = {**curve["inputs"], "discard": protocol.discard, "batch_length": protocol.batch_length,
+              "n_batches": protocol.n_batches, "curve": curve["name"]}
+    return [_curve(f"{curve['name']}_batch_means", curve["quantity"], band.t_mid - origin, band.batch_means,
+                   inputs, ci95=ci, statistic="batch_means", diagnostics=band.diagnostics(),
+                   warnings=band_warnings(band), **extra)]
 
 
 def reported_time_axis(manifest: RunManifest, monitor: Monitor, t: np.ndarray) -> tuple[np.ndarray, np.ndarray, float | None]:
@@ -225,6 +251,7 @@ def _scalar_mean(manifest, monitor, frame, protocol, taken):
     v = frame[col].to_numpy(dtype=float, copy=True)
     if "n" in frame:
         v[frame["n"].to_numpy(dtype=float) <= 0] = np.nan
+    simulated_t, all_v = t, v
     keep, t, origin = reported_time_axis(manifest, monitor, t)
     v = v[keep]
     extra: dict[str, Any] = {"field": field}
@@ -236,7 +263,34 @@ def _scalar_mean(manifest, monitor, frame, protocol, taken):
         name = f"{name}_{monitor.name}"
     taken.add(name)
     inputs = _inputs(manifest, monitor, ["n", col], None, monitor_quantity=monitor.quantity)
-    return [_curve(name, quantity, t, v, inputs, **extra)], []
+    curve = _curve(name, quantity, t, v, inputs, **extra)
+    return [curve, *batch_mean_curve(manifest, protocol, curve, simulated_t, all_v)], []
+
+
+def thermal_log_results(run_dir: Path, manifest: RunManifest, protocol: AveragingProtocol | None
+                        ) -> tuple[list[dict[str, Any]], dict[str, Any] | None, list[MonitorProblem]]:
+    """The outlet gas temperature curve and the energy balance of an ideal-gas run, from
+    the solver's monitors/thermal.csv (postproc/energy_balance.py); nothing without that file."""
+    path = run_dir / THERMAL_LOG
+    if not path.is_file():
+        return [], None, []
+    table = read_monitor(path, THERMAL_LOG)
+    if table.frame is None or table.frame.empty:
+        return [], None, table.problems
+    frame = table.frame
+    quantities = []
+    outlet = outlet_temperature(frame)
+    if outlet is not None:
+        t, value = outlet
+        origin = manifest.time_origin
+        keep = np.ones(len(t), dtype=bool) if origin is None else t >= origin - 1e-9
+        extra: dict[str, Any] = {} if origin is None else {"time_origin": origin}
+        inputs = {"monitor": THERMAL_LOG, "columns": ["outlet_gas_temperature"],
+                  "formula": "mass-flow-weighted outlet gas temperature (area-weighted while nothing leaves)"}
+        curve = _curve("outlet_gas_temperature", "gas_outlet_temperature", t[keep] - (origin or 0.0),
+                       value[keep], inputs, **extra)
+        quantities += [curve, *batch_mean_curve(manifest, protocol, curve, t, value)]
+    return quantities, energy_balance(frame), table.problems
 
 
 BUILDERS: dict[str, Callable[..., tuple[list[dict[str, Any]], list[str]]]] = {
@@ -354,6 +408,11 @@ def compute_run_results(run_dir: Path, data_root: Path | None = None) -> dict[st
         qs, probs = builder(manifest, monitor, frame, protocol, taken)
         quantities += qs
         problems += probs
+    thermal_quantities, balance, thermal_problems = thermal_log_results(
+        run_dir, manifest, protocol_of(manifest, None))
+    quantities += thermal_quantities
+    for problem in thermal_problems:
+        problems.append(problem.message("thermal log"))
     for q in quantities:
         attach_experiment(q, manifest.case, manifest.run_id, manifest.conditions, root=data_root,
                           comparable=manifest.comparable_with_experiment)
@@ -376,6 +435,7 @@ def compute_run_results(run_dir: Path, data_root: Path | None = None) -> dict[st
         "data_dir": None if root is None else str(root),
         "methods": METHODS,
         "quantities": quantities,
+        **({} if balance is None else {"energy_balance": balance}),
         "problems": problems,
         "monitor_problems": monitor_problems,
         "excluded_monitors": excluded,

@@ -93,7 +93,7 @@ def data(tmp_path: Path) -> Path:
             "x_m,void_fraction,uncertainty\n0.01,0.5,0.05\n0.02,0.55,0.05\n0.03,0.5,0.05\n")
     (root / "patil").mkdir()
     (root / "patil" / "M75_U1.343_temperature.csv").write_text(
-        "t_s,temperature_lower,temperature_upper\n0.01,340,380\n0.03,330,370\n")
+        "t_s,temperature_K_lower,temperature_K_upper\n0.01,340,380\n0.03,330,370\n")
     (root / "goldschmidt").mkdir()
     (root / "goldschmidt" / "X1_0.25_segregation_index.csv").write_text("t_s,s\n0.01,0.0\n0.03,0.1\n")
     return root
