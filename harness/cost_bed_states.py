@@ -33,7 +33,7 @@ from pathlib import Path
 
 from harness.cost_model import BedState, CostCoefficients, Work, core_seconds, velocity_factor
 from harness.cost_workloads import count_contact_pairs, counting_folder, shortened
-from harness.derived import MAX_COURANT, ResolvedRun, first_delta_t, jet_speed, velocity_reached
+from harness.spec.derived import MAX_COURANT, ResolvedRun, first_delta_t, jet_speed, velocity_reached
 from harness.generate import tier_runs
 from harness.run_folder_schema import read_run_manifest
 

@@ -25,7 +25,7 @@ from typing import Annotated
 import yaml
 from pydantic import BaseModel, ConfigDict, Field, ValidationError
 
-from harness.specs import REPO_ROOT, case_names, cases_dir_from_env
+from harness.spec.case_spec import REPO_ROOT, case_names, cases_dir_from_env
 
 DATA_DIR_ENV = "HARNESS_DATA_DIR"
 BASE_URL_ENV = "HARNESS_DATA_URL"

@@ -17,7 +17,7 @@ from PyFoam.RunDictionary.ParsedParameterFile import ParsedParameterFile  # noqa
 
 from PyFoam.RunDictionary.ParsedParameterFile import FoamStringParser  # noqa: E402
 
-from harness.derived import MAX_COURANT
+from harness.spec.derived import MAX_COURANT
 from harness.dpmfoam_files import write_dpmfoam_files
 from harness.run_folder_options import BoxMesh, DemOptions, GasOptions, RunFolderOptions, Schedule, SolverTolerances, ThermalOptions
 

@@ -13,15 +13,15 @@ from typing import Any
 
 from harness.cost_calibration import CostCalibrationError, CostModelChoice, choose_cost_model
 from harness.cost_model import FALLBACK, predicted_core_s, predicted_wall_s
-from harness.derived import ResolvedRun, ideal_gas_density, run_work, runs_of_tier
+from harness.spec.derived import ResolvedRun, ideal_gas_density, run_work, runs_of_tier
 from harness.progress import iterate
 from harness.run_folder_schema import RUN_SCHEMA, RunManifest, write_run_manifest
 from harness.run_folder_builder import build_run_folder
 from harness.run_folder_options import (BoxMesh, DemOptions, GasOptions, MonitorOption, RunFolderOptions, SpeciesField,
                                         ThermalOptions, TimeControl)
-from harness.seeding import Bed, lattice_bed, random_bed
-from harness.spec_files import load_all_specs, load_spec
-from harness.specs import (REPO_ROOT, TIERS, CaseSpec, LatticeBed, SpecError,
+from harness.spec.seeding import Bed, lattice_bed, random_bed
+from harness.spec.loader import load_all_specs, load_spec
+from harness.spec.case_spec import (REPO_ROOT, TIERS, CaseSpec, LatticeBed, SpecError,
                            case_names, cases_dir_from_env, spec_hash, spec_path)
 
 
@@ -48,7 +48,7 @@ def tier_runs(tier: str, case: str | None = None, cases_dir: Path | None = None)
 
 
 def initial_bed(r: ResolvedRun) -> Bed:
-    from harness.derived import lattice_counts
+    from harness.spec.derived import lattice_counts
 
     spec: CaseSpec = r.spec
     if isinstance(r.bed, LatticeBed):

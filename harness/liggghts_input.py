@@ -3,7 +3,7 @@ builder's options (harness/run_folder_options.py)."""
 
 from __future__ import annotations
 
-from harness import contact_lines
+from harness.spec import contact_lines
 from harness.run_folder_options import DemAloneScript, DemOptions, RunFolderOptions
 
 

@@ -20,7 +20,7 @@ from harness.foamcase import write_foam_case
 from harness.liggghts_input import dem_alone_script, liggghts_script
 from harness.run_folder_options import RunFolderOptions
 from harness.run_folder_schema import write_run_manifest
-from harness.seeding import write_particles_data
+from harness.spec.seeding import write_particles_data
 
 
 def write_contents(folder: Path, options: RunFolderOptions) -> None:

@@ -15,9 +15,9 @@ from typing import Any
 
 import numpy as np
 
-from harness.coupling_models import SOLVERS
+from harness.spec.coupling_models import SOLVERS
 from harness.run_folder_schema import RunManifest
-from harness.seeding import Bed
+from harness.spec.seeding import Bed
 
 # OpenFOAM's own solvers of the bench comparison legs (the coupled ones: coupling_models.SOLVERS)
 OPENFOAM_SOLVERS = ("pimpleFoam", "DPMFoam")
@@ -143,7 +143,7 @@ class DemAloneScript:
 
 @dataclass(frozen=True)
 class DemOptions:
-    """in.liggghts and particles.data (contact lines: harness/contact_lines.py)."""
+    """in.liggghts and particles.data (contact lines: harness/spec/contact_lines.py)."""
 
     bed: Bed
     n_types: int  # particle types 1..T (the wall is T + 1)

@@ -1,6 +1,6 @@
 """The coupled solver's monitor types (coupling/README.md "Library classes",
 harness/RUN_FOLDER.md "Monitor CSVs"): the one list that the spec validation
-(harness.specs), the run-folder writer (harness.derived) and the post-processing
+(harness.spec.case_spec), the run-folder writer (harness.spec.derived) and the post-processing
 dispatch (postproc.run_results.BUILDERS) read. Imports nothing, so harness can read it
 without loading the statistics stage.
 """

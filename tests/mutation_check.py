@@ -112,7 +112,7 @@ MUTATIONS: tuple[Mutation, ...] = (
     Mutation(
         "friction_halved",
         "tangential (Coulomb) friction coefficient halved in the one writer of the LIGGGHTS contact lines",
-        (Edit("harness/contact_lines.py", "{_matrix(friction)}", "{_matrix(0.5 * friction)}"),),
+        (Edit("harness/spec/contact_lines.py", "{_matrix(friction)}", "{_matrix(0.5 * friction)}"),),
         ("tests/test_verification.py", "-k", "oblique"),
         rebuild=False,
     ),

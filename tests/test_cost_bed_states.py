@@ -12,7 +12,7 @@ from harness.cost_bed_states import measure_campaign, restart_times, time_mean
 from harness.cost_calibration import CostCalibration, read_calibration, write_calibration
 from harness.cost_model import FALLBACK, Work, core_seconds, gas_steps
 from harness.cost_workloads import count_contact_pairs, measure_workload, shortened
-from harness.derived import first_delta_t
+from harness.spec.derived import first_delta_t
 from harness.generate import tier_runs
 
 

@@ -204,7 +204,7 @@ def test_bed_state_lookup_same_run_then_condition_closest_length() -> None:
 
 
 def test_measured_bed_state_prices_the_pairs_and_the_gas_step() -> None:
-    from harness.derived import estimated_cfd_steps, run_work
+    from harness.spec.derived import estimated_cfd_steps, run_work
     from harness.generate import tier_runs
 
     (r,) = [r for _, r in tier_runs("nightly", "patil") if r.run_id == "M75_U1.20"]
@@ -258,7 +258,7 @@ def test_dem_work_factor_is_the_dem_share_over_the_model_and_cancels_the_load() 
     from dataclasses import replace
 
     from harness.cost_bed_states import dem_work_factor
-    from harness.derived import run_work
+    from harness.spec.derived import run_work
     from harness.cost_model import core_seconds
     from harness.generate import tier_runs
 
@@ -276,7 +276,7 @@ def test_dem_work_factor_is_the_dem_share_over_the_model_and_cancels_the_load() 
 
 
 def test_a_bed_state_without_dem_work_factor_prices_it_as_one() -> None:
-    from harness.derived import run_work
+    from harness.spec.derived import run_work
     from harness.generate import tier_runs
 
     (r,) = [r for _, r in tier_runs("validation", "muller") if r.run_id == "U0.9"]

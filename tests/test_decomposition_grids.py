@@ -37,7 +37,7 @@ import pandas as pd
 import pytest
 
 from harness.verification.liggghts import ContactSpec, ParticleType
-from harness.particle_physics import count_for_solid_fraction, random_sequential_addition
+from harness.spec.particle_physics import count_for_solid_fraction, random_sequential_addition
 from harness.verification.verification_case import Box, VerificationCase, write_run_folder
 from harness.verification.solver import patch_average_block, read_function_object, read_monitor, run_case
 

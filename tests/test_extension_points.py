@@ -1,7 +1,7 @@
 """Extension points: a new case is a folder, and each list of names lives in one place.
 
-Cases are found from `cases/*/spec.yaml` (harness.specs.case_names), ordered by
-`report_chapter`; the coupling's model names (harness/coupling_models.py) and the
+Cases are found from `cases/*/spec.yaml` (harness.spec.case_spec.case_names), ordered by
+`report_chapter`; the coupling's model names (harness/spec/coupling_models.py) and the
 monitor types (postproc/monitor_types.py) are the ones the C++ classes register and
 the ones the spec validation and the post-processing dispatch use.
 """
@@ -19,8 +19,8 @@ from pathlib import Path
 import pytest
 import yaml
 
-from harness import coupling_models
-from harness.specs import CASES_DIR, REPO_ROOT, TIERS, SpecError, Tiers, case_names, validate_spec
+from harness.spec import coupling_models
+from harness.spec.case_spec import CASES_DIR, REPO_ROOT, TIERS, SpecError, Tiers, case_names, validate_spec
 from postproc.monitor_types import BOX_ROW_MONITORS, FIELD_MONITORS, MONITOR_TYPES, TYPE_MONITORS
 from postproc.run_results import BUILDERS
 from standin.runs import STANDIN

@@ -17,10 +17,10 @@ import yaml
 
 from harness.toolchain_env import foam_environment
 from harness.generate import generate_campaign, initial_bed, tier_runs, write_run_folder
-from harness.particle_physics import even_layer_sites
-from harness.seeding import lattice_bed, min_gap, random_bed
-from harness.spec_files import load_all_specs
-from harness.specs import CASES_DIR, TIERS, case_names
+from harness.spec.particle_physics import even_layer_sites
+from harness.spec.seeding import lattice_bed, min_gap, random_bed
+from harness.spec.loader import load_all_specs
+from harness.spec.case_spec import CASES_DIR, TIERS, case_names
 
 REQUIRED = ["run.json", "in.liggghts", "particles.data", "system/blockMeshDict", "system/controlDict",
             "system/fvSchemes", "system/fvSolution", "system/decomposeParDict", "constant/g",
@@ -104,7 +104,7 @@ def test_random_bed_is_reproducible_without_overlap_large_first() -> None:
 
 
 def test_smoke_beds_fit_and_do_not_overlap(smoke: list[Path]) -> None:
-    from harness.seeding import Bed
+    from harness.spec.seeding import Bed
 
     for folder in smoke:
         rows = (folder / "particles.data").read_text().split("Atoms\n\n", 1)[1].split()

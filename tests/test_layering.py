@@ -216,9 +216,9 @@ def cycles(graph: dict[str, set[str]]) -> list[list[str]]:
 
 
 def test_no_import_cycle_even_through_lazy_imports() -> None:
-    # harness.specs <-> harness.derived was one (a function-level import in parse_spec);
-    # the spec-file loader now sits above both (harness/spec_files.py)
+    # harness.spec.case_spec <-> harness.spec.derived was one (a function-level import in parse_spec);
+    # the spec-file loader now sits above both (harness/spec/loader.py)
     graph = import_graph()
-    assert "harness.derived" not in graph["harness.specs"]
+    assert "harness.spec.derived" not in graph["harness.spec.case_spec"]
     assert cycles(graph) == []
     assert cycles({"a": {"b"}, "b": {"c"}, "c": {"a"}, "d": {"a"}}) == [["a", "b", "c"]]

@@ -1,11 +1,11 @@
-"""harness.particle_physics against the independent references and geometry."""
+"""harness.spec.particle_physics against the independent references and geometry."""
 
 from __future__ import annotations
 
 import numpy as np
 import pytest
 
-from harness import particle_physics as pp
+from harness.spec import particle_physics as pp
 from harness.verification import references as ref
 
 

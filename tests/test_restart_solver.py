@@ -45,7 +45,7 @@ from harness.execution.run_state import gas_roots, latest_written_time, load_run
 from harness.toolchain_env import foam_environment, user_appbin
 from harness.verification import thermal
 from harness.verification.liggghts import ContactSpec, ParticleType
-from harness.particle_physics import box_lattice
+from harness.spec.particle_physics import box_lattice
 from harness.verification.verification_case import Box, VerificationCase, write_run_folder
 
 pytestmark = pytest.mark.integration

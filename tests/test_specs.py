@@ -9,8 +9,8 @@ from typing import Any, Callable
 import pytest
 import yaml
 
-from harness.spec_files import load_all_specs, parse_spec
-from harness.specs import SpecError, parse_quantity, spec_path
+from harness.spec.loader import load_all_specs, parse_spec
+from harness.spec.case_spec import SpecError, parse_quantity, spec_path
 
 MULLER = spec_path("muller")
 
@@ -97,14 +97,14 @@ def test_load_spec_checks_folder_name(tmp_path: Path) -> None:
     d = tmp_path / "link"
     d.mkdir()
     (d / "spec.yaml").write_text(MULLER.read_text())
-    from harness.spec_files import load_spec
+    from harness.spec.loader import load_spec
 
     with pytest.raises(SpecError, match="does not match its folder"):
         load_spec(d / "spec.yaml")
 
 
 def test_invalid_yaml(tmp_path: Path) -> None:
-    from harness.spec_files import load_spec
+    from harness.spec.loader import load_spec
 
     d = tmp_path / "muller"
     d.mkdir()

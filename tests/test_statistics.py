@@ -6,7 +6,7 @@ import numpy as np
 import pytest
 from scipy import signal, stats
 
-from harness.particle_physics import lattice_points, stacked_axis
+from harness.spec.particle_physics import lattice_points, stacked_axis
 from postproc.nobm import AveragingProtocol, batch_index, mean_and_half_width, nobm
 from postproc.replicates import mean_and_ci_over_replicates, replicate_curve
 from postproc.segregation import (

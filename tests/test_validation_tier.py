@@ -12,11 +12,11 @@ from pathlib import Path
 
 import pytest
 
-from harness.derived import ResolvedRun, runs_of_tier
+from harness.spec.derived import ResolvedRun, runs_of_tier
 from harness.toolchain_env import foam_environment
 from harness.generate import generate_campaign
-from harness.spec_files import load_all_specs, parse_spec
-from harness.specs import CaseSpec, SpecError, case_names
+from harness.spec.loader import load_all_specs, parse_spec
+from harness.spec.case_spec import CaseSpec, SpecError, case_names
 
 COMPARABLE = {"smoke": False, "nightly": False, "validation": True, "release": True}
 NIGHT_S = 10 * 3600  # a night: 10 h of wall time
@@ -42,7 +42,7 @@ def test_every_tier_states_whether_it_is_comparable(specs: dict[str, CaseSpec], 
 def test_a_tier_without_the_flag_is_a_spec_error(specs: dict[str, CaseSpec]) -> None:
     import yaml
 
-    from harness.specs import spec_path
+    from harness.spec.case_spec import spec_path
 
     data = yaml.safe_load(spec_path("muller").read_text())
     del data["tiers"]["validation"]["comparable_with_experiment"]

@@ -55,8 +55,8 @@ def test_collision_duration_reference_is_the_spec_input() -> None:
     for e_pw = e_pp."""
     import math
 
-    from harness.spec_files import load_spec
-    from harness.specs import spec_path
+    from harness.spec.loader import load_spec
+    from harness.spec.case_spec import spec_path
     from harness.verification.collision import case_from_spec, reference_duration
 
     muller = case_from_spec("muller")

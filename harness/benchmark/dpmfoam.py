@@ -25,7 +25,7 @@ from pathlib import Path
 import numpy as np
 
 from harness.benchmark import muller as bed
-from harness.particle_physics import reduced_mass
+from harness.spec.particle_physics import reduced_mass
 from harness.run_folder_builder import build_run_folder
 from harness.run_folder_options import KinematicCloudOptions, RunFolderOptions
 from harness.verification.verification_case import run_folder_options

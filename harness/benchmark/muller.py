@@ -15,7 +15,7 @@ from pathlib import Path
 
 import numpy as np
 
-from harness.particle_physics import centred_axis, lattice_points, stacked_axis
+from harness.spec.particle_physics import centred_axis, lattice_points, stacked_axis
 from harness.run_folder_builder import build_run_folder
 from harness.run_folder_options import DemAloneScript, RunFolderOptions
 from harness.toolchain_env import REPO_ROOT

@@ -37,7 +37,7 @@ import numpy as np
 
 from harness.benchmark import legs
 from harness.benchmark.legs import processor_grid
-from harness.derived import BoxMonitor
+from harness.spec.derived import BoxMonitor
 
 BED_RUNS = {"muller": ("U0.9",), "goldschmidt": ("X1_0.75",)}  # case: the release run measured
 BEDS = tuple(BED_RUNS)

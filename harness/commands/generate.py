@@ -7,7 +7,7 @@ import sys
 from pathlib import Path
 
 from harness.generate import generate_campaign
-from harness.specs import REPO_ROOT, TIERS, SpecError
+from harness.spec.case_spec import REPO_ROOT, TIERS, SpecError
 
 HELP = "write the run folders (OpenFOAM case, LIGGGHTS input, run.json) of a tier"
 

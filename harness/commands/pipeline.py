@@ -7,7 +7,7 @@ import sys
 from pathlib import Path
 
 from harness.pipeline.driver import REGRESSION_MODES, SCHEDULERS, resolve, run_pipeline
-from harness.specs import TIERS
+from harness.spec.case_spec import TIERS
 
 HELP = "run or submit a campaign, wait, verify, compare, post-process, record the night, write the report"
 

@@ -17,7 +17,7 @@ from harness.execution.discover import (
 from harness.execution.integrity import CampaignStateError, check_campaign_state
 from harness.execution.local import LocalRunner, TierMismatch, prepare_manifest
 from harness.execution.run_state import RunFolderError, load_run_state
-from harness.specs import TIERS
+from harness.spec.case_spec import TIERS
 
 HELP = "run a campaign locally with mpirun (resumes an interrupted one)"
 

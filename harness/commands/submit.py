@@ -31,7 +31,7 @@ from harness.execution.time_limit import (
     time_limit_s,
     manifest_estimate_s,
 )
-from harness.specs import TIERS
+from harness.spec.case_spec import TIERS
 
 HELP = "submit a campaign to a scheduler as a job array"
 
@@ -79,9 +79,9 @@ def _dry_run(args: argparse.Namespace) -> int:
     """What --time auto would choose for the tier's runs, from the specs alone."""
     from harness.cost_calibration import CostCalibrationError, choose_cost_model
     from harness.cost_model import predicted_wall_s
-    from harness.derived import bed_of, run_work, with_cost
+    from harness.spec.derived import bed_of, run_work, with_cost
     from harness.generate import tier_runs
-    from harness.specs import SpecError
+    from harness.spec.case_spec import SpecError
 
     try:
         model = choose_cost_model(args.cost_calibration)

@@ -33,7 +33,7 @@ def generate_runs(tier: str, out: Path, case: str | None, np: int) -> list[Path]
             f"{tier} --out {out}) once the case specs have landed"
         ) from None
     try:
-        from harness.specs import SpecError  # with the generator; absent without it
+        from harness.spec.case_spec import SpecError  # with the generator; absent without it
     except ImportError:
         SpecError = ()  # type: ignore[assignment,misc]
     try:

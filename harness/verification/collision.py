@@ -1,7 +1,7 @@
 """Check 1: binary collisions with LIGGGHTS alone (no gas, no gravity).
 
 Head-on: two equal spheres collide (and one sphere hits a wall) with the contact
-lines of RUN_FOLDER.md (harness.contact_lines) at dt = collision_time/dem_substeps.
+lines of RUN_FOLDER.md (harness.spec.contact_lines) at dt = collision_time/dem_substeps.
 The distance is printed every step; the contact starts and ends where the overlap
 crosses zero (linear interpolation between steps, exact while the particles fly
 free), and the restitution is the ratio of separation to approach normal velocity.
@@ -25,8 +25,8 @@ from pathlib import Path
 
 import numpy as np
 
-from harness.spec_files import load_spec
-from harness.specs import cases_dir_from_env, spec_path
+from harness.spec.loader import load_spec
+from harness.spec.case_spec import cases_dir_from_env, spec_path
 from harness.verification import references as ref
 from harness.verification.liggghts import ContactSpec, ParticleType, material_block, run_liggghts, wall_fix
 from harness.verification.result import CheckResult, compare

@@ -20,7 +20,7 @@ import numpy as np
 
 from harness.verification.liggghts import ContactSpec, ParticleType
 from harness.verification.result import CheckResult, compare, not_run
-from harness.particle_physics import box_lattice
+from harness.spec.particle_physics import box_lattice
 from harness.verification.verification_case import Box, VerificationCase, write_run_folder
 from harness.verification.solver import SolverFailed, SolverMissing, read_monitor, run_case
 

@@ -31,7 +31,7 @@ import numpy as np
 from harness.verification import references as ref
 from harness.verification.liggghts import ContactSpec, ParticleType
 from harness.verification.result import CheckResult, compare, not_run
-from harness.particle_physics import count_for_solid_fraction, random_sequential_addition
+from harness.spec.particle_physics import count_for_solid_fraction, random_sequential_addition
 from harness.verification.verification_case import Box, VerificationCase, write_run_folder
 from harness.verification.solver import (
     SolverFailed, SolverMissing, patch_average_block, probes_block, read_monitor, read_function_object, run_case, time_window_mean,

@@ -1,5 +1,5 @@
 """Running the Debian `liggghts` binary on an input script, and the contact
-property block of RUN_FOLDER.md (harness.contact_lines: hooke/stiffness with
+property block of RUN_FOLDER.md (harness.spec.contact_lines: hooke/stiffness with
 relative damping, Coulomb sliding through `tangential no_history`) that both the
 DEM-only checks and the verification run-folder writer use."""
 
@@ -12,7 +12,7 @@ from pathlib import Path
 
 import numpy as np
 
-from harness import contact_lines, particle_physics
+from harness.spec import contact_lines, particle_physics
 from harness.toolchain_env import foam_environment
 
 
@@ -33,8 +33,8 @@ class ParticleType:
 @dataclass(frozen=True)
 class ContactSpec:
     """One k_n for all pairs (from the reference pair's tau_coll and e); eta_n per
-    pair from its own effective mass (harness.particle_physics, report eq. 2);
-    Coulomb friction mu (harness.contact_lines)."""
+    pair from its own effective mass (harness.spec.particle_physics, report eq. 2);
+    Coulomb friction mu (harness.spec.contact_lines)."""
 
     k_n: float
     restitution_pp: float
@@ -55,7 +55,7 @@ class ContactSpec:
 
 
 def wall_fix(fix_id: str, wall_type: int, primitive: str) -> str:
-    """A granular wall plane (harness.contact_lines.wall_fix)."""
+    """A granular wall plane (harness.spec.contact_lines.wall_fix)."""
     return contact_lines.wall_fix(fix_id, wall_type, primitive)
 
 

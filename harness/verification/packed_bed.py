@@ -25,7 +25,7 @@ from pathlib import Path
 
 import numpy as np
 
-from harness.particle_physics import cell_lattice
+from harness.spec.particle_physics import cell_lattice
 from harness.verification import references as ref
 from harness.verification.liggghts import ContactSpec, ParticleType
 from harness.verification.result import CheckResult, compare, not_run

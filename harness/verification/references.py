@@ -1,6 +1,6 @@
 """Analytic references for the verification checks (pure functions, SI units).
 
-Separate from harness.particle_physics on purpose: the run-folder writers take the
+Separate from harness.spec.particle_physics on purpose: the run-folder writers take the
 contact law from there, and the checks compare the solvers' collisions with what is
 derived here again from the equations (its own effective mass, k_n and eta_n, and
 the restitution and duration that follow from them). A mistake in the writers' copy

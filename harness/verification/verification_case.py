@@ -18,7 +18,7 @@ from harness.run_folder_builder import build_run_folder
 from harness.run_folder_options import (BoxMesh, DemOptions, GasOptions, MonitorOption, RunFolderOptions,
                                         SolverTolerances, ThermalOptions, TimeControl)
 from harness.run_folder_schema import RUN_SCHEMA, Commands, ParticleTypeEntry, RunManifest
-from harness.seeding import Bed
+from harness.spec.seeding import Bed
 from harness.verification.liggghts import ContactSpec, ParticleType, contact_matrices
 
 @dataclass(frozen=True)

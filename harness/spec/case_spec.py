@@ -20,10 +20,10 @@ from typing import Annotated, Any, Literal
 import yaml
 from pydantic import BaseModel, BeforeValidator, ConfigDict, Field, ValidationError, field_validator, model_validator
 
-from harness.coupling_models import ADSORPTION_MODELS, DRAG_MODELS, HEAT_TRANSFER_MODELS, SOLVERS
+from harness.spec.coupling_models import ADSORPTION_MODELS, DRAG_MODELS, HEAT_TRANSFER_MODELS, SOLVERS
 from postproc.monitor_types import BOX_ROW_MONITORS, FIELD_MONITORS, MONITOR_TYPES
 
-REPO_ROOT = Path(__file__).resolve().parent.parent
+REPO_ROOT = Path(__file__).resolve().parents[2]
 CASES_DIR = REPO_ROOT / "cases"
 
 
@@ -189,7 +189,7 @@ class Gas(_Model):
     density: Density | None = None  # incompressible cases; ideal gas: from p, W, T
     viscosity: Viscosity
     model: Literal["incompressible", "idealGas"]
-    drag_model: Literal[DRAG_MODELS]  # harness/coupling_models.py
+    drag_model: Literal[DRAG_MODELS]  # harness/spec/coupling_models.py
     thermal: Thermal | None = None
     species: Species | None = None
 
@@ -227,7 +227,7 @@ class Contact(_Model):
     collision_time: PositiveTime
     reference_pair: tuple[int, int]  # k_n is set so this pair has collision_time (eq. 2)
     # the report's k_t / k_n and eta_t / eta_n: kept for the record, unused by the
-    # Coulomb sliding law (harness/contact_lines.py) and not written to in.liggghts
+    # Coulomb sliding law (harness/spec/contact_lines.py) and not written to in.liggghts
     tangential_stiffness_ratio: Annotated[float, Field(gt=0)]  # k_t / k_n
     tangential_damping_ratio: Annotated[float, Field(ge=0)]  # eta_t / eta_n
     dem_substeps: Annotated[int, Field(gt=0)]  # dt_DEM = collision_time / dem_substeps
@@ -270,7 +270,7 @@ class LatticeBed(_Model):
 
     With `count` (the report's model count) the sites are filled layer by layer from
     the bottom and the filling stops at `count`: full layers, then one partly filled
-    layer whose sites are spread evenly over it (harness/particle_physics.py). Without it every
+    layer whose sites are spread evenly over it (harness/spec/particle_physics.py). Without it every
     site is kept. A tier that reduces the bed (width, depth or height) keeps every
     site of its reduced bed."""
 
@@ -489,7 +489,7 @@ def validate_spec(data: Any, file: Path | str) -> CaseSpec:
     """Validate a spec mapping against the models; raise SpecError for the first problem.
 
     The checks that need resolved runs (bed and monitors inside the domain, per tier)
-    are harness/spec_files.py's: it loads spec files and runs both.
+    are harness/spec/loader.py's: it loads spec files and runs both.
     """
     if not isinstance(data, dict):
         raise SpecError(file, "(top level)", "the spec must be a mapping")

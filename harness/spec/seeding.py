@@ -4,7 +4,7 @@ Lattice beds place one or eight particles per cell of the report's cubic mesh,
 layer by layer from the bottom up to the report's particle count when the spec gives
 one; random beds place spheres one by one at uniformly drawn positions, rejecting
 overlaps, largest type first (Goldschmidt, report ch. 5), reproducibly from the seed.
-The placement itself is harness.particle_physics; this module makes a Bed of it.
+The placement itself is harness.spec.particle_physics; this module makes a Bed of it.
 """
 
 from __future__ import annotations
@@ -15,7 +15,7 @@ from pathlib import Path
 
 import numpy as np
 
-from harness.particle_physics import layered_lattice, random_sequential_addition
+from harness.spec.particle_physics import layered_lattice, random_sequential_addition
 
 
 @dataclass(frozen=True)
@@ -36,7 +36,7 @@ def lattice_bed(
     xs: np.ndarray, ys: np.ndarray, zs: np.ndarray, diameter: float, density: float, type_id: int = 1,
     count: int | None = None,
 ) -> Bed:
-    """The axis sites in layers, up to `count` (harness.particle_physics.layered_lattice)."""
+    """The axis sites in layers, up to `count` (harness.spec.particle_physics.layered_lattice)."""
     pos = layered_lattice(xs, ys, zs, count)
     n = len(pos)
     return Bed(pos, np.full(n, diameter), np.full(n, density), np.full(n, type_id, dtype=int))
@@ -51,7 +51,7 @@ def random_bed(
     max_attempts_per_particle: int = 2000,
 ) -> Bed:
     """Random sequential addition without overlaps in [0, Lx] x [0, Ly] x [0, Lz],
-    largest type first (harness.particle_physics.random_sequential_addition)."""
+    largest type first (harness.spec.particle_physics.random_sequential_addition)."""
     pos, index = random_sequential_addition(box, counts, diameters, seed, max_attempts_per_particle)
     return Bed(pos, np.asarray(diameters, dtype=float)[index], np.asarray(densities, dtype=float)[index], index + 1)
 
@@ -75,7 +75,7 @@ def particles_data(bed: Bed, box: tuple[float, float, float], n_atom_types: int)
     includes the wall material type, which holds no atoms."""
     Lx, Ly, Lz = box
     lines = [
-        "LIGGGHTS data file written by harness generate (harness/seeding.py)",
+        "LIGGGHTS data file written by harness generate (harness/spec/seeding.py)",
         "",
         f"{bed.count} atoms",
         f"{n_atom_types} atom types",

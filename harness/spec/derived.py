@@ -15,8 +15,8 @@ import numpy as np
 
 from harness.cost_model import (FALLBACK, BedState, CostCoefficients, Work, courant_limit, gas_steps,
                                 predicted_core_s)
-from harness.particle_physics import lattice_axis, normal_stiffness, pair_damping, particle_mass, reduced_mass, sphere_volume
-from harness.specs import TIERS, CaseSpec, LatticeBed, RandomBed, SpecError, Tier, is_close
+from harness.spec.particle_physics import lattice_axis, normal_stiffness, pair_damping, particle_mass, reduced_mass, sphere_volume
+from harness.spec.case_spec import TIERS, CaseSpec, LatticeBed, RandomBed, SpecError, Tier, is_close
 from postproc.monitor_types import BOX_ROW_MONITORS
 
 MAX_COURANT = 0.9  # report ch. 2
@@ -24,7 +24,7 @@ MIN_CFD_STEPS = 60  # maxDeltaT <= end_time / this, so every run has >= 50 CFD s
 DEFAULT_MAX_DELTA_T = 1e-3
 
 
-# --- contact (report eq. 2, harness.particle_physics) ------------------------------------
+# --- contact (report eq. 2, harness.spec.particle_physics) ------------------------------------
 
 
 @dataclass(frozen=True)

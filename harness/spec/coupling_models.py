@@ -1,6 +1,6 @@
 """Names of the coupling's run-time selectable models (coupling/README.md, "Library
 classes" and "How to add a drag law"): the one list of each that the spec validation
-(harness.specs), the run-folder writers and the tests read. Each name is the C++
+(harness.spec.case_spec), the run-folder writers and the tests read. Each name is the C++
 class's TypeName; tests/test_extension_points.py holds these lists to coupling/src.
 """
 

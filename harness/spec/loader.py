@@ -1,8 +1,8 @@
-"""Case spec files -> validated :class:`~harness.specs.CaseSpec` whose every run resolves.
+"""Case spec files -> validated :class:`~harness.spec.case_spec.CaseSpec` whose every run resolves.
 
-A spec is accepted only when the models accept it (harness/specs.py) and every run of
-every tier resolves (harness/derived.py: the bed and the monitors fit the domain).
-The loader sits above both so that specs.py imports nothing of derived.py, which
+A spec is accepted only when the models accept it (harness/spec/case_spec.py) and every run of
+every tier resolves (harness/spec/derived.py: the bed and the monitors fit the domain).
+The loader sits above both so that case_spec.py imports nothing of derived.py, which
 builds on the models: the import graph has no cycle (tests/test_layering.py).
 """
 
@@ -13,8 +13,8 @@ from typing import Any
 
 import yaml
 
-from harness.derived import check_case
-from harness.specs import CaseSpec, SpecError, case_names, cases_dir_from_env, spec_path, validate_spec
+from harness.spec.derived import check_case
+from harness.spec.case_spec import CaseSpec, SpecError, case_names, cases_dir_from_env, spec_path, validate_spec
 
 
 def parse_spec(data: Any, file: Path | str) -> CaseSpec:
@@ -45,6 +45,6 @@ def load_spec(path: Path) -> CaseSpec:
 
 def load_all_specs(cases_dir: Path | None = None) -> dict[str, CaseSpec]:
     """Every case's spec (each folder with a spec.yaml), validated, in the report's
-    chapter order (harness.specs.case_names)."""
+    chapter order (harness.spec.case_spec.case_names)."""
     root = cases_dir or cases_dir_from_env()
     return {name: load_spec(spec_path(name, root)) for name in case_names(root)}
