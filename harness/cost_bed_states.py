@@ -34,7 +34,7 @@ from pathlib import Path
 from harness.cost_model import BedState, CostCoefficients, Work, core_seconds, velocity_factor
 from harness.cost_workloads import count_contact_pairs, counting_folder, shortened
 from harness.spec.derived import MAX_COURANT, ResolvedRun, first_delta_t, jet_speed, velocity_reached
-from harness.generate import tier_runs
+from harness.run_folder.generate import tier_runs
 from harness.run_folder_schema import read_run_manifest
 
 MAX_SAMPLES = 8

@@ -13,7 +13,7 @@ from harness.benchmark.legs import LegResult, processor_grid
 from harness.benchmark.scaling import CORRECTNESS_ONLY, format_table, same_bed, scaling_row
 from harness.commands.bench import _rank_counts
 from harness.spec.derived import runs_of_tier
-from harness.generate import decomposition
+from harness.run_folder.generate import decomposition
 from harness.spec.loader import load_spec
 from harness.spec.case_spec import spec_path
 

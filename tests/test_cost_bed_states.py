@@ -13,7 +13,7 @@ from harness.cost_calibration import CostCalibration, read_calibration, write_ca
 from harness.cost_model import FALLBACK, Work, core_seconds, gas_steps
 from harness.cost_workloads import count_contact_pairs, measure_workload, shortened
 from harness.spec.derived import first_delta_t
-from harness.generate import tier_runs
+from harness.run_folder.generate import tier_runs
 
 
 def _files(folder: Path) -> dict[str, float]:

@@ -205,7 +205,7 @@ def test_bed_state_lookup_same_run_then_condition_closest_length() -> None:
 
 def test_measured_bed_state_prices_the_pairs_and_the_gas_step() -> None:
     from harness.spec.derived import estimated_cfd_steps, run_work
-    from harness.generate import tier_runs
+    from harness.run_folder.generate import tier_runs
 
     (r,) = [r for _, r in tier_runs("nightly", "patil") if r.run_id == "M75_U1.20"]
     packing = run_work(r, 1, TRUE)
@@ -260,7 +260,7 @@ def test_dem_work_factor_is_the_dem_share_over_the_model_and_cancels_the_load() 
     from harness.cost_bed_states import dem_work_factor
     from harness.spec.derived import run_work
     from harness.cost_model import core_seconds
-    from harness.generate import tier_runs
+    from harness.run_folder.generate import tier_runs
 
     (r,) = [r for _, r in tier_runs("nightly", "link") if r.run_id == "B2"]
     steps = {"np": 1, "n_dem_steps": 1.1e6, "n_gas_steps": 9000.0}
@@ -277,7 +277,7 @@ def test_dem_work_factor_is_the_dem_share_over_the_model_and_cancels_the_load() 
 
 def test_a_bed_state_without_dem_work_factor_prices_it_as_one() -> None:
     from harness.spec.derived import run_work
-    from harness.generate import tier_runs
+    from harness.run_folder.generate import tier_runs
 
     (r,) = [r for _, r in tier_runs("validation", "muller") if r.run_id == "U0.9"]
     unmeasured = BedState(contact_pairs_per_particle=0.05, courant_velocity_factor=3.9, dem_work_factor=None,

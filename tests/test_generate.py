@@ -16,7 +16,7 @@ import pytest
 import yaml
 
 from harness.toolchain_env import foam_environment
-from harness.generate import generate_campaign, initial_bed, tier_runs, write_run_folder
+from harness.run_folder.generate import generate_campaign, initial_bed, tier_runs, write_run_folder
 from harness.spec.particle_physics import even_layer_sites
 from harness.spec.seeding import lattice_bed, min_gap, random_bed
 from harness.spec.loader import load_all_specs

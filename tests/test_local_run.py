@@ -179,7 +179,7 @@ def test_commands_that_cannot_start_or_prepare_that_fails(tmp_path: Path) -> Non
 def test_an_empty_campaign_is_generated_first(tmp_path: Path) -> None:
     import importlib.util
 
-    if importlib.util.find_spec("harness.generate") is None:
+    if importlib.util.find_spec("harness.run_folder.generate") is None:
         from harness.execution.discover import GenerateUnavailable, campaign_runs
 
         with pytest.raises(GenerateUnavailable, match="generate_campaign"):

@@ -10,7 +10,7 @@ from pathlib import Path
 import pytest
 from PyFoam.RunDictionary.ParsedParameterFile import ParsedParameterFile
 
-from harness.generate import initial_bed, tier_runs, write_run_folder
+from harness.run_folder.generate import initial_bed, tier_runs, write_run_folder
 from harness.run_folder_schema import RunManifest, parse_run_manifest, read_run_manifest
 from harness.verification import thermal
 from harness.verification.verification_case import write_run_folder as write_verification_folder

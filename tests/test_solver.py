@@ -14,7 +14,7 @@ import numpy as np
 import pytest
 
 from fixtures.solver_case import SolverCase, write_case
-from harness.run_folder_options import MonitorOption
+from harness.run_folder.options import MonitorOption
 from fixtures.solver_run import prepare_and_solve, read_csv, read_internal_scalar_field
 
 pytestmark = pytest.mark.integration

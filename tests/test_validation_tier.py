@@ -14,7 +14,7 @@ import pytest
 
 from harness.spec.derived import ResolvedRun, runs_of_tier
 from harness.toolchain_env import foam_environment
-from harness.generate import generate_campaign
+from harness.run_folder.generate import generate_campaign
 from harness.spec.loader import load_all_specs, parse_spec
 from harness.spec.case_spec import CaseSpec, SpecError, case_names
 

@@ -13,7 +13,7 @@ that DPMFoam's collision sub-step equals tau_coll/32 when its worst-case relativ
 speed (2 max|U_p|) is 1 m/s.
 
 These values are the builder's ``cloud`` options (dpmfoam_options); the one run-folder
-builder writes the folder, DPMFoam's files through harness/dpmfoam_files.py.
+builder writes the folder, DPMFoam's files through harness/run_folder/dpmfoam_files.py.
 """
 
 from __future__ import annotations
@@ -26,8 +26,8 @@ import numpy as np
 
 from harness.benchmark import muller as bed
 from harness.spec.particle_physics import reduced_mass
-from harness.run_folder_builder import build_run_folder
-from harness.run_folder_options import KinematicCloudOptions, RunFolderOptions
+from harness.run_folder.builder import build_run_folder
+from harness.run_folder.options import KinematicCloudOptions, RunFolderOptions
 from harness.verification.verification_case import run_folder_options
 
 POISSON = 0.35

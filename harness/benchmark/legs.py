@@ -24,8 +24,8 @@ from harness.benchmark.dpmfoam import write_dpmfoam_case
 from harness.run_folder_schema import read_run_manifest
 from harness.toolchain_env import foam_environment
 from harness.verification.liggghts import run_liggghts
-from harness.run_folder_builder import build_run_folder
-from harness.run_folder_options import DemAloneScript, RunFolderOptions
+from harness.run_folder.builder import build_run_folder
+from harness.run_folder.options import DemAloneScript, RunFolderOptions
 from harness.verification.verification_case import run_folder_options, write_run_folder
 from harness.verification.solver import _run_logged, solver_path
 
@@ -33,7 +33,7 @@ from harness.verification.solver import _run_logged, solver_path
 def processor_grid(np_: int, nx: int, nz: int) -> tuple[int, int, int]:
     """(px, 1, pz) with px | nx and pz | nz, px as large as possible: beds sit at the
     bottom, so the split is across the width first, then the depth (the rule of
-    harness.generate.decomposition)."""
+    harness.run_folder.generate.decomposition)."""
     for px in range(min(np_, nx), 0, -1):
         if np_ % px == 0 and nx % px == 0 and nz % (np_ // px) == 0:
             return px, 1, np_ // px

@@ -62,7 +62,7 @@ def case_bed(case: str, run_prefix: str, sim_time: float, log: Callable[[str], N
     generate --tier release` writes it (its bed, mesh, inlet and grid rule), ended at
     sim_time; only the typeHeights monitor is kept, sampled HEIGHT_SAMPLES times. The
     release write interval (1 s) is left: no field write in a few ms."""
-    from harness.generate import decomposition, initial_bed, tier_runs, write_run_folder
+    from harness.run_folder.generate import decomposition, initial_bed, tier_runs, write_run_folder
 
     spec_file, run = next((p, r) for p, r in tier_runs("release", case) if r.run_id.startswith(run_prefix))
     heights = BoxMonitor(name="typeHeights", type="particleTypeHeight", quantity="mean_height",

@@ -10,7 +10,7 @@ from pathlib import Path
 from harness.cost_calibration import CostCalibrationError, choose_cost_model
 from harness.cost_model import core_seconds, predicted_wall_s
 from harness.spec.derived import bed_of, run_summary, run_work, with_cost
-from harness.generate import tier_runs
+from harness.run_folder.generate import tier_runs
 from harness.spec.case_spec import TIERS, SpecError
 
 HELP = "list the runs of a tier"

@@ -6,7 +6,7 @@ import argparse
 import sys
 from pathlib import Path
 
-from harness.generate import generate_campaign
+from harness.run_folder.generate import generate_campaign
 from harness.spec.case_spec import REPO_ROOT, TIERS, SpecError
 
 HELP = "write the run folders (OpenFOAM case, LIGGGHTS input, run.json) of a tier"

@@ -80,7 +80,7 @@ def _dry_run(args: argparse.Namespace) -> int:
     from harness.cost_calibration import CostCalibrationError, choose_cost_model
     from harness.cost_model import predicted_wall_s
     from harness.spec.derived import bed_of, run_work, with_cost
-    from harness.generate import tier_runs
+    from harness.run_folder.generate import tier_runs
     from harness.spec.case_spec import SpecError
 
     try:

@@ -9,7 +9,7 @@ from harness.execution.run_state import find_run_folders, load_run_spec
 
 
 class GenerateUnavailable(RuntimeError):
-    """`harness.generate.generate_campaign` (the case-spec issue) is not there yet."""
+    """`harness.run_folder.generate.generate_campaign` (the case-spec issue) is not there yet."""
 
 
 class CampaignSpecError(ValueError):
@@ -24,11 +24,11 @@ def generate_runs(tier: str, out: Path, case: str | None, np: int) -> list[Path]
     """Write the campaign's run folders with the generator, imported only when
     needed so that running an existing campaign does not depend on it."""
     try:
-        generate = importlib.import_module("harness.generate")
+        generate = importlib.import_module("harness.run_folder.generate")
         generate_campaign = generate.generate_campaign
     except (ImportError, AttributeError) as err:
         raise GenerateUnavailable(
-            f"{out} has no run folders and harness.generate.generate_campaign is not "
+            f"{out} has no run folders and harness.run_folder.generate.generate_campaign is not "
             f"available ({err}); generate the campaign first (harness generate --tier "
             f"{tier} --out {out}) once the case specs have landed"
         ) from None

@@ -384,7 +384,7 @@ def resolve_run(spec: CaseSpec, tier_name: str, run_index: int, seed_index: int 
 
 
 def first_delta_t(r: ResolvedRun) -> float:
-    """controlDict deltaT (harness/foamcase.py): one gas step of 32 DEM steps at most."""
+    """controlDict deltaT (harness/run_folder/foamcase.py): one gas step of 32 DEM steps at most."""
     return min(r.max_delta_t, 32 * r.contact.dem_timestep)
 
 

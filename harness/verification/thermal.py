@@ -26,7 +26,7 @@ import numpy as np
 import pandas as pd
 from scipy.integrate import solve_ivp
 
-from harness.run_folder_options import SpeciesField, ThermalOptions
+from harness.run_folder.options import SpeciesField, ThermalOptions
 from harness.verification.liggghts import ContactSpec, ParticleType
 from harness.verification.result import CheckResult, compare, not_run
 from harness.verification.verification_case import Box, VerificationCase, write_run_folder

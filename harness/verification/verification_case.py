@@ -3,7 +3,7 @@
 A verification case is a box, a uniform inlet (velocity table), particles given as
 arrays, optionally frozen, monitors and OpenFOAM function objects (pressure probes,
 patch averages) for the pressure readings, and for the thermal checks an ideal gas.
-It is turned into the run-folder builder's options (harness/run_folder_options.py)
+It is turned into the run-folder builder's options (harness/run_folder/options.py)
 and written by the same builder as the validation runs.
 """
 
@@ -14,8 +14,8 @@ from pathlib import Path
 
 import numpy as np
 
-from harness.run_folder_builder import build_run_folder
-from harness.run_folder_options import (BoxMesh, DemOptions, GasOptions, MonitorOption, RunFolderOptions,
+from harness.run_folder.builder import build_run_folder
+from harness.run_folder.options import (BoxMesh, DemOptions, GasOptions, MonitorOption, RunFolderOptions,
                                         SolverTolerances, ThermalOptions, TimeControl)
 from harness.run_folder_schema import RUN_SCHEMA, Commands, ParticleTypeEntry, RunManifest
 from harness.spec.seeding import Bed

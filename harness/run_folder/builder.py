@@ -1,5 +1,5 @@
 """The one run-folder builder (harness/RUN_FOLDER.md): explicit options
-(harness/run_folder_options.py) -> system/, constant/, 0/, in.liggghts,
+(harness/run_folder/options.py) -> system/, constant/, 0/, in.liggghts,
 particles.data and run.json.
 
 ``harness generate``, the verification checks, the bench (its coupled, DEM-alone,
@@ -16,9 +16,9 @@ import shutil
 import tempfile
 from pathlib import Path
 
-from harness.foamcase import write_foam_case
-from harness.liggghts_input import dem_alone_script, liggghts_script
-from harness.run_folder_options import RunFolderOptions
+from harness.run_folder.foamcase import write_foam_case
+from harness.run_folder.liggghts_input import dem_alone_script, liggghts_script
+from harness.run_folder.options import RunFolderOptions
 from harness.run_folder_schema import write_run_manifest
 from harness.spec.seeding import write_particles_data
 

@@ -1,5 +1,5 @@
 """The OpenFOAM half of a run folder (system/, constant/, 0/), written with PyFoam from the
-builder's options (harness/run_folder_options.py; form: RUN_FOLDER.md)."""
+builder's options (harness/run_folder/options.py; form: RUN_FOLDER.md)."""
 
 from __future__ import annotations
 
@@ -18,8 +18,8 @@ from PyFoam.RunDictionary.ParsedParameterFile import ParsedParameterFile  # noqa
 from PyFoam.RunDictionary.ParsedParameterFile import FoamStringParser  # noqa: E402
 
 from harness.spec.derived import MAX_COURANT
-from harness.dpmfoam_files import write_dpmfoam_files
-from harness.run_folder_options import BoxMesh, DemOptions, GasOptions, RunFolderOptions, Schedule, SolverTolerances, ThermalOptions
+from harness.run_folder.dpmfoam_files import write_dpmfoam_files
+from harness.run_folder.options import BoxMesh, DemOptions, GasOptions, RunFolderOptions, Schedule, SolverTolerances, ThermalOptions
 
 
 def _dict(**items: Any) -> DictProxy:

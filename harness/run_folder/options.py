@@ -1,5 +1,5 @@
 """What goes into a run folder, said explicitly (harness/RUN_FOLDER.md): the options of
-the one run-folder builder (harness/run_folder_builder.py).
+the one run-folder builder (harness/run_folder/builder.py).
 
 Every writer of run folders (``harness generate``, the verification checks, the
 bench, the solver test fixture) fills these in and hands them to the builder; no

@@ -1,8 +1,8 @@
 """Specs -> run folders (harness/RUN_FOLDER.md).
 
 Everything is validated and resolved before the first file is written; each run is
-turned into the run-folder builder's explicit options (harness/run_folder_options.py)
-and written by the builder (harness/run_folder_builder.py), which writes it whole in a
+turned into the run-folder builder's explicit options (harness/run_folder/options.py)
+and written by the builder (harness/run_folder/builder.py), which writes it whole in a
 hidden temporary sibling and renames it into place.
 """
 
@@ -16,8 +16,8 @@ from harness.cost_model import FALLBACK, predicted_core_s, predicted_wall_s
 from harness.spec.derived import ResolvedRun, ideal_gas_density, run_work, runs_of_tier
 from harness.progress import iterate
 from harness.run_folder_schema import RUN_SCHEMA, RunManifest, write_run_manifest
-from harness.run_folder_builder import build_run_folder
-from harness.run_folder_options import (BoxMesh, DemOptions, GasOptions, MonitorOption, RunFolderOptions, SpeciesField,
+from harness.run_folder.builder import build_run_folder
+from harness.run_folder.options import (BoxMesh, DemOptions, GasOptions, MonitorOption, RunFolderOptions, SpeciesField,
                                         ThermalOptions, TimeControl)
 from harness.spec.seeding import Bed, lattice_bed, random_bed
 from harness.spec.loader import load_all_specs, load_spec

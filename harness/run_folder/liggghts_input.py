@@ -1,10 +1,10 @@
 """The run folder's `in.liggghts` (form fixed by harness/RUN_FOLDER.md), from the
-builder's options (harness/run_folder_options.py)."""
+builder's options (harness/run_folder/options.py)."""
 
 from __future__ import annotations
 
 from harness.spec import contact_lines
-from harness.run_folder_options import DemAloneScript, DemOptions, RunFolderOptions
+from harness.run_folder.options import DemAloneScript, DemOptions, RunFolderOptions
 
 
 def liggghts_script(o: RunFolderOptions, dem: DemOptions) -> str:

@@ -1,8 +1,8 @@
 """The files of OpenFOAM's DPMFoam in a run folder of the bench's DPMFoam leg, from the
-builder's options (harness/run_folder_options.py, ``cloud``): its own fvSchemes,
+builder's options (harness/run_folder/options.py, ``cloud``): its own fvSchemes,
 fvSolution, transportProperties and turbulenceProperties.air, 0/U.air and 0/p, and
 the particles (kinematicCloudProperties, kinematicCloudPositions). The mesh,
-controlDict, decomposeParDict and g are the coupled runs' (harness/foamcase.py).
+controlDict, decomposeParDict and g are the coupled runs' (harness/run_folder/foamcase.py).
 
 DPMFoam's dictionaries are written as text: its cloud dictionary holds bare keywords
 (``gravity;``) and lists of patch dictionaries, and the positions file is a bare
@@ -13,7 +13,7 @@ from __future__ import annotations
 
 from pathlib import Path
 
-from harness.run_folder_options import KinematicCloudOptions, RunFolderOptions, SolverTolerances
+from harness.run_folder.options import KinematicCloudOptions, RunFolderOptions, SolverTolerances
 
 
 def _header(cls: str, obj: str) -> str:
