@@ -87,12 +87,12 @@ class EstimatedSteps(BaseModel):
     gas: int = Field(ge=0)
     # mean particle-particle contact pairs priced (a measured bed state); None: the packing estimate
     contact_pairs: float | None = Field(None, ge=0)
-    # the measured bed's DEM work per step over the model's (harness/cost_model.BedState)
+    # the measured bed's DEM work per step over the model's (harness.cost.model.BedState)
     dem_work_factor: float | None = Field(None, gt=0)
 
 
 class CostModelEntry(BaseModel):
-    """Which cost calibration priced the run (harness/cost_calibration.py); ``calibration``
+    """Which cost calibration priced the run (harness/cost/calibration_file.py); ``calibration``
     None: the documented fallback figures."""
 
     model_config = ConfigDict(extra="forbid")

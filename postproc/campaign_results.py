@@ -38,7 +38,7 @@ def read_campaign_manifest(campaign_dir: Path) -> dict[str, Any]:
 
 
 def read_calibration(campaign_dir: Path) -> dict[str, Any] | None:
-    """calibration.json of the campaign (harness/calibration.py), carried into
+    """calibration.json of the campaign (harness/cost/machine_calibration.py), carried into
     results.json so that a committed baseline keeps the yardstick of its machine."""
     path = Path(campaign_dir) / "calibration.json"
     if not path.is_file():

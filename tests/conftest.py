@@ -19,7 +19,7 @@ def artifacts_dir() -> Path:
 
 @pytest.fixture(autouse=True, scope="session")
 def _without_this_machines_cost_calibration(tmp_path_factory: pytest.TempPathFactory):  # type: ignore[no-untyped-def]
-    """Every test prices runs as a fresh machine does (harness/cost_calibration.py: no
+    """Every test prices runs as a fresh machine does (harness/cost/calibration_file.py: no
     default file, the documented fallback) unless it names a calibration itself, so the
     suite does not depend on whatever `harness calibrate` last wrote on this machine."""
     patch = pytest.MonkeyPatch()

@@ -1,4 +1,4 @@
-"""Measured bed states (harness/cost_bed_states.py) on a real coupled run: the contact
+"""Measured bed states (harness/cost/bed_states.py) on a real coupled run: the contact
 pairs are LIGGGHTS's count, time-averaged, and the campaign folder is left as it was."""
 
 from __future__ import annotations
@@ -8,10 +8,10 @@ from pathlib import Path
 
 import pytest
 
-from harness.cost_bed_states import measure_campaign, restart_times, time_mean
-from harness.cost_calibration import CostCalibration, read_calibration, write_calibration
-from harness.cost_model import FALLBACK, Work, core_seconds, gas_steps
-from harness.cost_workloads import count_contact_pairs, measure_workload, shortened
+from harness.cost.bed_states import measure_campaign, restart_times, time_mean
+from harness.cost.calibration_file import CostCalibration, read_calibration, write_calibration
+from harness.cost.model import FALLBACK, Work, core_seconds, gas_steps
+from harness.cost.workloads import count_contact_pairs, measure_workload, shortened
 from harness.spec.derived import first_delta_t
 from harness.run_folder.generate import tier_runs
 

@@ -1,5 +1,5 @@
-"""Unit tests of the cost model (harness/cost_model.py) and its calibration file
-(harness/cost_calibration.py) on synthetic timing splits: pure functions, no solver."""
+"""Unit tests of the cost model (harness/cost/model.py) and its calibration file
+(harness/cost/calibration_file.py) on synthetic timing splits: pure functions, no solver."""
 
 from __future__ import annotations
 
@@ -10,8 +10,8 @@ from pathlib import Path
 
 import pytest
 
-from harness.cost_calibration import CostCalibration, CostCalibrationError, choose_cost_model, read_calibration, write_calibration
-from harness.cost_model import (FALLBACK, BedState, CostCoefficients, MeasuredWorkload, Work, courant_factor, fit, gas_steps,
+from harness.cost.calibration_file import CostCalibration, CostCalibrationError, choose_cost_model, read_calibration, write_calibration
+from harness.cost.model import (FALLBACK, BedState, CostCoefficients, MeasuredWorkload, Work, courant_factor, fit, gas_steps,
                                 bed_state_for, predicted_core_s, predicted_wall_s)
 
 TRUE = CostCoefficients(
@@ -223,7 +223,7 @@ def test_measured_bed_state_prices_the_pairs_and_the_gas_step() -> None:
 
 
 def test_velocity_factor_inverts_the_gas_steps() -> None:
-    from harness.cost_model import velocity_factor
+    from harness.cost.model import velocity_factor
 
     steps = gas_steps(0.75, 1e-5, 0.9 * 1e-3 / (2.2 * 1.34))
     assert velocity_factor(steps, 0.75, 1e-5, 5e-4, 1e-3, 1.34, 0.0, 0.9) == pytest.approx(2.2, rel=1e-3)
@@ -231,7 +231,7 @@ def test_velocity_factor_inverts_the_gas_steps() -> None:
 
 
 def test_time_mean_of_contact_counts() -> None:
-    from harness.cost_bed_states import evenly_spread, time_mean
+    from harness.cost.bed_states import evenly_spread, time_mean
 
     # 0 -> 100 linearly over [0, 1], then 100 held to 2: (50 + 100) / 2
     assert time_mean([(0.0, 0.0), (1.0, 100.0)], 2.0) == pytest.approx(75.0)
@@ -257,9 +257,9 @@ def test_bed_states_round_trip_and_say_where_they_came_from(tmp_path: Path, caps
 def test_dem_work_factor_is_the_dem_share_over_the_model_and_cancels_the_load() -> None:
     from dataclasses import replace
 
-    from harness.cost_bed_states import dem_work_factor
+    from harness.cost.bed_states import dem_work_factor
     from harness.spec.derived import run_work
-    from harness.cost_model import core_seconds
+    from harness.cost.model import core_seconds
     from harness.run_folder.generate import tier_runs
 
     (r,) = [r for _, r in tier_runs("nightly", "link") if r.run_id == "B2"]

@@ -191,7 +191,7 @@ def test_tiers(specs: dict[str, CaseSpec]) -> None:
 
 def test_nightly_tier_fits_two_hours_on_two_cores(specs: dict[str, CaseSpec]) -> None:
     """README.md, "Tiers": the whole nightly tier fits 2 hours on 2 cores (by the
-    fallback figures of the cost model, harness/cost_model.FALLBACK, so that the budget
+    fallback figures of the cost model, harness.cost.model.FALLBACK, so that the budget
     does not depend on the machine running the test; README "Cost model")."""
     nightly_cost = sum(r.estimated_cost_s for s in specs.values() for r in runs_of_tier(s, "nightly"))
     assert nightly_cost / 2 < 2 * 3600

@@ -118,8 +118,8 @@ def test_batch_script_maps_array_index_to_run(tmp_path: Path) -> None:
                                       *str(run_dir).split(), "--campaign", str(tmp_path)]
     assert "#SBATCH --ntasks=2" in script and "--partition" not in script
     # Each task first times the node's calibration (a failure does not stop the run).
-    assert f"-m harness.calibration --campaign {tmp_path}" in script
-    assert "harness.calibration" not in batch_script(tmp_path, runs, job_name="j", ntasks=1, time_limit="00:01:00",
+    assert f"-m harness.cost.machine_calibration --campaign {tmp_path}" in script
+    assert "harness.cost.machine_calibration" not in batch_script(tmp_path, runs, job_name="j", ntasks=1, time_limit="00:01:00",
                                                      partition=None, calibrate=False)
 
 

@@ -4,7 +4,7 @@ from __future__ import annotations
 
 import pytest
 
-from harness.cost_model import FALLBACK, Work, predicted_wall_s
+from harness.cost.model import FALLBACK, Work, predicted_wall_s
 from harness.execution.time_limit import FLOOR_S, SAFETY_FACTOR, format_time_limit, manifest_estimate_s, time_limit_s
 from harness.run_folder_schema import RunManifest
 

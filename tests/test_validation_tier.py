@@ -97,7 +97,7 @@ def test_validation_averaging_is_release_shortened_in_length_only(specs: dict[st
 
 
 def test_validation_tier_fits_a_night(specs: dict[str, CaseSpec]) -> None:
-    """By the cost model's fallback figures (harness/cost_model.FALLBACK) at ideal scaling: the Muller tier on this
+    """By the cost model's fallback figures (harness.cost.model.FALLBACK) at ideal scaling: the Muller tier on this
     machine's 2 cores, every other run on one 16-core node."""
     muller = sum(r.estimated_cost_s for r in runs_of_tier(specs["muller"], "validation"))
     assert muller / 2 < NIGHT_S

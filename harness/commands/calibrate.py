@@ -10,8 +10,8 @@ import sys
 from collections.abc import Callable
 from pathlib import Path
 
-from harness.cost_calibration import CostCalibration, default_path, write_calibration
-from harness.cost_model import BedState, CostCoefficients
+from harness.cost.calibration_file import CostCalibration, default_path, write_calibration
+from harness.cost.model import BedState, CostCoefficients
 from harness.toolchain_env import REPO_ROOT
 
 HELP = "measure this machine's cost-model coefficients (short coupled runs) -> cost calibration file"
@@ -36,8 +36,8 @@ def add_arguments(parser: argparse.ArgumentParser) -> None:
 
 def run(args: argparse.Namespace) -> int:
     from harness.campaign import git_info
-    from harness.cost_model import fit
-    from harness.cost_workloads import DEFAULT_WORKLOADS, measure
+    from harness.cost.model import fit
+    from harness.cost.workloads import DEFAULT_WORKLOADS, measure
 
     def log(msg: str) -> None:
         print(msg, file=sys.stderr, flush=True)
@@ -47,18 +47,18 @@ def run(args: argparse.Namespace) -> int:
         return 2
     if args.bed_states_only:
         return _update_bed_states(out, args.bed_states_from, log)
-    from harness.calibration import measure as machine_measure
-    from harness.cost_workloads import children_cpu_s
+    from harness.cost.machine_calibration import measure as machine_measure
+    from harness.cost.workloads import children_cpu_s
 
     def machine_calibration() -> tuple[float, float]:
-        """(wall calibration_s, CPU seconds per copy): the same workload harness/calibration.py
+        """(wall calibration_s, CPU seconds per copy): the same workload harness/cost/machine_calibration.py
         times for every campaign; its CPU time does not depend on the load."""
         cpu0 = children_cpu_s()
         cal = machine_measure()
         return cal.calibration_s, (children_cpu_s() - cpu0) / (cal.copies * cal.repeats)
 
     load_start = os.getloadavg()[0]
-    log("[calibrate] machine calibration (harness/calibration.py) before the workloads ...")
+    log("[calibrate] machine calibration (harness/cost/machine_calibration.py) before the workloads ...")
     before_wall, before = machine_calibration()
     companions = 0 if args.alone else max(0, (os.cpu_count() or 1) - 1)
     workloads = measure(args.work, args.sim_time, DEFAULT_WORKLOADS, log, companions)
@@ -79,7 +79,7 @@ def run(args: argparse.Namespace) -> int:
                   "CPU share the run got (CPU s / wall s); "
                   "contact pairs: LIGGGHTS compute contact/atom (sum / 2) on the initial bed and the final "
                   "restart, mean of the two; coefficients by non-negative least squares on relative errors "
-                  "(harness/cost_model.py)"),
+                  "(harness/cost/model.py)"),
         machine_calibration_s=0.5 * (before + after), workloads=workloads, coefficients=coefficients,
         bed_states=bed_states,
     )
@@ -106,7 +106,7 @@ def run(args: argparse.Namespace) -> int:
 
 def _update_bed_states(out: Path, campaigns: list[Path], log: Callable[[str], None]) -> int:
     """The bed states of campaigns into an existing calibration, its coefficients kept."""
-    from harness.cost_calibration import CostCalibrationError, read_calibration
+    from harness.cost.calibration_file import CostCalibrationError, read_calibration
 
     if not campaigns:
         log("harness calibrate: error: --bed-states-only needs --bed-states-from CAMPAIGN")
@@ -135,7 +135,7 @@ def _missing_campaign(campaigns: list[Path], log: Callable[[str], None]) -> bool
 def _measure_bed_states(campaigns: list[Path], coefficients: CostCoefficients,
                         log: Callable[[str], None]) -> dict[str, BedState]:
     """The bed states of every finished run of the campaigns, later campaigns winning."""
-    from harness.cost_bed_states import measure_campaign
+    from harness.cost.bed_states import measure_campaign
 
     states: dict[str, BedState] = {}
     for campaign in campaigns:

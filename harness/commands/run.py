@@ -6,7 +6,7 @@ import argparse
 import sys
 from pathlib import Path
 
-from harness.calibration import CalibrationError, ensure_calibrated, load_calibration
+from harness.cost.machine_calibration import CalibrationError, ensure_calibrated, load_calibration
 from harness.campaign import RunState, load_manifest
 from harness.execution.discover import (
     CampaignSpecError,

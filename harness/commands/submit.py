@@ -7,7 +7,7 @@ import sys
 from pathlib import Path
 
 from harness.campaign import RunState, load_manifest
-from harness.cost_calibration import CostCalibrationError
+from harness.cost.calibration_file import CostCalibrationError
 from harness.execution.discover import (
     CampaignSpecError,
     GenerateUnavailable,
@@ -77,8 +77,8 @@ def _auto_time(estimates: list[tuple[str, int, float]], args: argparse.Namespace
 
 def _dry_run(args: argparse.Namespace) -> int:
     """What --time auto would choose for the tier's runs, from the specs alone."""
-    from harness.cost_calibration import CostCalibrationError, choose_cost_model
-    from harness.cost_model import predicted_wall_s
+    from harness.cost.calibration_file import CostCalibrationError, choose_cost_model
+    from harness.cost.model import predicted_wall_s
     from harness.spec.derived import bed_of, run_work, with_cost
     from harness.run_folder.generate import tier_runs
     from harness.spec.case_spec import SpecError
@@ -132,7 +132,7 @@ def run(args: argparse.Namespace) -> int:
             return 2
         keys = [run_key(campaign, r) for r in todo]
         if args.time == "auto":
-            from harness.cost_calibration import choose_cost_model
+            from harness.cost.calibration_file import choose_cost_model
 
             model = choose_cost_model(args.cost_calibration)
             manifests = [load_run_spec(r) for r in todo]

@@ -74,9 +74,9 @@ def batch_script(
         # Once per node and campaign (the first task measures, under a lock; the
         # others reuse it). A failed calibration must not cost the run.
         lines += [
-            "# Machine calibration of this node (harness/calibration.py): the yardstick",
+            "# Machine calibration of this node (harness/cost/machine_calibration.py): the yardstick",
             "# `harness compare` divides wall times by.",
-            f"{shlex.quote(python)} -m harness.calibration --campaign {shlex.quote(str(campaign))} "
+            f"{shlex.quote(python)} -m harness.cost.machine_calibration --campaign {shlex.quote(str(campaign))} "
             '--copies "${SLURM_NTASKS:-1}" || echo "calibration failed; wall times will not be compared" >&2',
         ]
     lines += [

@@ -5,7 +5,7 @@ whole minutes, so that a run is not killed by its own limit."""
 from __future__ import annotations
 
 import math
-from harness.cost_model import CostCoefficients, Work, predicted_wall_s
+from harness.cost.model import CostCoefficients, Work, predicted_wall_s
 from harness.run_folder_schema import RunManifest
 
 # 3, not 1.5: the model assumes ideal scaling (the 2-rank efficiency measured here is

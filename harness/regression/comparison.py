@@ -14,7 +14,7 @@ Quantities are matched by (case, run_id, name) and point index. A point is flagg
 
 Performance is compared in units of each machine's calibration, never in raw
 seconds: every campaign times a fixed workload (Debian's ``liggghts`` and
-``icoFoam`` on constant inputs, ``harness/calibration.py``) on each host that runs
+``icoFoam`` on constant inputs, ``harness/cost/machine_calibration.py``) on each host that runs
 it, and results.json carries it (``calibration``, and ``host`` per run). A run's
 *calibrated* wall time is ``wall_time_s / calibration_s`` of its host; it is flagged
 when it exceeds ``PERFORMANCE_FACTOR`` times the baseline's calibrated wall time.
@@ -291,7 +291,7 @@ def compare_results(current: dict[str, Any], baseline: dict[str, Any]) -> dict[s
         "tier": tier,
         "deterministic_tier": deterministic_tier,
         "performance_limit": PERFORMANCE_FACTOR,
-        "performance_basis": "wall time / the host's calibration (harness/calibration.py)",
+        "performance_basis": "wall time / the host's calibration (harness/cost/machine_calibration.py)",
         "n_performance_not_compared": sum(p["verdict"] == "not compared" for p in performance),
         "tolerances": {k: {"absolute": t.absolute, "relative": t.relative, "why": t.why} for k, t in TOLERANCES.items()}
         | {"default": {"absolute": DEFAULT_TOLERANCE.absolute, "relative": DEFAULT_TOLERANCE.relative, "why": DEFAULT_TOLERANCE.why}},

@@ -11,8 +11,8 @@ from __future__ import annotations
 from pathlib import Path
 from typing import Any
 
-from harness.cost_calibration import CostCalibrationError, CostModelChoice, choose_cost_model
-from harness.cost_model import FALLBACK, predicted_core_s, predicted_wall_s
+from harness.cost.calibration_file import CostCalibrationError, CostModelChoice, choose_cost_model
+from harness.cost.model import FALLBACK, predicted_core_s, predicted_wall_s
 from harness.spec.derived import ResolvedRun, ideal_gas_density, run_work, runs_of_tier
 from harness.progress import iterate
 from harness.run_folder_schema import RUN_SCHEMA, RunManifest, write_run_manifest
@@ -256,7 +256,7 @@ def generate_campaign(tier: str, out: Path, case: str | None = None, np: int = 1
     """Write the run folders <out>/<case>/<run_id> of a tier; returns them.
 
     Each run.json is priced by `cost` (default: this host's cost calibration, else the
-    fallback; harness/cost_calibration.py). Raises SpecError (nothing written) when a
+    fallback; harness/cost/calibration_file.py). Raises SpecError (nothing written) when a
     spec or the cost calibration file is invalid or a bed cannot be seeded."""
     if np < 1:
         raise SpecError("(command line)", "--np", "must be at least 1")

@@ -13,7 +13,7 @@ from typing import Any, Protocol
 
 import numpy as np
 
-from harness.cost_model import (FALLBACK, BedState, CostCoefficients, Work, courant_limit, gas_steps,
+from harness.cost.model import (FALLBACK, BedState, CostCoefficients, Work, courant_limit, gas_steps,
                                 predicted_core_s)
 from harness.spec.particle_physics import lattice_axis, normal_stiffness, pair_damping, particle_mass, reduced_mass, sphere_volume
 from harness.spec.case_spec import TIERS, CaseSpec, LatticeBed, RandomBed, SpecError, Tier, is_close
@@ -406,7 +406,7 @@ def estimated_cfd_steps(r: ResolvedRun, c: CostCoefficients = FALLBACK, bed: Bed
     """Gas steps: the adjustable step grows from deltaT to the Courant limit (Co 0.9 at
     the largest gas speed: a velocity factor x the inlet's superficial speed reached by
     the end of the run, or the jet) or maxDeltaT, whichever is smaller
-    (harness/cost_model.gas_steps). The factor is the bed's own when a measured bed
+    (harness.cost.model.gas_steps). The factor is the bed's own when a measured bed
     state has one, else the calibration's."""
     factor = bed.courant_velocity_factor if bed is not None and bed.courant_velocity_factor else c.courant_velocity_factor
     u = max(velocity_reached(r.inlet_schedule, r.end_time) * factor, jet_speed(r))
@@ -425,7 +425,7 @@ def run_work(r: ResolvedRun, np_: int, c: CostCoefficients = FALLBACK, bed: BedS
 
 
 class BedStates(Protocol):
-    """Where measured bed states come from (harness.cost_calibration.CostModelChoice)."""
+    """Where measured bed states come from (harness.cost.calibration_file.CostModelChoice)."""
 
     def bed_state(self, case: str, run_id: str, condition_id: str, end_time: float,
                   n_particles: int | None = None) -> tuple[str, BedState] | None: ...
@@ -438,7 +438,7 @@ def bed_of(model: BedStates, r: ResolvedRun) -> BedState | None:
 
 
 def estimated_cost_s(r: ResolvedRun, c: CostCoefficients = FALLBACK, np_: int = 1, bed: BedState | None = None) -> float:
-    """Core-seconds of the run by the cost model (harness/cost_model.py) with coefficients c:
+    """Core-seconds of the run by the cost model (harness/cost/model.py) with coefficients c:
     the calibration of `harness calibrate`, or the documented fallback."""
     return predicted_core_s(c, run_work(r, np_, c, bed))
 

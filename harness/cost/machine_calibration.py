@@ -51,7 +51,7 @@ DEFAULT_REPEATS = 3
 DEBIAN_OPENFOAM = Path("/usr/share/openfoam")
 
 LIGGGHTS_INPUT = """\
-# Calibration workload (fixed; harness/calibration.py): 5400 glass-like spheres on a
+# Calibration workload (fixed; harness/cost/machine_calibration.py): 5400 glass-like spheres on a
 # simple cubic lattice settle in a closed box. Hertz contacts, SI units.
 atom_style granular
 atom_modify map array
@@ -328,11 +328,11 @@ def ensure_calibrated(campaign: Path, copies: int | None = None,
 
 
 def main(argv: list[str] | None = None) -> int:
-    """``python -m harness.calibration --campaign DIR [--copies N]`` (Slurm tasks)."""
+    """``python -m harness.cost.machine_calibration --campaign DIR [--copies N]`` (Slurm tasks)."""
     import argparse
     import sys
 
-    parser = argparse.ArgumentParser(prog="python -m harness.calibration", description=__doc__.splitlines()[0])
+    parser = argparse.ArgumentParser(prog="python -m harness.cost.machine_calibration", description=__doc__.splitlines()[0])
     parser.add_argument("--campaign", type=Path, required=True)
     parser.add_argument("--copies", type=int, help="concurrent copies (default: one per core)")
     parser.add_argument("--repeats", type=int, default=DEFAULT_REPEATS)

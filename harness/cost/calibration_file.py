@@ -4,7 +4,7 @@ choice of the cost model a command uses (README "Cost model").
 Location: `--cost-calibration FILE`, else `$HARNESS_COST_CALIBRATION`, else
 `$XDG_CACHE_HOME/cfddem-harness/cost-calibration-<host>.json` (XDG_CACHE_HOME
 defaults to ~/.cache). An explicitly named file that is missing or invalid is an
-error; a missing default file means the documented fallback (cost_model.FALLBACK).
+error; a missing default file means the documented fallback (harness.cost.model.FALLBACK).
 """
 
 from __future__ import annotations
@@ -17,7 +17,7 @@ from pathlib import Path
 
 from pydantic import BaseModel, ConfigDict, Field, ValidationError
 
-from harness.cost_model import FALLBACK, FALLBACK_TEXT, BedState, CostCoefficients, MeasuredWorkload, bed_state_for
+from harness.cost.model import FALLBACK, FALLBACK_TEXT, BedState, CostCoefficients, MeasuredWorkload, bed_state_for
 
 SCHEMA = 1
 ENV = "HARNESS_COST_CALIBRATION"
@@ -38,7 +38,7 @@ class CostCalibration(BaseModel):
     load_average_1min: list[float] = Field(description="at the start and the end of the measurement")
     measured: str = Field(description="what was run and how the contact pairs were counted")
     machine_calibration_s: float | None = Field(
-        None, gt=0, description="CPU seconds of one copy of the harness/calibration.py workload (mean of before "
+        None, gt=0, description="CPU seconds of one copy of the harness/cost/machine_calibration.py workload (mean of before "
         "and after): a campaign's calibration_s (wall) over this is its load factor")
     workloads: list[MeasuredWorkload] = Field(min_length=2)
     coefficients: CostCoefficients

@@ -24,7 +24,7 @@ from collections.abc import Callable
 from dataclasses import replace
 from pathlib import Path
 
-from harness.cost_model import MeasuredWorkload
+from harness.cost.model import MeasuredWorkload
 from harness.spec.derived import (MAX_COURANT, MIN_CFD_STEPS, ResolvedRun, first_delta_t, jet_speed, velocity_reached,
                              with_cost)
 from harness.run_folder.generate import initial_bed, tier_runs, write_run_folder

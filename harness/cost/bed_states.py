@@ -6,12 +6,12 @@ bed 0.03-0.6, a spout almost none) and how fast the gas goes through it (the gas
 follows the interstitial speed). Both are read from a finished campaign run of the
 same case and condition:
 
-- contact pairs: Debian's LIGGGHTS counts them (cost_workloads.count_contact_pairs) on
+- contact pairs: Debian's LIGGGHTS counts them (harness.cost.workloads.count_contact_pairs) on
   the initial particles.data and on up to MAX_SAMPLES of the restarts the coupled
   solver wrote, evenly spread; the run's value is their time mean (trapezoids, the
   last count held to the end time);
 - velocity factor: the one that reproduces the run's gas steps (timing.json
-  n_gas_steps) with the adjustable-step model (cost_model.velocity_factor); none when
+  n_gas_steps) with the adjustable-step model (harness.cost.model.velocity_factor); none when
   maxDeltaT or a jet set the step;
 - DEM work factor: the run's DEM seconds over its gas and coupling seconds (timing.json
   split), divided by the same ratio of the model at the run's own steps and pairs:
@@ -31,8 +31,8 @@ import tempfile
 from collections.abc import Callable
 from pathlib import Path
 
-from harness.cost_model import BedState, CostCoefficients, Work, core_seconds, velocity_factor
-from harness.cost_workloads import count_contact_pairs, counting_folder, shortened
+from harness.cost.model import BedState, CostCoefficients, Work, core_seconds, velocity_factor
+from harness.cost.workloads import count_contact_pairs, counting_folder, shortened
 from harness.spec.derived import MAX_COURANT, ResolvedRun, first_delta_t, jet_speed, velocity_reached
 from harness.run_folder.generate import tier_runs
 from harness.run_folder_schema import read_run_manifest
