@@ -11,7 +11,7 @@ import sys
 import time
 from pathlib import Path
 
-from harness.campaign import (
+from harness.execution.campaign_manifest import (
     RunState,
     atomic_write_json,
     load_manifest,
@@ -49,7 +49,7 @@ def test_git_info_outside_a_repository(tmp_path: Path) -> None:
 WRITER = """
 import sys
 from pathlib import Path
-from harness.campaign import atomic_write_json
+from harness.execution.campaign_manifest import atomic_write_json
 path = Path(sys.argv[1])
 i = 0
 while True:
@@ -87,7 +87,7 @@ def test_atomic_write_survives_sigkill(tmp_path: Path) -> None:
 UPDATER = """
 import sys
 from pathlib import Path
-from harness.campaign import update_run
+from harness.execution.campaign_manifest import update_run
 campaign, prefix = Path(sys.argv[1]), sys.argv[2]
 for k in range(40):
     update_run(campaign, f"{prefix}/r{k}", case=prefix, run_id=f"r{k}", state="running")
@@ -173,7 +173,7 @@ MANIFEST_TEXT = """{
 def test_state_file_and_run_record_keep_their_files_byte_for_byte(tmp_path: Path) -> None:
     """RunStateFile and RunRecord share the last attempt's fields (LastAttempt); each
     file keeps its keys and their order: read and written again, it is unchanged."""
-    from harness.campaign import ATTEMPT_FIELDS, LastAttempt, RunRecord
+    from harness.execution.campaign_manifest import ATTEMPT_FIELDS, LastAttempt, RunRecord
     from harness.execution.run_state import RunStateFile, load_run_state, save_run_state
 
     run = tmp_path / "goldschmidt" / "X1_0.25_seed1"

@@ -18,7 +18,7 @@ from typing import Iterator
 
 import pytest
 
-from harness.data import DataError, load_registry, status, two_column_csv
+from harness.experiment_data import DataError, load_registry, status, two_column_csv
 
 # downloads from a loopback HTTP server: integration, not part of `make test-fast`
 pytestmark = pytest.mark.integration

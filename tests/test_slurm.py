@@ -177,7 +177,7 @@ def test_cancelled_job_resumes_on_resubmit(
     ],
 )
 def test_effective_state(state: str, alive: bool | None, scheduler: str, shown: str) -> None:
-    from harness.campaign import RunState
+    from harness.execution.campaign_manifest import RunState
     from harness.execution.status import effective_state
 
     result, failure = effective_state(RunState(state), alive, scheduler, None)

@@ -35,7 +35,7 @@ def add_arguments(parser: argparse.ArgumentParser) -> None:
 
 
 def run(args: argparse.Namespace) -> int:
-    from harness.campaign import git_info
+    from harness.execution.campaign_manifest import git_info
     from harness.cost.model import fit
     from harness.cost.workloads import DEFAULT_WORKLOADS, measure
 

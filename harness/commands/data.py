@@ -6,7 +6,7 @@ import argparse
 import os
 import sys
 
-from harness.data import BASE_URL_ENV, DATA_DIR_ENV, DataError, data_root, fetch, status
+from harness.experiment_data import BASE_URL_ENV, DATA_DIR_ENV, DataError, data_root, fetch, status
 from harness.spec.case_spec import case_names
 
 HELP = "fetch the experimental data (fetch) or list what the data directory holds (status)"

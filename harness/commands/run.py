@@ -7,7 +7,7 @@ import sys
 from pathlib import Path
 
 from harness.cost.machine_calibration import CalibrationError, ensure_calibrated, load_calibration
-from harness.campaign import RunState, load_manifest
+from harness.execution.campaign_manifest import RunState, load_manifest
 from harness.execution.discover import (
     CampaignSpecError,
     GenerateUnavailable,

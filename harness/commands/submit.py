@@ -6,7 +6,7 @@ import argparse
 import sys
 from pathlib import Path
 
-from harness.campaign import RunState, load_manifest
+from harness.execution.campaign_manifest import RunState, load_manifest
 from harness.cost.calibration_file import CostCalibrationError
 from harness.execution.discover import (
     CampaignSpecError,

@@ -40,7 +40,7 @@ from typing import Any
 
 from pydantic import BaseModel, ConfigDict, Field
 
-from harness.campaign import atomic_write_json, now_iso
+from harness.execution.campaign_manifest import atomic_write_json, now_iso
 
 CALIBRATION_NAME = "calibration.json"
 LOCK_NAME = "calibration.json.lock"

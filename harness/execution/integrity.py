@@ -21,7 +21,7 @@ from typing import Any
 
 from pydantic import ValidationError
 
-from harness.campaign import MANIFEST_NAME, CampaignStateError, Manifest
+from harness.execution.campaign_manifest import MANIFEST_NAME, CampaignStateError, Manifest
 from harness.execution.run_state import RUN_JSON, STATE_FILE, RunFolderError, RunStateFile, load_run_spec
 
 __all__ = ["CampaignStateError", "check_campaign_state", "read_json_file"]

@@ -25,7 +25,7 @@ from pathlib import Path
 from typing import TextIO
 
 from harness import progress as progress_output
-from harness.campaign import Manifest, RunRecord, RunState, new_manifest, now_iso, update_manifest
+from harness.execution.campaign_manifest import Manifest, RunRecord, RunState, new_manifest, now_iso, update_manifest
 from harness.execution.logwatch import LogWatcher, log_tail
 from harness.execution.run_state import (
     RunSpec,

@@ -18,7 +18,7 @@ from pathlib import Path
 
 from pydantic import Field
 
-from harness.campaign import ATTEMPT_FIELDS, LastAttempt, RunState, atomic_write_json, read_state_model
+from harness.execution.campaign_manifest import ATTEMPT_FIELDS, LastAttempt, RunState, atomic_write_json, read_state_model
 from harness.run_folder_schema import RUN_JSON, Commands, RunManifest
 
 STATE_FILE = "harness-run.json"

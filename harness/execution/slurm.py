@@ -18,7 +18,7 @@ import sys
 from collections.abc import Mapping
 from pathlib import Path
 
-from harness.campaign import Manifest, RunState, Submission, now_iso, update_manifest
+from harness.execution.campaign_manifest import Manifest, RunState, Submission, now_iso, update_manifest
 
 TIME_LIMIT = re.compile(r"^(\d+-)?\d{1,3}:\d{2}:\d{2}$")
 # squeue states of a job that still holds (or waits for) resources.

@@ -6,7 +6,7 @@ from collections.abc import Mapping
 from dataclasses import asdict, dataclass
 from pathlib import Path
 
-from harness.campaign import RunState, load_manifest
+from harness.execution.campaign_manifest import RunState, load_manifest
 from harness.execution.logwatch import time_in_line
 from harness.execution.run_state import (
     RunFolderError,

@@ -22,7 +22,7 @@ import time
 from collections.abc import Mapping
 from pathlib import Path
 
-from harness.campaign import Manifest, RunState, now_iso, update_manifest, update_run
+from harness.execution.campaign_manifest import Manifest, RunState, now_iso, update_manifest, update_run
 from harness.execution.logwatch import LogWatcher, log_tail
 from harness.execution.resume import discard_incomplete_writes, truncate_monitors
 from harness.execution.run_state import (
