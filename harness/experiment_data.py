@@ -235,5 +235,5 @@ def status(root: Path | None = None, cases_dir: Path | None = None) -> list[File
             if path.name not in known:
                 out.append(FileStatus(case, path.name, "not registered", "added by a user (no registry entry)"))
         if registry is None and not any(s.case == case for s in out):
-            out.append(FileStatus(case, "-", "no data", "no public data registered; CSVs a user adds appear here (postproc/RESULTS.md)"))
+            out.append(FileStatus(case, "-", "no data", "no public data registered; CSVs a user adds appear here (contracts/RESULTS.md)"))
     return out

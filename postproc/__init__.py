@@ -2,7 +2,7 @@
 
 Entry points: postproc.run_results.run_results(run_dir) and
 postproc.campaign_results.campaign_results(campaign_dir) (or `python -m postproc`);
-each writes a results.json as documented in postproc/RESULTS.md. The package itself
-imports nothing, so that harness reads `postproc.monitor_types` (the monitor names it
-validates specs with) without loading the statistics stack.
+each writes a results.json as documented in contracts/RESULTS.md (its schema version
+and strict-JSON writer: contracts.results). It reads run folders through
+contracts.run_manifest and imports nothing of harness or report (tests/test_layering.py).
 """

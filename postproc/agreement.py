@@ -1,6 +1,6 @@
 """Agreement of simulated profiles and curves with the experimental data.
 
-postproc/RESULTS.md, "Experiment block": interpolate the simulated profile to the experimental abscissae,
+contracts/RESULTS.md, "Experiment block": interpolate the simulated profile to the experimental abscissae,
 then report the RMS difference, the mean bias (simulation minus experiment) and the
 share of experimental points inside the simulated 95 % CI band.
 
@@ -128,7 +128,7 @@ def header_value_unit(path: Path, header: Sequence[str], columns: Sequence[int],
 def read_experiment_csv(path: Path, root: Path | None = None, value_unit: str | None = None) -> ExperimentData:
     """Read a data CSV: header line, abscissa column (x_*/t_*, unit from its suffix), value
     column, and optionally an uncertainty column or a lower and an upper envelope column
-    (postproc/RESULTS.md). An envelope without a value column has its mid-point as value.
+    (contracts/RESULTS.md). An envelope without a value column has its mid-point as value.
 
     With ``value_unit`` (the SI unit of the simulated quantity, K for a temperature) the value
     and envelope columns must name their unit (`temperature_K`, `temperature_C`) and are

@@ -1,4 +1,4 @@
-"""results.json of a campaign: every run's results plus replicate groups (postproc/RESULTS.md)."""
+"""results.json of a campaign: every run's results plus replicate groups (contracts/RESULTS.md)."""
 
 from __future__ import annotations
 
@@ -12,8 +12,9 @@ import sys
 import numpy as np
 from tqdm import tqdm
 
+from contracts.results import RESULTS_JSON, RESULTS_SCHEMA, to_json_safe, write_json_atomic
 from postproc.replicates import replicate_curve
-from postproc.run_results import SCHEMA, attach_experiment, run_results, to_json_safe, write_json_atomic
+from postproc.run_results import attach_experiment, run_results
 
 # Condition keys that name a replicate (Goldschmidt seeds), not a condition.
 SEED_KEYS = ("seed", "replicate", "replicate_seed", "rng_seed")
@@ -144,7 +145,7 @@ def campaign_results(campaign_dir: Path, data_root: Path | None = None, progress
         runs.append(result)
     tiers = {r["tier"] for r in runs if r.get("tier")}
     results = to_json_safe({
-        "schema": SCHEMA,
+        "schema": RESULTS_SCHEMA,
         "campaign": manifest.get("campaign") or manifest.get("name") or campaign_dir.name,
         "tier": manifest.get("tier") or (tiers.pop() if len(tiers) == 1 else None),
         "runs": runs,
@@ -152,5 +153,5 @@ def campaign_results(campaign_dir: Path, data_root: Path | None = None, progress
         "failures": failures,
         "calibration": read_calibration(campaign_dir),
     })
-    write_json_atomic(campaign_dir / "results.json", results)
+    write_json_atomic(campaign_dir / RESULTS_JSON, results)
     return results

@@ -1,4 +1,4 @@
-"""A 95 % band for the time curve of one run (averaging method "curve", postproc/RESULTS.md).
+"""A 95 % band for the time curve of one run (averaging method "curve", contracts/RESULTS.md).
 
 A time curve (Patil's mean particle temperature while the bed cools) is not stationary, so
 NOBM's CI of one constant level does not apply; its batches still do. The averaging window

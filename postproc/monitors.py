@@ -1,4 +1,4 @@
-"""Reading a run folder: run.json (harness/RUN_FOLDER.md) and the monitor CSVs."""
+"""Reading a run folder: run.json (contracts/RUN_FOLDER.md) and the monitor CSVs."""
 
 from __future__ import annotations
 
@@ -14,14 +14,14 @@ from numpy.typing import NDArray
 
 # run.json's model, shared with the writers: the one harness module postproc imports
 # (it imports nothing from the harness itself, tests/test_layering.py)
-from harness.run_folder_schema import MonitorEntry as Monitor
-from harness.run_folder_schema import RunManifest, read_run_manifest
+from contracts.run_manifest import MonitorEntry as Monitor
+from contracts.run_manifest import RunManifest, read_run_manifest
 
 FloatArray = NDArray[np.float64]
 
 
 def read_manifest(run_dir: Path) -> RunManifest:
-    """The run folder's run.json through the one run-folder model (harness/run_folder_schema.py)."""
+    """The run folder's run.json through the one run-folder model (contracts/run_manifest.py)."""
     return read_run_manifest(run_dir)
 
 
@@ -121,7 +121,7 @@ def _locate(body: bytes, columns: list[str], label: str) -> list[MonitorProblem]
 
 
 def read_monitor(path: Path, file: str | None = None) -> MonitorTable:
-    """A monitor CSV (harness/RUN_FOLDER.md) read strictly: one row per sample, time first.
+    """A monitor CSV (contracts/RUN_FOLDER.md) read strictly: one row per sample, time first.
 
     Every row must have the header's number of fields, every field must be a number
     ('nan' for a missing value) and the sample times must increase. A last line
@@ -196,7 +196,7 @@ def indexed_columns(frame: pd.DataFrame, prefix: str) -> list[str]:
 def velocity_with_empty_as_nan(frame: pd.DataFrame, component: str = "uy") -> tuple[list[str], FloatArray]:
     """Box velocities (n_samples, n_boxes) with samples of boxes holding no particle set to nan.
 
-    A box with n_k = 0 has no velocity: it is missing (postproc/RESULTS.md, `n_excluded_empty`), whatever
+    A box with n_k = 0 has no velocity: it is missing (contracts/RESULTS.md, `n_excluded_empty`), whatever
     number the solver wrote there.
     """
     cols = indexed_columns(frame, component)

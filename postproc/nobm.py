@@ -24,7 +24,7 @@ FloatArray = NDArray[np.float64]
 
 CONFIDENCE = 0.95
 # Fewer batches than this make the t interval wide and the variance estimate itself
-# unreliable (postproc/RESULTS.md: a warning below 10).
+# unreliable (contracts/RESULTS.md: a warning below 10).
 MIN_BATCHES = 10
 # One-sided level of the batch-independence test below.
 INDEPENDENCE_TEST_ALPHA = 0.05
@@ -81,7 +81,7 @@ class NobmEstimate:
     warnings: list[str] = field(default_factory=list)
 
     def diagnostics(self) -> dict[str, object]:
-        """The results.json diagnostics block (see postproc/RESULTS.md)."""
+        """The results.json diagnostics block (see contracts/RESULTS.md)."""
         return {
             "n_batches": self.n_batches,
             "batch_length": self.batch_length,

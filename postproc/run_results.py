@@ -1,16 +1,15 @@
-"""results.json of one run folder (postproc/RESULTS.md) from run.json and the monitor CSVs."""
+"""results.json of one run folder (contracts/RESULTS.md) from run.json and the monitor CSVs."""
 
 from __future__ import annotations
 
 import json
 import math
-import os
-import tempfile
 from pathlib import Path
 from typing import Any, Callable
 
 import numpy as np
 
+from contracts.results import RESULTS_JSON, RESULTS_SCHEMA, to_json_safe, write_json_atomic
 from postproc import agreement
 from postproc.curve_band import METHOD as CURVE_BAND_METHOD, band_warnings, curve_band
 from postproc.energy_balance import METHOD as ENERGY_BALANCE_METHOD, THERMAL_LOG, energy_balance, outlet_temperature
@@ -26,8 +25,6 @@ from postproc.monitors import (
 )
 from postproc.nobm import CORRELATION_CRITERION, MIN_BATCHES, AveragingProtocol, NobmEstimate, nobm
 from postproc.segregation import segregation_index, small_mass_fraction
-
-SCHEMA = 1
 
 METHODS = {
     "nobm": "drop averaging.discard, split the next n_batches x batch_length seconds into equal batches by time, "
@@ -135,7 +132,7 @@ def _particle_velocity(manifest, monitor, frame, protocol, taken):
     variants = [("particle_vertical_velocity", "mean", None), ("particle_vertical_velocity_std", "std", None)]
     if counts is not None:
         # Closer to PEPT (one tracer averaged over its visits, report chapter 4 and
-        # postproc/RESULTS.md, particleVelocity): every particle present counts once, so a sample weighs
+        # contracts/RESULTS.md, particleVelocity): every particle present counts once, so a sample weighs
         # as many particles as were in the box.
         variants.append(("particle_vertical_velocity_visit_weighted", "mean", counts))
     out = []
@@ -334,36 +331,6 @@ def wall_time(run_dir: Path) -> float | None:
     return None
 
 
-def to_json_safe(obj: Any) -> Any:
-    """nan/inf -> null and numpy scalars -> Python, so that the file is strict JSON."""
-    if isinstance(obj, dict):
-        return {k: to_json_safe(v) for k, v in obj.items()}
-    if isinstance(obj, (list, tuple)):
-        return [to_json_safe(v) for v in obj]
-    if isinstance(obj, (np.floating, float)):
-        return float(obj) if math.isfinite(obj) else None
-    if isinstance(obj, np.integer):
-        return int(obj)
-    if isinstance(obj, np.bool_):
-        return bool(obj)
-    return obj
-
-
-def write_json_atomic(path: Path, data: Any) -> None:
-    """Write JSON through a temporary file in the same folder, so readers never see half a file."""
-    fd, tmp = tempfile.mkstemp(dir=path.parent, prefix=path.name, suffix=".tmp")
-    try:
-        with os.fdopen(fd, "w") as fh:
-            json.dump(data, fh, indent=1, allow_nan=False)
-            fh.write("\n")
-            fh.flush()
-            os.fsync(fh.fileno())
-        os.replace(tmp, path)
-    except BaseException:
-        Path(tmp).unlink(missing_ok=True)
-        raise
-
-
 def compute_run_results(run_dir: Path, data_root: Path | None = None) -> dict[str, Any]:
     """results.json content of one run folder (nothing written)."""
     run_dir = Path(run_dir)
@@ -418,7 +385,7 @@ def compute_run_results(run_dir: Path, data_root: Path | None = None) -> dict[st
                           comparable=manifest.comparable_with_experiment)
     root = data_root if data_root is not None else agreement.data_dir()
     return to_json_safe({
-        "schema": SCHEMA,
+        "schema": RESULTS_SCHEMA,
         "case": manifest.case,
         "run_id": manifest.run_id,
         "tier": manifest.tier,
@@ -445,5 +412,5 @@ def compute_run_results(run_dir: Path, data_root: Path | None = None) -> dict[st
 def run_results(run_dir: Path, data_root: Path | None = None) -> dict[str, Any]:
     """Post-process one run folder and write <run_dir>/results.json; returns its content."""
     results = compute_run_results(run_dir, data_root)
-    write_json_atomic(Path(run_dir) / "results.json", results)
+    write_json_atomic(Path(run_dir) / RESULTS_JSON, results)
     return results

@@ -1,6 +1,6 @@
 """Read a campaign folder: the files the report is made of, and nothing else.
 
-The report reads (postproc/RESULTS.md): ``<campaign>/results.json``, the campaign
+The report reads (contracts/RESULTS.md): ``<campaign>/results.json``, the campaign
 manifest ``campaign.json``, each run's ``run.json`` and ``timing.json``, the spec
 files named in run.json, ``verification.json`` and ``comparison.json`` (and, for the
 trend plots, the nightly ``history.jsonl`` beside the folder: report/history.py). Any of
@@ -17,7 +17,8 @@ from typing import Any
 
 import yaml
 
-from harness.run_folder_schema import RUN_JSON, RunManifest, parse_run_manifest
+from contracts.results import RESULTS_JSON
+from contracts.run_manifest import RUN_JSON, RunManifest, parse_run_manifest
 from report.paths import resolve_spec_file
 
 # Run states the execution stage writes that mean "will not change any more".
@@ -120,7 +121,7 @@ def read_json(path: Path) -> Any:
 
 
 def read_run_manifest(folder: Path) -> RunManifest:
-    """A run folder's run.json through the run-folder model (harness/run_folder_schema.py)."""
+    """A run folder's run.json through the run-folder model (contracts/run_manifest.py)."""
     path = folder / RUN_JSON
     try:
         return parse_run_manifest(path.read_bytes(), path)
@@ -190,7 +191,7 @@ def load_campaign(campaign_dir: Path) -> Campaign:
     if not manifest:
         missing.append("campaign.json")
 
-    results_file = campaign_dir / "results.json"
+    results_file = campaign_dir / RESULTS_JSON
     if not results_file.is_file():
         # The report never runs the statistics stage; `harness report` does, first.
         raise CampaignError(

@@ -2,7 +2,7 @@
 
 Simulation: mean with 95 % CI error bars (profiles, scalars) or bands (curves).
 Experiment: the points of the data file named in the quantity's ``experiment``
-block (postproc/RESULTS.md), read from the block, else from the data directory.
+block (contracts/RESULTS.md), read from the block, else from the data directory.
 """
 
 from __future__ import annotations

@@ -337,7 +337,7 @@ def _host_calibration_s(campaign: Campaign, run: Any) -> float | None:
 
 
 def _cpu_time_s(folder: Any) -> float | None:
-    """cpu_time.json of a run folder (harness/RUN_FOLDER.md), None when absent."""
+    """cpu_time.json of a run folder (contracts/RUN_FOLDER.md), None when absent."""
     import json
 
     if folder is None or not (folder / "cpu_time.json").is_file():

@@ -1,6 +1,6 @@
 """Agreement with the experiment: only for comparable tiers, and with the experimental
 interval (uncertainty column or lower/upper envelope) where the data file gives one.
-Synthetic data files only (postproc/RESULTS.md describes the format)."""
+Synthetic data files only (contracts/RESULTS.md describes the format)."""
 
 from __future__ import annotations
 

@@ -1,4 +1,4 @@
-"""The run folders of `harness bench` (harness/RUN_FOLDER.md, "Who writes it"): every
+"""The run folders of `harness bench` (contracts/RUN_FOLDER.md, "Who writes it"): every
 leg and the settling of its bed run the folder exactly as the one builder wrote it
 (nothing edits, adds or removes a file between the builder and the first command),
 and the builder's options alone give each solver what it reads. No solver runs."""

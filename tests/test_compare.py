@@ -1,7 +1,7 @@
 """`harness compare`: regression of a campaign against a baseline (README.md, "Regression against a baseline").
 
 The campaigns are synthetic (tests/fixtures/synthetic_campaign.py writes run folders per
-harness/RUN_FOLDER.md), post-processed by the real postproc into results.json; the
+contracts/RUN_FOLDER.md), post-processed by the real postproc into results.json; the
 command is run for real as a subprocess.
 """
 

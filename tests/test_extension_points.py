@@ -2,7 +2,7 @@
 
 Cases are found from `cases/*/spec.yaml` (harness.spec.case_spec.case_names), ordered by
 `report_chapter`; the coupling's model names (harness/spec/coupling_models.py) and the
-monitor types (postproc/monitor_types.py) are the ones the C++ classes register and
+monitor types (contracts/monitor_types.py) are the ones the C++ classes register and
 the ones the spec validation and the post-processing dispatch use.
 """
 
@@ -21,7 +21,7 @@ import yaml
 
 from harness.spec import coupling_models
 from harness.spec.case_spec import CASES_DIR, REPO_ROOT, TIERS, SpecError, Tiers, case_names, validate_spec
-from postproc.monitor_types import BOX_ROW_MONITORS, FIELD_MONITORS, MONITOR_TYPES, TYPE_MONITORS
+from contracts.monitor_types import BOX_ROW_MONITORS, FIELD_MONITORS, MONITOR_TYPES, TYPE_MONITORS
 from postproc.run_results import BUILDERS
 from standin.runs import STANDIN
 
@@ -113,7 +113,7 @@ def test_a_sixth_case_folder_goes_through_generate_run_postproc_and_report(tmp_p
     assert [r.name for r in runs] == ["U0.6", "U0.9"]
 
     # The stand-in solver instead of blockMesh and cfdDemFoam: it writes every monitor
-    # of run.json with its type's columns (harness/RUN_FOLDER.md).
+    # of run.json with its type's columns (contracts/RUN_FOLDER.md).
     for run in runs:
         manifest = json.loads((run / "run.json").read_text())
         assert manifest["case"] == "bubbling_bed" and manifest["solver"] == "cfdDemFoam"

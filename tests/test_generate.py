@@ -1,4 +1,4 @@
-"""`harness generate` / `harness cases`: run folders per harness/RUN_FOLDER.md, seeding,
+"""`harness generate` / `harness cases`: run folders per contracts/RUN_FOLDER.md, seeding,
 bad input, and (integration) blockMesh + checkMesh and a LIGGGHTS dry run of every
 smoke run folder."""
 

@@ -29,7 +29,7 @@ ENTRY_POINTS = frozenset({"harness.__main__", "postproc.__main__"})
 # The run folder's manifest model (run.json) is the contract between the harness that
 # writes run folders and the stages that read them: postproc and the report read run.json
 # through it. It imports nothing from the project (test below), so this is no way back.
-RUN_FOLDER_SCHEMA = "harness.run_folder_schema"
+RUN_FOLDER_SCHEMA = "contracts.run_manifest"
 
 # package (or subpackage) -> top-level packages it must not import, and the
 # subpackages of those it may import all the same.

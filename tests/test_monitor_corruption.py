@@ -1,4 +1,4 @@
-"""Monitor CSVs are read strictly (postproc/RESULTS.md, "Monitor problems"): every kind of
+"""Monitor CSVs are read strictly (contracts/RESULTS.md, "Monitor problems"): every kind of
 corruption is a recorded problem naming file, line and reason; a cut-off last line is
 dropped with a note, anything else leaves that monitor out of the statistics."""
 

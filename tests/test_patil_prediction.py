@@ -12,7 +12,7 @@ from typing import Any
 import numpy as np
 import pytest
 
-from harness.run_folder_schema import RunManifest, write_run_manifest
+from contracts.run_manifest import RunManifest, write_run_manifest
 from postproc.run_results import run_results
 
 PROTOCOL = {"method": "curve", "discard": 0.0, "batch_length": 0.8, "n_batches": 10}

@@ -1,4 +1,4 @@
-"""postproc end to end on synthetic run folders written to the harness/RUN_FOLDER.md contract."""
+"""postproc end to end on synthetic run folders written to the contracts/RUN_FOLDER.md contract."""
 
 from __future__ import annotations
 

@@ -1,4 +1,4 @@
-"""`harness report` on synthetic campaigns (run folders per harness/RUN_FOLDER.md,
+"""`harness report` on synthetic campaigns (run folders per contracts/RUN_FOLDER.md,
 post-processed by the real postproc): HTML and PDF, chapters, figures, experiment."""
 
 from __future__ import annotations

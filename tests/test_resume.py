@@ -40,7 +40,7 @@ def test_truncate_to_zero_keeps_only_the_header(tmp_path: Path) -> None:
 
 def _write_time(run_dir: Path, name: str, ranks: int = 1, restart: bool = True,
                 complete: tuple[int, ...] | None = None) -> None:
-    """The on-disk parts of one coupled write (RUN_FOLDER.md, Restart): the DEM
+    """The on-disk parts of one coupled write (contracts/RUN_FOLDER.md, Restart): the DEM
     restart, the gas folder on each rank and, on the ranks in ``complete`` (default
     all), its completion marker."""
     roots = [run_dir] if ranks == 1 else [run_dir / f"processor{i}" for i in range(ranks)]

@@ -1,4 +1,4 @@
-"""The one run-folder builder and the one run.json model (harness/RUN_FOLDER.md,
+"""The one run-folder builder and the one run.json model (contracts/RUN_FOLDER.md,
 "Who writes it" and "run.json"): what a writer asks for is in the written files,
 without patching, and run.json goes through one schema."""
 
@@ -11,7 +11,7 @@ import pytest
 from PyFoam.RunDictionary.ParsedParameterFile import ParsedParameterFile
 
 from harness.run_folder.generate import initial_bed, tier_runs, write_run_folder
-from harness.run_folder_schema import RunManifest, parse_run_manifest, read_run_manifest
+from contracts.run_manifest import RunManifest, parse_run_manifest, read_run_manifest
 from harness.verification import thermal
 from harness.verification.verification_case import write_run_folder as write_verification_folder
 

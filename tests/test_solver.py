@@ -1,5 +1,5 @@
 """Integration: a tiny fluidized bed runs in cfdDemFoam, writes the run-folder outputs
-of harness/RUN_FOLDER.md (monitor CSVs, timing.json, restart files, VTK particles),
+of contracts/RUN_FOLDER.md (monitor CSVs, timing.json, restart files, VTK particles),
 and resumes from its last written time without duplicate monitor samples."""
 
 from __future__ import annotations

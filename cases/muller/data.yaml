@@ -6,7 +6,7 @@
 # fraction, U = 0.6 and 0.9 m/s), digitised from the published figures and kept in the
 # public repository xiaoh/sediFoam. Each upstream file is a two-column text table (x in m,
 # value; tab or space separated, no header); the harness writes it as CSV with the header
-# line of `columns` (postproc/RESULTS.md).
+# line of `columns` (contracts/RESULTS.md).
 source:
   name: "xiaoh/sediFoam (Müller et al. 2008, 2009)"
   commit: e6651191e6f0fb10a71cd86af1ef2dac1ed9ecb5

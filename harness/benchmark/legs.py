@@ -21,7 +21,7 @@ import numpy as np
 
 from harness.benchmark import muller as bed
 from harness.benchmark.dpmfoam import write_dpmfoam_case
-from harness.run_folder_schema import read_run_manifest
+from contracts.run_manifest import read_run_manifest
 from harness.toolchain_env import foam_environment
 from harness.verification.liggghts import run_liggghts
 from harness.run_folder.builder import build_run_folder

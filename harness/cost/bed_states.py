@@ -35,7 +35,7 @@ from harness.cost.model import BedState, CostCoefficients, Work, core_seconds, v
 from harness.cost.workloads import count_contact_pairs, counting_folder, shortened
 from harness.spec.derived import MAX_COURANT, ResolvedRun, first_delta_t, jet_speed, velocity_reached
 from harness.run_folder.generate import tier_runs
-from harness.run_folder_schema import read_run_manifest
+from contracts.run_manifest import read_run_manifest
 
 MAX_SAMPLES = 8
 

@@ -106,7 +106,7 @@ def check_campaign_state(campaign: Path, harness_schema: bool = True) -> None:
     cut short or not JSON; nothing is written.
 
     ``harness_schema``: also validate campaign.json, run.json and harness-run.json
-    against what `harness run|submit|status` need (harness/RUN_FOLDER.md,
+    against what `harness run|submit|status` need (contracts/RUN_FOLDER.md,
     harness/execution/README.md); the report reads those files more loosely.
     """
     campaign = Path(campaign)

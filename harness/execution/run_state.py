@@ -1,8 +1,8 @@
-"""What the execution side reads from a run folder (harness/RUN_FOLDER.md) and the
+"""What the execution side reads from a run folder (contracts/RUN_FOLDER.md) and the
 per-run state file it keeps there.
 
 ``run.json`` is written by the run-folder builder and read here through its one model
-(harness/run_folder_schema.py), with the keys that running needs required.
+(contracts/run_manifest.py), with the keys that running needs required.
 ``harness-run.json`` is owned by execution: whether the prepare steps ran, the
 state of the last attempt, and accumulated wall time. It lives in the run folder so
 that a run carries its own state wherever it is executed (local or Slurm node).
@@ -19,7 +19,7 @@ from pathlib import Path
 from pydantic import Field
 
 from harness.execution.campaign_manifest import ATTEMPT_FIELDS, LastAttempt, RunState, atomic_write_json, read_state_model
-from harness.run_folder_schema import RUN_JSON, Commands, RunManifest
+from contracts.run_manifest import RUN_JSON, Commands, RunManifest
 
 STATE_FILE = "harness-run.json"
 
@@ -30,7 +30,7 @@ class RunFolderError(ValueError):
 
 class RunSpec(RunManifest):
     """run.json of a folder that is to be run: the one manifest model
-    (harness/run_folder_schema.py) with the keys that running needs required."""
+    (contracts/run_manifest.py) with the keys that running needs required."""
 
     end_time: float = Field(gt=0)
     commands: Commands
@@ -84,7 +84,7 @@ def save_run_state(run_dir: Path, state: RunStateFile) -> None:
 
 
 def solver_log_path(run_dir: Path, spec: RunSpec) -> Path:
-    """Where the solve command's output goes (``log.<solver>``, RUN_FOLDER.md)."""
+    """Where the solve command's output goes (``log.<solver>``, contracts/RUN_FOLDER.md)."""
     return Path(run_dir) / f"log.{spec.solver_name}"
 
 
@@ -96,7 +96,7 @@ def _time_value(name: str) -> float | None:
     return value if math.isfinite(value) else None
 
 
-# The coupled solver writes a time in this order (harness/RUN_FOLDER.md, Restart):
+# The coupled solver writes a time in this order (contracts/RUN_FOLDER.md, Restart):
 # the DEM restart (to <name>.restart.tmp, then renamed), the gas time folder on each
 # rank, then the marker WRITE_COMPLETE in each gas time folder.
 RESTART_DIR = Path("dem") / "restart"

@@ -4,7 +4,7 @@ Where it sits in the one-way flow (README "Repository layout"):
 
     monitor files -> postproc -> results.json -> regression -> comparison.json -> report
 
-It reads two results.json files (postproc/RESULTS.md) and writes comparison.json,
+It reads two results.json files (contracts/RESULTS.md) and writes comparison.json,
 and imports nothing from postproc, from report, or from the rest of harness (a test
 checks this, tests/test_layering.py). It cannot live in report/: the report only
 reads comparison.json, and a comparison is a gate of the pipeline (the exit status of

@@ -12,6 +12,7 @@ import os
 from pathlib import Path
 from typing import Any
 
+from contracts.results import RESULTS_JSON
 from harness.regression.comparison import compare_results
 
 REPO_ROOT = Path(__file__).resolve().parents[2]
@@ -23,7 +24,7 @@ class BaselineError(RuntimeError):
 
 def baseline_results(tier: str) -> Path:
     """The committed baseline of a tier (cases/baselines/README.md)."""
-    return REPO_ROOT / "cases" / "baselines" / tier / "results.json"
+    return REPO_ROOT / "cases" / "baselines" / tier / RESULTS_JSON
 
 
 def read_json(path: Path) -> Any:
@@ -42,7 +43,7 @@ def locate_baseline(baseline: Path | None, tier: str) -> Path:
                 "(commit one with `cases/baselines/<tier>/command` beside it, or pass --baseline)"
             )
         return path
-    path = baseline / "results.json" if baseline.is_dir() else baseline
+    path = baseline / RESULTS_JSON if baseline.is_dir() else baseline
     if not path.is_file():
         raise BaselineError(f"baseline {path} does not exist")
     return path
@@ -110,7 +111,7 @@ def run_compare(
     """Compare, print the table, write <campaign>/comparison.json."""
     if not campaign_dir.is_dir():
         raise BaselineError(f"campaign folder {campaign_dir} does not exist")
-    results_file = campaign_dir / "results.json"
+    results_file = campaign_dir / RESULTS_JSON
     if not results_file.is_file():
         raise BaselineError(f"{results_file} does not exist: post-process the campaign first (python -m postproc)")
     current = read_json(results_file)

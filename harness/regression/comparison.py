@@ -1,6 +1,6 @@
 """Regression of a campaign against a baseline: pure functions of two results.json dicts.
 
-A baseline is a campaign ``results.json`` (postproc/RESULTS.md) that was accepted.
+A baseline is a campaign ``results.json`` (contracts/RESULTS.md) that was accepted.
 Quantities are matched by (case, run_id, name) and point index. A point is flagged
 
 * when both sides carry a 95 % CI and the intervals no longer overlap:
@@ -97,7 +97,7 @@ def _abscissa(q: dict[str, Any]) -> list[float | None]:
 def _aligned(current: dict[str, Any], base: dict[str, Any]) -> tuple[list, list, list, list, str | None]:
     """Means and CIs of both sides on the baseline's points.
 
-    Points are matched by index (RESULTS.md). A curve sampled at other times (a
+    Points are matched by index (contracts/RESULTS.md). A curve sampled at other times (a
     resumed run with another write interval) is interpolated to the baseline's
     times inside its range; a profile with another number of points is an error.
     """

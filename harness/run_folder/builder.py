@@ -1,4 +1,4 @@
-"""The one run-folder builder (harness/RUN_FOLDER.md): explicit options
+"""The one run-folder builder (contracts/RUN_FOLDER.md): explicit options
 (harness/run_folder/options.py) -> system/, constant/, 0/, in.liggghts,
 particles.data and run.json.
 
@@ -19,7 +19,7 @@ from pathlib import Path
 from harness.run_folder.foamcase import write_foam_case
 from harness.run_folder.liggghts_input import dem_alone_script, liggghts_script
 from harness.run_folder.options import RunFolderOptions
-from harness.run_folder_schema import write_run_manifest
+from contracts.run_manifest import write_run_manifest
 from harness.spec.seeding import write_particles_data
 
 

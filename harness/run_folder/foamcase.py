@@ -1,5 +1,5 @@
 """The OpenFOAM half of a run folder (system/, constant/, 0/), written with PyFoam from the
-builder's options (harness/run_folder/options.py; form: RUN_FOLDER.md)."""
+builder's options (harness/run_folder/options.py; form: contracts/RUN_FOLDER.md)."""
 
 from __future__ import annotations
 

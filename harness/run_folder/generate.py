@@ -1,4 +1,4 @@
-"""Specs -> run folders (harness/RUN_FOLDER.md).
+"""Specs -> run folders (contracts/RUN_FOLDER.md).
 
 Everything is validated and resolved before the first file is written; each run is
 turned into the run-folder builder's explicit options (harness/run_folder/options.py)
@@ -15,7 +15,7 @@ from harness.cost.calibration_file import CostCalibrationError, CostModelChoice,
 from harness.cost.model import FALLBACK, predicted_core_s, predicted_wall_s
 from harness.spec.derived import ResolvedRun, ideal_gas_density, run_work, runs_of_tier
 from harness.progress import iterate
-from harness.run_folder_schema import RUN_SCHEMA, RunManifest, write_run_manifest
+from contracts.run_manifest import RUN_SCHEMA, RunManifest, write_run_manifest
 from harness.run_folder.builder import build_run_folder
 from harness.run_folder.options import (BoxMesh, DemOptions, GasOptions, MonitorOption, RunFolderOptions, SpeciesField,
                                         ThermalOptions, TimeControl)

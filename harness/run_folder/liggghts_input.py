@@ -1,4 +1,4 @@
-"""The run folder's `in.liggghts` (form fixed by harness/RUN_FOLDER.md), from the
+"""The run folder's `in.liggghts` (form fixed by contracts/RUN_FOLDER.md), from the
 builder's options (harness/run_folder/options.py)."""
 
 from __future__ import annotations

@@ -1,4 +1,4 @@
-"""What goes into a run folder, said explicitly (harness/RUN_FOLDER.md): the options of
+"""What goes into a run folder, said explicitly (contracts/RUN_FOLDER.md): the options of
 the one run-folder builder (harness/run_folder/builder.py).
 
 Every writer of run folders (``harness generate``, the verification checks, the
@@ -16,7 +16,7 @@ from typing import Any
 import numpy as np
 
 from harness.spec.coupling_models import SOLVERS
-from harness.run_folder_schema import RunManifest
+from contracts.run_manifest import RunManifest
 from harness.spec.seeding import Bed
 
 # OpenFOAM's own solvers of the bench comparison legs (the coupled ones: coupling_models.SOLVERS)
@@ -74,7 +74,7 @@ class SolverTolerances:
 
 @dataclass(frozen=True)
 class MonitorOption:
-    """One monitor of constant/couplingProperties (RUN_FOLDER.md)."""
+    """One monitor of constant/couplingProperties (contracts/RUN_FOLDER.md)."""
 
     name: str
     type: str
@@ -94,7 +94,7 @@ class SpeciesField:
 
 @dataclass(frozen=True)
 class ThermalOptions:
-    """Ideal-gas run (cfdDemRhoFoam, RUN_FOLDER.md "Ideal-gas runs").
+    """Ideal-gas run (cfdDemRhoFoam, contracts/RUN_FOLDER.md "Ideal-gas runs").
 
     ``transport`` is the `thermal` sub-dictionary of transportProperties and
     ``species_dictionary`` the `species` one, key by key as the solver reads them

@@ -21,7 +21,7 @@ import yaml
 from pydantic import BaseModel, BeforeValidator, ConfigDict, Field, ValidationError, field_validator, model_validator
 
 from harness.spec.coupling_models import ADSORPTION_MODELS, DRAG_MODELS, HEAT_TRANSFER_MODELS, SOLVERS
-from postproc.monitor_types import BOX_ROW_MONITORS, FIELD_MONITORS, MONITOR_TYPES
+from contracts.monitor_types import BOX_ROW_MONITORS, FIELD_MONITORS, MONITOR_TYPES
 
 REPO_ROOT = Path(__file__).resolve().parents[2]
 CASES_DIR = REPO_ROOT / "cases"
@@ -302,7 +302,7 @@ InitialBed = Annotated[LatticeBed | RandomBed, Field(discriminator="kind")]
 
 class Monitor(_Model):
     name: Annotated[str, Field(pattern=r"^[A-Za-z][A-Za-z0-9_.]*$")]
-    type: Literal[MONITOR_TYPES]  # postproc/monitor_types.py
+    type: Literal[MONITOR_TYPES]  # contracts/monitor_types.py
     quantity: str
     interval: PositiveTime
     # box rows (gasVolumeFraction, particleVelocity): boxes tiling the width
@@ -370,7 +370,7 @@ class Reduction(_Model):
 class Tier(_Model):
     # Whether runs of this tier are the experiment (full bed, mesh, inventory and
     # conditions, start-up excluded, enough batches): only then are agreement metrics
-    # with the experimental data computed and reported (postproc/RESULTS.md).
+    # with the experimental data computed and reported (contracts/RESULTS.md).
     comparable_with_experiment: bool
     end_time: PositiveTime
     averaging: Averaging

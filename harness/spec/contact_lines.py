@@ -1,6 +1,6 @@
 """The LIGGGHTS contact lines that every writer uses (run folders, verification
 beds, the benchmark bed, the solver test fixture): one place, so that they cannot
-drift apart (law and limits: coupling/README.md, "Contacts"; form: harness/RUN_FOLDER.md).
+drift apart (law and limits: coupling/README.md, "Contacts"; form: contracts/RUN_FOLDER.md).
 
 Normal: linear spring-dashpot (report eq. 2), `hooke/stiffness` with relative
 damping: LIGGGHTS multiplies `gamman` by the pair's m_eff (a wall: m_eff = m_i),

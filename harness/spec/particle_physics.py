@@ -6,7 +6,7 @@ the solver test fixture cannot drift apart:
 
 - contact: the linear spring-dashpot of report eq. 2 (chapter 2), k_n from the
   collision time and restitution of a reference pair, eta_n per pair from its own
-  effective mass (harness/RUN_FOLDER.md, "in.liggghts"; coupling/README.md).
+  effective mass (contracts/RUN_FOLDER.md, "in.liggghts"; coupling/README.md).
 - lattice placement: the sites of a simple cubic lattice along each axis, the
   lattice in a chosen order, one layer filled evenly to a particle count, and k^3
   sites per mesh cell (the report's "one or eight particles per cell", ch. 3).

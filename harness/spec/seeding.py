@@ -71,7 +71,7 @@ def min_gap(bed: Bed) -> float:
 
 
 def particles_data(bed: Bed, box: tuple[float, float, float], n_atom_types: int) -> str:
-    """LIGGGHTS read_data text for atom_style granular (RUN_FOLDER.md): n_atom_types
+    """LIGGGHTS read_data text for atom_style granular (contracts/RUN_FOLDER.md): n_atom_types
     includes the wall material type, which holds no atoms."""
     Lx, Ly, Lz = box
     lines = [

@@ -1,7 +1,7 @@
 """Check 1: binary collisions with LIGGGHTS alone (no gas, no gravity).
 
 Head-on: two equal spheres collide (and one sphere hits a wall) with the contact
-lines of RUN_FOLDER.md (harness.spec.contact_lines) at dt = collision_time/dem_substeps.
+lines of contracts/RUN_FOLDER.md (harness.spec.contact_lines) at dt = collision_time/dem_substeps.
 The distance is printed every step; the contact starts and ends where the overlap
 crosses zero (linear interpolation between steps, exact while the particles fly
 free), and the restitution is the ratio of separation to approach normal velocity.
@@ -200,7 +200,7 @@ def _pair_masses(case: CollisionCase, wall: bool) -> tuple[float, float]:
 
 def reference_duration(case: CollisionCase, wall: bool) -> float:
     """From the spec's input collision_time tau (the particle-particle duration):
-    with one k_n for all pairs (RUN_FOLDER.md), eq. 2 gives the wall contact
+    with one k_n for all pairs (contracts/RUN_FOLDER.md), eq. 2 gives the wall contact
     tau_w = tau sqrt(m_w/m_pp) sqrt((pi^2 + ln^2 e_pw)/(pi^2 + ln^2 e_pp)),
     m_w = m_p, m_pp = m_p/2: about sqrt(2) tau."""
     if not wall:

@@ -1,5 +1,5 @@
 """Running the Debian `liggghts` binary on an input script, and the contact
-property block of RUN_FOLDER.md (harness.spec.contact_lines: hooke/stiffness with
+property block of contracts/RUN_FOLDER.md (harness.spec.contact_lines: hooke/stiffness with
 relative damping, Coulomb sliding through `tangential no_history`) that both the
 DEM-only checks and the verification run-folder writer use."""
 

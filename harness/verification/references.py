@@ -50,7 +50,7 @@ def spring_stiffness(m_eff: float, tau_coll: float, restitution: float) -> float
 
 
 def normal_damping(m_eff: float, k_n: float, restitution: float) -> float:
-    """eta_n = 2 sqrt(m_eff k_n) (-ln e) / sqrt(pi^2 + ln^2 e) (RUN_FOLDER.md)."""
+    """eta_n = 2 sqrt(m_eff k_n) (-ln e) / sqrt(pi^2 + ln^2 e) (contracts/RUN_FOLDER.md)."""
     ln_e = math.log(restitution)
     return 2.0 * math.sqrt(m_eff * k_n) * (-ln_e) / math.sqrt(math.pi**2 + ln_e**2)
 

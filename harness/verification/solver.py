@@ -10,7 +10,7 @@ from pathlib import Path
 import numpy as np
 import pandas as pd
 
-from harness.run_folder_schema import read_run_manifest, runnable_problem
+from contracts.run_manifest import read_run_manifest, runnable_problem
 from harness.toolchain_env import foam_environment, user_appbin
 from harness.progress import Progress
 

@@ -1,4 +1,4 @@
-"""Verification beds and their run folders (layout: harness/RUN_FOLDER.md).
+"""Verification beds and their run folders (layout: contracts/RUN_FOLDER.md).
 
 A verification case is a box, a uniform inlet (velocity table), particles given as
 arrays, optionally frozen, monitors and OpenFOAM function objects (pressure probes,
@@ -17,7 +17,7 @@ import numpy as np
 from harness.run_folder.builder import build_run_folder
 from harness.run_folder.options import (BoxMesh, DemOptions, GasOptions, MonitorOption, RunFolderOptions,
                                         SolverTolerances, ThermalOptions, TimeControl)
-from harness.run_folder_schema import RUN_SCHEMA, Commands, ParticleTypeEntry, RunManifest
+from contracts.run_manifest import RUN_SCHEMA, Commands, ParticleTypeEntry, RunManifest
 from harness.spec.seeding import Bed
 from harness.verification.liggghts import ContactSpec, ParticleType, contact_matrices
 

@@ -1,4 +1,4 @@
-"""Build run folders (harness/RUN_FOLDER.md layout, as far as execution reads it)
+"""Build run folders (contracts/RUN_FOLDER.md layout, as far as execution reads it)
 whose prepare and solve commands run the test-only stand-in solver."""
 
 from __future__ import annotations
@@ -6,7 +6,7 @@ from __future__ import annotations
 import sys
 from pathlib import Path
 
-from harness.run_folder_schema import RunManifest, write_run_manifest
+from contracts.run_manifest import RunManifest, write_run_manifest
 
 STANDIN = Path(__file__).resolve().parent / "standin_solver.py"
 

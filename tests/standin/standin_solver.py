@@ -1,7 +1,7 @@
 """TEST-ONLY stand-in for the coupled CFD-DEM solver. It computes no physics.
 
 From the harness's point of view it behaves like the coupled solver of
-harness/RUN_FOLDER.md, so that execution, resume and Slurm can be tested without
+contracts/RUN_FOLDER.md, so that execution, resume and Slurm can be tested without
 the solver or OpenFOAM: run in a run folder, it reads ``system/controlDict``
 (endTime, deltaT, writeInterval; endTime falls back to run.json's end_time) and the
 monitors of ``run.json``, starts from the latest time with its DEM restart and a
@@ -82,7 +82,7 @@ def _sample(t: float, column: int) -> float:
 
 
 def monitor_columns(monitor: dict, particle_types: list[dict]) -> list[str]:
-    """The value columns of harness/RUN_FOLDER.md ("Monitor CSVs") for a run.json monitor
+    """The value columns of contracts/RUN_FOLDER.md ("Monitor CSVs") for a run.json monitor
     of a known type with its boxes, types or field; otherwise two plain value columns."""
     kind, n_boxes = monitor.get("type"), len(monitor.get("boxes") or [])
     if kind == "gasVolumeFraction":

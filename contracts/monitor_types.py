@@ -1,8 +1,8 @@
 """The coupled solver's monitor types (coupling/README.md "Library classes",
-harness/RUN_FOLDER.md "Monitor CSVs"): the one list that the spec validation
+contracts/RUN_FOLDER.md "Monitor CSVs"): the one list that the spec validation
 (harness.spec.case_spec), the run-folder writer (harness.spec.derived) and the post-processing
-dispatch (postproc.run_results.BUILDERS) read. Imports nothing, so harness can read it
-without loading the statistics stage.
+dispatch (postproc.run_results.BUILDERS) read. Part of the run-folder contract
+(contracts/: imports nothing), so harness reads it without loading the statistics stage.
 """
 
 from __future__ import annotations

@@ -1,10 +1,10 @@
-"""run.json, the manifest of a run folder (harness/RUN_FOLDER.md, "run.json"): the one
+"""run.json, the manifest of a run folder (contracts/RUN_FOLDER.md, "run.json"): the one
 model that every writer (the run-folder builder, test fixtures) and every reader
 (execution, postproc, the report, verification, the bench) goes through.
 
-This module imports nothing from the project, only pydantic, so that postproc and the
-report may read run.json through it without importing the harness (tests/test_layering.py
-allows exactly this module to them). Keys are those of RUN_FOLDER.md; an unknown key is
+It is part of the bottom layer (contracts/: it imports nothing of harness, postproc or
+report, only pydantic), so that postproc and the report read run.json through it without
+importing the harness (tests/test_layering.py). Keys are those of RUN_FOLDER.md; an unknown key is
 an error, so a writer and a reader cannot drift apart silently. Only ``case`` and
 ``run_id`` are required of every manifest: a folder that is run needs more
 (:func:`require_runnable`); postproc reads what is there.
@@ -188,7 +188,7 @@ def read_run_manifest(run_dir: Path) -> RunManifest:
     """The run.json of a run folder; FileNotFoundError without one, ValueError when invalid."""
     path = Path(run_dir) / RUN_JSON
     if not path.is_file():
-        raise FileNotFoundError(f"{path}: no run.json (not a run folder, see harness/RUN_FOLDER.md)")
+        raise FileNotFoundError(f"{path}: no run.json (not a run folder, see contracts/RUN_FOLDER.md)")
     return parse_run_manifest(path.read_bytes(), path)
 
 
