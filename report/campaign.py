@@ -21,9 +21,6 @@ from contracts.results import RESULTS_JSON
 from contracts.run_manifest import RUN_JSON, RunManifest, parse_run_manifest
 from report.paths import resolve_spec_file
 
-# Run states the execution stage writes that mean "will not change any more".
-TERMINAL_STATES = frozenset({"finished", "failed", "done", "completed", "cancelled"})
-
 
 class CampaignError(RuntimeError):
     """The campaign folder cannot be reported on (missing, or unreadable files)."""

@@ -35,10 +35,6 @@ class Figure:
     experiment_files: tuple[str, ...] = ()  # data files whose points are drawn
     n_experiment_points: int = 0
 
-    @property
-    def has_experiment(self) -> bool:
-        return self.n_experiment_points > 0
-
 
 def _slug(text: str) -> str:
     return re.sub(r"[^A-Za-z0-9_.-]+", "_", text).strip("_")

@@ -167,8 +167,7 @@ def same_bed(a: dict[str, float], b: dict[str, float]) -> bool | None:
 
 
 def run_scaling(work: Path, beds: tuple[str, ...], ranks: tuple[int, ...], muller_time: float,
-                goldschmidt_time: float, repeat: int, log: Callable[[str], None],
-                reuse: dict[int, legs.LegResult] | None = None) -> dict[str, object]:
+                goldschmidt_time: float, repeat: int, log: Callable[[str], None]) -> dict[str, object]:
     """Figures per bed: {bed: {n_particles, n_cells, sim_time, rows: [...]}}."""
     cores = os.cpu_count() or 1
     out: dict[str, object] = {}
