@@ -1,13 +1,21 @@
-"""Data flows one way (README "Layout"): no import cycle, and no stage imports a later one.
+"""The layers (ARCHITECTURE.md): data flows one way, and no package imports a layer above it.
 
-postproc (monitor files -> results.json) imports nothing from harness or report;
-report (results.json, manifests -> document) imports nothing from harness or
-postproc; the regression (harness/regression: two results.json -> comparison.json)
-imports nothing from postproc, report or the rest of harness. harness orchestrates
-and may import the stages it runs. Imports are read with ``ast``, so an import
-inside a function (a lazy import) counts as much as one at the top of a module, and
-the import graph of all three packages has no cycle, lazy imports included. Each
-module also imports alone in a fresh interpreter.
+Bottom to top:
+
+    contracts  <  postproc  <  report  <  harness (its commands on top)
+
+contracts (the run-folder and results.json contracts) imports none of the others;
+postproc (monitor files -> results.json) imports only contracts; report (results.json,
+manifests -> document) imports contracts and, by the order, may import postproc; harness
+orchestrates and may import every layer below it. Inside harness, the subcommands
+(harness/commands/) are the top: no other harness module imports them.
+
+Two stage rules are stricter than the order: the report reads results.json, never
+postproc's code (it imports nothing of postproc), and the regression (harness/regression:
+two results.json -> comparison.json) imports nothing of postproc, report or the rest of
+harness. Imports are read with ``ast``, so an import inside a function (a lazy import)
+counts as much as one at the top of a module, and the import graph of all four packages
+has no cycle, lazy imports included. Each module also imports alone in a fresh interpreter.
 """
 
 from __future__ import annotations
@@ -21,21 +29,21 @@ from pathlib import Path
 import pytest
 
 REPO = Path(__file__).resolve().parent.parent
-PACKAGES = ("harness", "postproc", "report")
+
+# Bottom to top: a package may import those before it, never those after it.
+LAYERS = ("contracts", "postproc", "report", "harness")
+PACKAGES = LAYERS
 
 # Modules that run a program when imported (``python -m PACKAGE``): not imported alone.
 ENTRY_POINTS = frozenset({"harness.__main__", "postproc.__main__"})
 
-# The run folder's manifest model (run.json) is the contract between the harness that
-# writes run folders and the stages that read them: postproc and the report read run.json
-# through it. It imports nothing from the project (test below), so this is no way back.
-RUN_FOLDER_SCHEMA = "contracts.run_manifest"
+# The top of harness: the subcommands, loaded by harness.cli by name (importlib).
+COMMANDS = "harness.commands"
 
-# package (or subpackage) -> top-level packages it must not import, and the
-# subpackages of those it may import all the same.
+# Stage rules stricter than the layer order: package (or subpackage) -> top-level
+# packages it must not import, and the subpackages of those it may import all the same.
 FORBIDDEN: dict[str, tuple[set[str], set[str]]] = {
-    "postproc": ({"harness", "report"}, {RUN_FOLDER_SCHEMA}),
-    "report": ({"harness", "postproc"}, {RUN_FOLDER_SCHEMA}),
+    "report": ({"postproc"}, set()),
     "harness.regression": ({"harness", "postproc", "report"}, {"harness.regression"}),
 }
 
@@ -98,31 +106,93 @@ def violations(owner: str, root: Path = REPO) -> list[str]:
     return bad
 
 
+def upward_imports(root: Path = REPO) -> list[str]:
+    """Every import of a project package above the importer's own layer (lazy ones included)."""
+    bad = []
+    for level, package in enumerate(LAYERS):
+        above = set(LAYERS[level + 1:])
+        for path in sorted((root / package).rglob("*.py")):
+            targets = {t for t in imported_modules(path, root) if t.split(".")[0] in above}
+            bad += [f"{path.relative_to(root)} ({package}) imports {t} ({t.split('.')[0]}, a layer above)"
+                    for t in sorted(targets) if t.rpartition(".")[0] not in targets]
+    return bad
+
+
+def command_imports(root: Path = REPO) -> list[str]:
+    """Imports of harness.commands from anywhere but harness/commands/ itself."""
+    bad = []
+    for package in LAYERS:
+        for path in sorted((root / package).rglob("*.py")):
+            if path.is_relative_to(root.joinpath(*COMMANDS.split("."))):
+                continue
+            targets = {t for t in imported_modules(path, root) if t == COMMANDS or t.startswith(COMMANDS + ".")}
+            bad += [f"{path.relative_to(root)} imports {t}" for t in sorted(targets)
+                    if t.rpartition(".")[0] not in targets]
+    return bad
+
+
+def test_the_layers_are_the_packages_of_the_repository() -> None:
+    # every Python package at the top of the repository has its place in the order
+    packages = {p.parent.name for p in REPO.glob("*/__init__.py")}
+    assert packages == set(LAYERS)
+
+
+def test_nothing_imports_a_layer_above_it() -> None:
+    assert upward_imports() == []
+
+
+def test_the_contracts_import_nothing_of_the_project() -> None:
+    for path in sorted((REPO / "contracts").rglob("*.py")):
+        assert {t for t in imported_modules(path) if t.split(".")[0] in LAYERS[1:]} == set(), path
+
+
+def test_every_layer_above_the_contracts_uses_them() -> None:
+    # harness, postproc and report all read the contracts through the one package
+    for package in LAYERS[1:]:
+        assert any(t.split(".")[0] == "contracts" for path in (REPO / package).rglob("*.py")
+                   for t in imported_modules(path)), package
+
+
+def test_the_subcommands_are_the_top_of_harness() -> None:
+    assert command_imports() == []
+
+
 @pytest.mark.parametrize("owner", sorted(FORBIDDEN))
 def test_stage_imports_no_later_stage(owner: str) -> None:
     assert violations(owner) == []
 
 
-def test_the_run_folder_schema_imports_nothing_of_the_project() -> None:
-    path = REPO.joinpath(*RUN_FOLDER_SCHEMA.split(".")).with_suffix(".py")
-    assert {t for t in imported_modules(path) if t.split(".")[0] in PACKAGES} == set()
-
-
-def test_the_import_check_sees_lazy_and_relative_imports(tmp_path: Path) -> None:
+def test_the_import_check_sees_lazy_relative_and_upward_imports(tmp_path: Path) -> None:
     # the check itself: a function-level import and a relative one are both found
     sample = REPO / "report" / "campaign.py"
     assert "report.paths.resolve_spec_file" in imported_modules(sample)
     source = REPO / "harness" / "commands" / "report.py"
     assert "report.build" in imported_modules(source)  # imported inside run()
-    (tmp_path / "report" / "sub").mkdir(parents=True)
+    for package in ("contracts", "postproc", "report/sub", "harness/spec", "harness/commands"):
+        (tmp_path / package).mkdir(parents=True, exist_ok=True)
     probe = tmp_path / "report" / "sub" / "probe.py"
     probe.write_text("def f():\n    import postproc.nobm\n    from ..campaign import Run\n")
     assert {"postproc.nobm", "report.campaign.Run"} <= imported_modules(probe, tmp_path)
     assert violations("report", tmp_path) == ["report/sub/probe.py imports postproc.nobm"]
+    assert upward_imports(tmp_path) == []  # report -> postproc is down the order
     (tmp_path / "harness" / "regression").mkdir(parents=True)
     (tmp_path / "harness" / "regression" / "baseline.py").write_text(
+        "from contracts.results import RESULTS_JSON\n"
         "from harness.regression.comparison import compare_results\nfrom harness.toolchain_env import REPO_ROOT\n")
     assert violations("harness.regression", tmp_path) == ["harness/regression/baseline.py imports harness.toolchain_env"]
+    # an upward import in any layer, lazy or not, is found
+    (tmp_path / "contracts" / "results.py").write_text("import numpy\nfrom postproc.nobm import nobm\n")
+    (tmp_path / "postproc" / "monitors.py").write_text("def f():\n    from report.tables import Table\n")
+    (tmp_path / "report" / "build.py").write_text("from contracts.results import RESULTS_JSON\nimport harness.cli\n")
+    assert upward_imports(tmp_path) == [
+        "contracts/results.py (contracts) imports postproc.nobm (postproc, a layer above)",
+        "postproc/monitors.py (postproc) imports report.tables (report, a layer above)",
+        "report/build.py (report) imports harness.cli (harness, a layer above)",
+    ]
+    # and so is a harness module below the subcommands that imports one of them
+    (tmp_path / "harness" / "commands" / "run.py").write_text("from harness.commands import status\n")
+    (tmp_path / "harness" / "spec" / "derived.py").write_text("def f():\n    from harness.commands.cases import run\n")
+    assert command_imports(tmp_path) == ["harness/spec/derived.py imports harness.commands.cases"]
 
 
 ALONE = """
