@@ -13,9 +13,9 @@ import numpy as np
 import pytest
 from PyFoam.RunDictionary.ParsedParameterFile import ParsedParameterFile
 
-from harness.run_folder import builder as run_folder_builder
 from harness.benchmark import dpmfoam, legs
 from harness.benchmark import muller as bed
+from harness.run_folder import builder as run_folder_builder
 from harness.run_folder.builder import build_run_folder
 from harness.verification import verification_case
 

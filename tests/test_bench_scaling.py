@@ -12,10 +12,10 @@ import pytest
 from harness.benchmark.legs import LegResult, processor_grid
 from harness.benchmark.scaling import CORRECTNESS_ONLY, format_table, same_bed, scaling_row
 from harness.commands.bench import _rank_counts
-from harness.spec.derived import runs_of_tier
 from harness.run_folder.generate import decomposition
-from harness.spec.loader import load_spec
 from harness.spec.case_spec import spec_path
+from harness.spec.derived import runs_of_tier
+from harness.spec.loader import load_spec
 
 
 def _leg(np_: int, wall: float, heights: dict[str, float] | None = None, repeats: list[float] | None = None) -> LegResult:

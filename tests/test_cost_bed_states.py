@@ -12,8 +12,8 @@ from harness.cost.bed_states import measure_campaign, restart_times, time_mean
 from harness.cost.calibration_file import CostCalibration, read_calibration, write_calibration
 from harness.cost.model import FALLBACK, Work, core_seconds, gas_steps
 from harness.cost.workloads import count_contact_pairs, measure_workload, shortened
-from harness.spec.derived import first_delta_t
 from harness.run_folder.generate import tier_runs
+from harness.spec.derived import first_delta_t
 
 
 def _files(folder: Path) -> dict[str, float]:

@@ -6,10 +6,10 @@ import math
 
 import pytest
 
-from harness.spec.derived import goldschmidt_counts, lattice_counts, mass_fraction, runs_of_tier
-from harness.spec.particle_physics import collision_time, particle_mass, reduced_mass
-from harness.spec.loader import load_all_specs
 from harness.spec.case_spec import CaseSpec
+from harness.spec.derived import goldschmidt_counts, lattice_counts, mass_fraction, runs_of_tier
+from harness.spec.loader import load_all_specs
+from harness.spec.particle_physics import collision_time, particle_mass, reduced_mass
 
 
 @pytest.fixture(scope="module")

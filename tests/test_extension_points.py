@@ -19,9 +19,9 @@ from pathlib import Path
 import pytest
 import yaml
 
+from contracts.monitor_types import BOX_ROW_MONITORS, FIELD_MONITORS, MONITOR_TYPES, TYPE_MONITORS
 from harness.spec import coupling_models
 from harness.spec.case_spec import CASES_DIR, REPO_ROOT, TIERS, SpecError, Tiers, case_names, validate_spec
-from contracts.monitor_types import BOX_ROW_MONITORS, FIELD_MONITORS, MONITOR_TYPES, TYPE_MONITORS
 from postproc.run_results import BUILDERS
 from standin.runs import STANDIN
 

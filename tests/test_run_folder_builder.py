@@ -10,8 +10,8 @@ from pathlib import Path
 import pytest
 from PyFoam.RunDictionary.ParsedParameterFile import ParsedParameterFile
 
-from harness.run_folder.generate import initial_bed, tier_runs, write_run_folder
 from contracts.run_manifest import RunManifest, parse_run_manifest, read_run_manifest
+from harness.run_folder.generate import initial_bed, tier_runs, write_run_folder
 from harness.verification import thermal
 from harness.verification.verification_case import write_run_folder as write_verification_folder
 

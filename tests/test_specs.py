@@ -9,8 +9,8 @@ from typing import Any, Callable
 import pytest
 import yaml
 
-from harness.spec.loader import load_all_specs, parse_spec
 from harness.spec.case_spec import SpecError, parse_quantity, spec_path
+from harness.spec.loader import load_all_specs, parse_spec
 
 MULLER = spec_path("muller")
 

@@ -4,9 +4,9 @@ from __future__ import annotations
 
 import pytest
 
+from contracts.run_manifest import RunManifest
 from harness.cost.model import FALLBACK, Work, predicted_wall_s
 from harness.execution.time_limit import FLOOR_S, SAFETY_FACTOR, format_time_limit, manifest_estimate_s, time_limit_s
-from contracts.run_manifest import RunManifest
 
 
 def test_limit_is_the_estimate_times_the_safety_factor_above_the_floor() -> None:

@@ -25,9 +25,9 @@ from pathlib import Path
 import numpy as np
 
 from harness.benchmark import muller as bed
-from harness.spec.particle_physics import reduced_mass
 from harness.run_folder.builder import build_run_folder
 from harness.run_folder.options import KinematicCloudOptions, RunFolderOptions
+from harness.spec.particle_physics import reduced_mass
 from harness.verification.verification_case import run_folder_options
 
 POISSON = 0.35

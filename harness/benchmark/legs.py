@@ -19,15 +19,15 @@ from pathlib import Path
 
 import numpy as np
 
+from contracts.run_manifest import read_run_manifest
 from harness.benchmark import muller as bed
 from harness.benchmark.dpmfoam import write_dpmfoam_case
-from contracts.run_manifest import read_run_manifest
-from harness.toolchain_env import foam_environment
-from harness.verification.liggghts import run_liggghts
 from harness.run_folder.builder import build_run_folder
 from harness.run_folder.options import DemAloneScript, RunFolderOptions
-from harness.verification.verification_case import run_folder_options, write_run_folder
+from harness.toolchain_env import foam_environment
+from harness.verification.liggghts import run_liggghts
 from harness.verification.solver import _run_logged, solver_path
+from harness.verification.verification_case import run_folder_options, write_run_folder
 
 
 def processor_grid(np_: int, nx: int, nz: int) -> tuple[int, int, int]:

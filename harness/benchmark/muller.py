@@ -15,9 +15,9 @@ from pathlib import Path
 
 import numpy as np
 
-from harness.spec.particle_physics import centred_axis, lattice_points, stacked_axis
 from harness.run_folder.builder import build_run_folder
 from harness.run_folder.options import DemAloneScript, RunFolderOptions
+from harness.spec.particle_physics import centred_axis, lattice_points, stacked_axis
 from harness.toolchain_env import REPO_ROOT
 from harness.verification.liggghts import ContactSpec, ParticleType, material_block, run_liggghts
 from harness.verification.verification_case import Box, VerificationCase, run_folder_options

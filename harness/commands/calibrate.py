@@ -35,9 +35,9 @@ def add_arguments(parser: argparse.ArgumentParser) -> None:
 
 
 def run(args: argparse.Namespace) -> int:
-    from harness.execution.campaign_manifest import git_info
     from harness.cost.model import fit
     from harness.cost.workloads import DEFAULT_WORKLOADS, measure
+    from harness.execution.campaign_manifest import git_info
 
     def log(msg: str) -> None:
         print(msg, file=sys.stderr, flush=True)

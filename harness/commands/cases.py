@@ -9,9 +9,9 @@ from pathlib import Path
 
 from harness.cost.calibration_file import CostCalibrationError, choose_cost_model
 from harness.cost.model import core_seconds, predicted_wall_s
-from harness.spec.derived import bed_of, run_summary, run_work, with_cost
 from harness.run_folder.generate import tier_runs
 from harness.spec.case_spec import TIERS, SpecError
+from harness.spec.derived import bed_of, run_summary, run_work, with_cost
 
 HELP = "list the runs of a tier"
 

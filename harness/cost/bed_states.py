@@ -31,11 +31,11 @@ import tempfile
 from collections.abc import Callable
 from pathlib import Path
 
+from contracts.run_manifest import read_run_manifest
 from harness.cost.model import BedState, CostCoefficients, Work, core_seconds, velocity_factor
 from harness.cost.workloads import count_contact_pairs, counting_folder, shortened
-from harness.spec.derived import MAX_COURANT, ResolvedRun, first_delta_t, jet_speed, velocity_reached
 from harness.run_folder.generate import tier_runs
-from contracts.run_manifest import read_run_manifest
+from harness.spec.derived import MAX_COURANT, ResolvedRun, first_delta_t, jet_speed, velocity_reached
 
 MAX_SAMPLES = 8
 

@@ -24,11 +24,11 @@ from collections.abc import Callable
 from dataclasses import replace
 from pathlib import Path
 
-from harness.cost.model import MeasuredWorkload
-from harness.spec.derived import (MAX_COURANT, MIN_CFD_STEPS, ResolvedRun, first_delta_t, jet_speed, velocity_reached,
-                             with_cost)
-from harness.run_folder.generate import initial_bed, tier_runs, write_run_folder
 from contracts.run_manifest import read_run_manifest
+from harness.cost.model import MeasuredWorkload
+from harness.run_folder.generate import initial_bed, tier_runs, write_run_folder
+from harness.spec.derived import (MAX_COURANT, MIN_CFD_STEPS, ResolvedRun, first_delta_t, jet_speed, velocity_reached,
+                                  with_cost)
 from harness.toolchain_env import foam_environment
 from harness.verification.liggghts import run_liggghts
 from harness.verification.solver import _run_logged

@@ -18,8 +18,8 @@ from pathlib import Path
 
 from pydantic import Field
 
-from harness.execution.campaign_manifest import ATTEMPT_FIELDS, LastAttempt, RunState, atomic_write_json, read_state_model
 from contracts.run_manifest import RUN_JSON, Commands, RunManifest
+from harness.execution.campaign_manifest import ATTEMPT_FIELDS, LastAttempt, RunState, atomic_write_json, read_state_model
 
 STATE_FILE = "harness-run.json"
 

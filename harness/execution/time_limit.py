@@ -5,8 +5,9 @@ whole minutes, so that a run is not killed by its own limit."""
 from __future__ import annotations
 
 import math
-from harness.cost.model import CostCoefficients, Work, predicted_wall_s
+
 from contracts.run_manifest import RunManifest
+from harness.cost.model import CostCoefficients, Work, predicted_wall_s
 
 # 3, not 1.5: the model assumes ideal scaling (the 2-rank efficiency measured here is
 # 0.61: 1.6x) and prices most full release beds from a reduced nightly bed's state,

@@ -16,10 +16,10 @@ import shutil
 import tempfile
 from pathlib import Path
 
+from contracts.run_manifest import write_run_manifest
 from harness.run_folder.foamcase import write_foam_case
 from harness.run_folder.liggghts_input import dem_alone_script, liggghts_script
 from harness.run_folder.options import RunFolderOptions
-from contracts.run_manifest import write_run_manifest
 from harness.spec.seeding import write_particles_data
 
 

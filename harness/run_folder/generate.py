@@ -11,18 +11,18 @@ from __future__ import annotations
 from pathlib import Path
 from typing import Any
 
+from contracts.run_manifest import RUN_SCHEMA, RunManifest, write_run_manifest
 from harness.cost.calibration_file import CostCalibrationError, CostModelChoice, choose_cost_model
 from harness.cost.model import FALLBACK, predicted_core_s, predicted_wall_s
-from harness.spec.derived import ResolvedRun, ideal_gas_density, run_work, runs_of_tier
 from harness.progress import iterate
-from contracts.run_manifest import RUN_SCHEMA, RunManifest, write_run_manifest
 from harness.run_folder.builder import build_run_folder
 from harness.run_folder.options import (BoxMesh, DemOptions, GasOptions, MonitorOption, RunFolderOptions, SpeciesField,
                                         ThermalOptions, TimeControl)
-from harness.spec.seeding import Bed, lattice_bed, random_bed
-from harness.spec.loader import load_all_specs, load_spec
 from harness.spec.case_spec import (REPO_ROOT, TIERS, CaseSpec, LatticeBed, SpecError,
-                           case_names, cases_dir_from_env, spec_hash, spec_path)
+                                    case_names, cases_dir_from_env, spec_hash, spec_path)
+from harness.spec.derived import ResolvedRun, ideal_gas_density, run_work, runs_of_tier
+from harness.spec.loader import load_all_specs, load_spec
+from harness.spec.seeding import Bed, lattice_bed, random_bed
 
 
 def tier_runs(tier: str, case: str | None = None, cases_dir: Path | None = None) -> list[tuple[Path, ResolvedRun]]:

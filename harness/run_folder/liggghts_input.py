@@ -3,8 +3,8 @@ builder's options (harness/run_folder/options.py)."""
 
 from __future__ import annotations
 
-from harness.spec import contact_lines
 from harness.run_folder.options import DemAloneScript, DemOptions, RunFolderOptions
+from harness.spec import contact_lines
 
 
 def liggghts_script(o: RunFolderOptions, dem: DemOptions) -> str:

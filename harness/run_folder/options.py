@@ -15,8 +15,8 @@ from typing import Any
 
 import numpy as np
 
-from harness.spec.coupling_models import SOLVERS
 from contracts.run_manifest import RunManifest
+from harness.spec.coupling_models import SOLVERS
 from harness.spec.seeding import Bed
 
 # OpenFOAM's own solvers of the bench comparison legs (the coupled ones: coupling_models.SOLVERS)

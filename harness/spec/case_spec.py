@@ -20,8 +20,8 @@ from typing import Annotated, Any, Literal
 import yaml
 from pydantic import BaseModel, BeforeValidator, ConfigDict, Field, ValidationError, field_validator, model_validator
 
-from harness.spec.coupling_models import ADSORPTION_MODELS, DRAG_MODELS, HEAT_TRANSFER_MODELS, SOLVERS
 from contracts.monitor_types import BOX_ROW_MONITORS, FIELD_MONITORS, MONITOR_TYPES
+from harness.spec.coupling_models import ADSORPTION_MODELS, DRAG_MODELS, HEAT_TRANSFER_MODELS, SOLVERS
 
 REPO_ROOT = Path(__file__).resolve().parents[2]
 CASES_DIR = REPO_ROOT / "cases"

@@ -13,11 +13,11 @@ from typing import Any, Protocol
 
 import numpy as np
 
+from contracts.monitor_types import BOX_ROW_MONITORS
 from harness.cost.model import (FALLBACK, BedState, CostCoefficients, Work, courant_limit, gas_steps,
                                 predicted_core_s)
-from harness.spec.particle_physics import lattice_axis, normal_stiffness, pair_damping, particle_mass, reduced_mass, sphere_volume
 from harness.spec.case_spec import TIERS, CaseSpec, LatticeBed, RandomBed, SpecError, Tier, is_close
-from contracts.monitor_types import BOX_ROW_MONITORS
+from harness.spec.particle_physics import lattice_axis, normal_stiffness, pair_damping, particle_mass, reduced_mass, sphere_volume
 
 MAX_COURANT = 0.9  # report ch. 2
 MIN_CFD_STEPS = 60  # maxDeltaT <= end_time / this, so every run has >= 50 CFD steps

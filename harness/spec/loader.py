@@ -13,8 +13,8 @@ from typing import Any
 
 import yaml
 
-from harness.spec.derived import check_case
 from harness.spec.case_spec import CaseSpec, SpecError, case_names, cases_dir_from_env, spec_path, validate_spec
+from harness.spec.derived import check_case
 
 
 def parse_spec(data: Any, file: Path | str) -> CaseSpec:

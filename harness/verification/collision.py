@@ -25,8 +25,8 @@ from pathlib import Path
 
 import numpy as np
 
-from harness.spec.loader import load_spec
 from harness.spec.case_spec import cases_dir_from_env, spec_path
+from harness.spec.loader import load_spec
 from harness.verification import references as ref
 from harness.verification.liggghts import ContactSpec, ParticleType, material_block, run_liggghts, wall_fix
 from harness.verification.result import CheckResult, compare
