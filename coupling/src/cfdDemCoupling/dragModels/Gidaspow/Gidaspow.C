@@ -1,21 +1,6 @@
 #include "Gidaspow.H"
 #include "mathematicalConstants.H"
 
-void Foam::cfdDem::Gidaspow::rejectCoeffs
-(
-    const dictionary& couplingDict,
-    const word& name
-)
-{
-    if (couplingDict.found(name + "Coeffs"))
-    {
-        FatalIOErrorInFunction(couplingDict)
-            << name << " has no coefficients: remove " << name << "Coeffs"
-            << exit(FatalIOError);
-    }
-}
-
-
 Foam::scalar Foam::cfdDem::Gidaspow::ergunKbyV
 (
     scalar eps,

@@ -25,11 +25,12 @@ Description
     (Cd Re = 24 (1 + 0.15 Re^0.687) keeps K_W regular at zero slip; at
     eps = 1 it is Stokes' 3 pi mu d).
 
-    The eps used is clipped to [epsMin, 1] with epsMin = 0.2 so that an
-    over-packed cell (possible at dx/d_p ~ 1) does not blow Ergun up; the
+    The eps used is clipped to [dragModel::epsMin, 1], epsMin = 0.2, so that
+    an over-packed cell (possible at dx/d_p ~ 1) does not blow Ergun up; the
     clipping acts on the drag only, never on the deposited volume fraction.
 
-    Neither law has coefficients: `<name>Coeffs` is an error.
+    Neither law has coefficients: `<name>Coeffs` is an error
+    (dragModel::rejectCoeffs).
 
 \*---------------------------------------------------------------------------*/
 
@@ -49,16 +50,12 @@ class Gidaspow
 {
 protected:
 
-        //- Fatal error if the coupling dictionary holds <name>Coeffs
-        static void rejectCoeffs(const dictionary& couplingDict, const word& name);
-
         //- Weight phi of Wen-Yu in [0, 1] at the (clipped) eps
         virtual scalar wenYuWeight(scalar eps) const = 0;
 
 
 public:
 
-    static constexpr scalar epsMin = 0.2;
     static constexpr scalar epsSwitch = 0.8;
 
     Gidaspow(scalar rhoGas, scalar muGas)

@@ -9,6 +9,22 @@ namespace cfdDem
 }
 }
 
+
+void Foam::cfdDem::dragModel::rejectCoeffs
+(
+    const dictionary& couplingDict,
+    const word& name
+)
+{
+    if (couplingDict.found(name + "Coeffs"))
+    {
+        FatalIOErrorInFunction(couplingDict)
+            << name << " has no coefficients: remove " << name << "Coeffs"
+            << exit(FatalIOError);
+    }
+}
+
+
 Foam::autoPtr<Foam::cfdDem::dragModel> Foam::cfdDem::dragModel::New
 (
     const dictionary& couplingDict,

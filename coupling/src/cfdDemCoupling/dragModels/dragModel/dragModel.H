@@ -12,9 +12,15 @@ Description
     cancel the (1 - eps) factor analytically (no 0/0 for a lone particle).
 
     Selected by `dragModel <name>;` in couplingProperties; a model with
-    parameters reads them from `<name>Coeffs`. To add a law: derive from
-    this class, implement K(), and register it with
-    addToRunTimeSelectionTable(dragModel, <class>, dictionary).
+    parameters reads them from `<name>Coeffs`, one without calls
+    rejectCoeffs. To add a law: derive from this class, implement K(), and
+    register it with addToRunTimeSelectionTable(dragModel, <class>,
+    dictionary).
+
+    Every law evaluates its drag at eps clipped to [epsMin, 1], epsMin = 0.2,
+    so that an over-packed cell (possible at dx/d_p ~ 1) does not blow the
+    dense-bed terms up; the clip acts on the drag only, never on the
+    deposited volume fraction.
 
 \*---------------------------------------------------------------------------*/
 
@@ -39,6 +45,13 @@ protected:
         const scalar muGas_;
 
 
+    // Protected member functions
+
+        //- Fatal error if the coupling dictionary holds <name>Coeffs
+        //  (for a law without coefficients)
+        static void rejectCoeffs(const dictionary& couplingDict, const word& name);
+
+
 public:
 
     TypeName("dragModel");
@@ -51,6 +64,10 @@ public:
         (const dictionary& couplingDict, scalar rhoGas, scalar muGas),
         (couplingDict, rhoGas, muGas)
     );
+
+
+    //- Lower bound of the eps a drag law is evaluated at
+    static constexpr scalar epsMin = 0.2;
 
 
     // Constructors
