@@ -59,8 +59,9 @@ def test_monitor_types_feed_the_postproc_dispatch() -> None:
 
 def test_spec_validation_takes_its_names_from_the_lists() -> None:
     spec = yaml.safe_load((CASES_DIR / "muller" / "spec.yaml").read_text())
-    spec["gas"]["drag_model"] = coupling_models.DRAG_MODELS[-1]
-    assert validate_spec(spec, "muller/spec.yaml").gas.drag_model == coupling_models.DRAG_MODELS[-1]
+    for name in coupling_models.DRAG_MODELS:
+        spec["gas"]["drag_model"] = name
+        assert validate_spec(spec, "muller/spec.yaml").gas.drag_model == name
     spec["gas"]["drag_model"] = "Gidaspow"
     with pytest.raises(SpecError, match="gas.drag_model"):
         validate_spec(spec, "muller/spec.yaml")

@@ -8,7 +8,8 @@ from __future__ import annotations
 
 SOLVERS: tuple[str, ...] = ("cfdDemFoam", "cfdDemRhoFoam")
 # GidaspowBlended: MFIX-Exa's continuous Ergun/Wen-Yu blend (the report's law);
-# GidaspowSharp: the textbook switch at eps = 0.8 (coupling/README.md, "Drag").
-DRAG_MODELS: tuple[str, ...] = ("GidaspowBlended", "GidaspowSharp")
+# GidaspowSharp: the textbook switch at eps = 0.8 (coupling/README.md, "Drag");
+# Beetstra: Beetstra, van der Hoef & Kuipers (2007), monodisperse.
+DRAG_MODELS: tuple[str, ...] = ("GidaspowBlended", "GidaspowSharp", "Beetstra")
 HEAT_TRANSFER_MODELS: tuple[str, ...] = ("Gunn",)  # Gunn (1978)
 ADSORPTION_MODELS: tuple[str, ...] = ("fractionalOrder",)  # report eqs. 7-9
