@@ -10,7 +10,9 @@ Description
         K <eps> <slip> <K_p>
 
     per (eps, slip) pair of the -eps and -slip lists (all pairs), K_p in kg/s
-    with 17 significant digits. Needs no case: the dictionary is built here.
+    with 17 significant digits. Needs no case: the dictionary is built here;
+    -coeffs adds an empty <dragModel>Coeffs dictionary to it (a law without
+    coefficients must refuse it).
 
 Usage
     dragModelTest -dragModel GidaspowBlended -rho 1.2 -mu 1.8e-5 -d 1e-3 \
@@ -36,6 +38,7 @@ int main(int argc, char *argv[])
     argList::addOption("d", "value", "particle diameter (m)");
     argList::addOption("eps", "list", "gas volume fractions");
     argList::addOption("slip", "list", "slip speeds |u - v| (m/s)");
+    argList::addBoolOption("coeffs", "add an empty <dragModel>Coeffs dictionary");
 
     argList args(argc, argv);
     for (const word opt : {"dragModel", "rho", "mu", "d", "eps", "slip"})
@@ -46,8 +49,13 @@ int main(int argc, char *argv[])
         }
     }
 
+    const word model(args.get<word>("dragModel"));
     dictionary couplingDict;
-    couplingDict.add("dragModel", args.get<word>("dragModel"));
+    couplingDict.add("dragModel", model);
+    if (args.found("coeffs"))
+    {
+        couplingDict.add(word(model + "Coeffs"), dictionary());
+    }
     const scalar rho = args.get<scalar>("rho");
     const scalar d = args.get<scalar>("d");
 
