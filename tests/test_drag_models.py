@@ -52,7 +52,7 @@ def test_drag_law_equals_formula(model: str, blended: bool) -> None:
     assert ref.reynolds(0.95, RHO_G, 20.0, D_P, MU_G) > 1000 > ref.reynolds(0.95, RHO_G, 5.0, D_P, MU_G)
     for (eps, slip), value in k.items():
         expected = k_formula(eps, slip, blended)
-        assert value == pytest.approx(expected, rel=1e-10), f"{model} eps {eps} slip {slip}: {value} vs {expected}"
+        assert value == pytest.approx(expected, rel=1e-10, abs=0), f"{model} eps {eps} slip {slip}: {value} vs {expected}"
 
 
 def test_blended_law_is_continuous_at_0_8_and_sharp_law_jumps() -> None:
@@ -72,16 +72,18 @@ def test_blended_law_is_continuous_at_0_8_and_sharp_law_jumps() -> None:
 def test_volume_fraction_clipped_at_0_2_for_the_drag() -> None:
     """An over-packed cell (eps < 0.2) gets the drag of eps = 0.2, not an unbounded Ergun."""
     k = drag_k("GidaspowBlended", [0.05, 0.2], [0.5])
-    assert k[(0.05, 0.5)] == pytest.approx(k[(0.2, 0.5)], rel=1e-14)
-    assert k[(0.2, 0.5)] == pytest.approx(k_formula(0.2, 0.5, True), rel=1e-10)
+    assert k[(0.05, 0.5)] == pytest.approx(k[(0.2, 0.5)], rel=1e-14, abs=0)
+    assert k[(0.2, 0.5)] == pytest.approx(k_formula(0.2, 0.5, True), rel=1e-10, abs=0)
 
 
 def test_lone_particle_is_stokes_drag() -> None:
     """eps = 1, slip -> 0: K_p -> 3 pi mu d, times the blend's Wen-Yu weight
-    phi(1) = arctan(52.5)/pi + 0.5 plus (1 - phi) of Ergun's inertial term (-> 0)."""
+    phi(1) = arctan(52.5)/pi + 0.5 plus (1 - phi) of Ergun's inertial term (-> 0).
+    At slip 1e-9 (Re = 6.7e-8) Wen-Yu's 0.15 Re^0.687 adds 1.76e-6 (rel. tolerance
+    3e-6; the former 1e-6 held only through pytest.approx's default abs = 1e-12)."""
     k = drag_k("GidaspowBlended", [1.0], [1e-9])[(1.0, 1e-9)]
     phi = math.atan(262.5 * 0.2) / math.pi + 0.5
-    assert k == pytest.approx(phi * 3 * math.pi * MU_G * D_P, rel=1e-6)
+    assert k == pytest.approx(phi * 3 * math.pi * MU_G * D_P, rel=3e-6, abs=0)
 
 
 def test_unknown_drag_model_names_the_valid_ones() -> None:
