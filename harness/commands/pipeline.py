@@ -39,6 +39,13 @@ def run(args: argparse.Namespace) -> int:
     pipeline = resolve(args.tier, args.scheduler, args.on_regression, campaign=args.campaign,
                        baseline=args.baseline, root=args.nightly_root, verify=not args.no_verify,
                        calibration=not args.no_calibration, report_out=args.report_out, pdf=not args.no_pdf)
+    from contracts.names import NameError_
+
+    try:
+        pipeline.report_dir  # noqa: B018 - a campaign named ".." is refused before any stage
+    except NameError_ as err:
+        print(f"harness pipeline: {err}", file=sys.stderr)
+        return 2
     try:
         return run_pipeline(pipeline)
     except KeyboardInterrupt:

@@ -18,6 +18,14 @@ def add_arguments(parser: argparse.ArgumentParser) -> None:
 
 
 def run(args: argparse.Namespace) -> int:
+    from contracts.names import NameError_, check_name
+
+    if not args.out:  # report/out/<campaign name>: a name, not "..", "" or "/"
+        try:
+            check_name("campaign folder name (give --out)", Path(args.campaign).name)
+        except NameError_ as err:
+            print(f"harness report: {err}", file=sys.stderr)
+            return 2
     from report.build import build_report
     from report.campaign import CampaignError
 

@@ -29,6 +29,7 @@ from enum import IntEnum
 from pathlib import Path
 from typing import Literal, get_args
 
+from contracts.names import check_name
 from harness.pipeline.history import REPO_ROOT, git_commit, night_folder_name, nightly_root
 
 Scheduler = Literal["local", "slurm"]
@@ -109,8 +110,9 @@ def default_baseline(repo: Path, tier: str) -> Path:
 
 
 def default_report_dir(repo: Path, campaign: Path) -> Path:
-    """Where `harness report` writes without --out (report/paths.py)."""
-    return repo / "report" / "out" / campaign.name
+    """Where `harness report` writes without --out (report/paths.py); the campaign
+    folder's name must be a name (contracts/names.py: not "..", not empty)."""
+    return repo / "report" / "out" / check_name("campaign folder name (give --report-out)", campaign.name)
 
 
 @dataclass(frozen=True)

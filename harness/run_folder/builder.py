@@ -12,10 +12,12 @@ and nothing is patched afterwards.
 
 from __future__ import annotations
 
+import os
 import shutil
 import tempfile
 from pathlib import Path
 
+from contracts.names import check_name
 from contracts.run_manifest import write_run_manifest
 from harness.run_folder.foamcase import write_foam_case
 from harness.run_folder.liggghts_input import dem_alone_script, liggghts_script
@@ -40,6 +42,8 @@ def write_contents(folder: Path, options: RunFolderOptions) -> None:
 
 def build_run_folder(target: Path, options: RunFolderOptions) -> Path:
     """Write the run folder ``target`` (replacing an old one); returns it."""
+    # "<x>/.." would rename the parent away (issue 22): the folder is a name in its parent
+    check_name("run folder name", os.fspath(target).rstrip("/").rsplit("/", 1)[-1])
     target = Path(target)
     target.parent.mkdir(parents=True, exist_ok=True)
     tmp = Path(tempfile.mkdtemp(prefix=f".{target.name}.", suffix=".tmp", dir=target.parent))

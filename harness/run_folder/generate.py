@@ -11,6 +11,7 @@ from __future__ import annotations
 from pathlib import Path
 from typing import Any
 
+from contracts.names import NameError_, check_inside, check_name
 from contracts.run_manifest import RUN_SCHEMA, RunManifest, write_run_manifest
 from harness.cost.calibration_file import CostCalibrationError, CostModelChoice, choose_cost_model
 from harness.cost.model import FALLBACK, predicted_core_s, predicted_wall_s
@@ -31,6 +32,10 @@ def tier_runs(tier: str, case: str | None = None, cases_dir: Path | None = None)
         raise SpecError("(command line)", "--tier", f"unknown tier {tier!r}; one of {', '.join(TIERS)}")
     root = cases_dir or cases_dir_from_env()
     if case is not None:
+        try:
+            check_name("--case", case)
+        except NameError_ as exc:
+            raise SpecError("(command line)", "--case", str(exc).removeprefix("--case ")) from None
         known = case_names(root)
         if case not in known:
             raise SpecError("(command line)", "--case", f"unknown case {case!r}; one of {', '.join(known)}")
@@ -244,6 +249,14 @@ def run_folder_options(r: ResolvedRun, spec_file: Path, np_: int, bed: Bed,
     )
 
 
+def run_folder_path(out: Path, case: str, run_id: str) -> Path:
+    """``<out>/<case>/<run_id>``, each a name (contracts/names.py) and the folder inside
+    ``out``; raises NameError_ in one line otherwise."""
+    target = Path(out) / check_name("case", case) / check_name("run id", run_id)
+    check_inside(target, out, f"run folder {case}/{run_id}")
+    return target
+
+
 def write_run_folder(target: Path, r: ResolvedRun, spec_file: Path, np_: int, bed: Bed,
                      cost: CostModelChoice | None = None) -> Path:
     """Write one run folder with the run-folder builder (replacing an old one)."""
@@ -266,6 +279,11 @@ def generate_campaign(tier: str, out: Path, case: str | None = None, np: int = 1
         except CostCalibrationError as exc:
             raise SpecError("(cost calibration)", "file", str(exc)) from None
     runs = tier_runs(tier, case, cases_dir)
+    for path, r in runs:  # before anything is written
+        try:
+            run_folder_path(out, r.case, r.run_id)
+        except NameError_ as exc:
+            raise SpecError(path, "runs", str(exc)) from None
     beds = []
     iterator: Any = runs
     if progress:
@@ -280,5 +298,5 @@ def generate_campaign(tier: str, out: Path, case: str | None = None, np: int = 1
     if progress:
         pairs = iterate(pairs, f"writing {tier}", unit="run")
     for (path, r), bed in pairs:
-        written.append(write_run_folder(Path(out) / r.case / r.run_id, r, path, np, bed, cost))
+        written.append(write_run_folder(run_folder_path(out, r.case, r.run_id), r, path, np, bed, cost))
     return written

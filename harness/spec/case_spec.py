@@ -18,9 +18,10 @@ from pathlib import Path
 from typing import Annotated, Any, Literal
 
 import yaml
-from pydantic import BaseModel, BeforeValidator, ConfigDict, Field, ValidationError, field_validator, model_validator
+from pydantic import AfterValidator, BaseModel, BeforeValidator, ConfigDict, Field, ValidationError, field_validator, model_validator
 
 from contracts.monitor_types import BOX_ROW_MONITORS, FIELD_MONITORS, MONITOR_TYPES
+from contracts.names import name_problem
 from harness.spec.coupling_models import ADSORPTION_MODELS, DRAG_MODELS, HEAT_TRANSFER_MODELS, SOLVERS
 
 REPO_ROOT = Path(__file__).resolve().parents[2]
@@ -114,6 +115,19 @@ Fraction = Annotated[float, Field(gt=0, le=1)]
 
 class _Model(BaseModel):
     model_config = ConfigDict(extra="forbid", frozen=True)
+
+
+def _name(value: str) -> str:
+    """A value that becomes one path component (contracts/names.py): not '.', '..',
+    empty, absolute, nor holding a separator."""
+    problem = name_problem(value)
+    if problem is not None:
+        raise ValueError(problem)
+    return value
+
+
+# A case, run or monitor id that names a folder or file.
+PathName = Annotated[str, AfterValidator(_name)]
 
 
 # --- the spec ---------------------------------------------------------------------
@@ -343,7 +357,7 @@ class Conditions(_Model):
 
 
 class Run(_Model):
-    id: Annotated[str, Field(pattern=r"^[A-Za-z0-9_.-]+$")]
+    id: PathName  # <campaign>/<case>/<id>/
     conditions: Conditions
 
 
@@ -406,7 +420,7 @@ TIERS: tuple[str, ...] = tuple(Tiers.model_fields)
 
 
 class CaseSpec(_Model):
-    case: str
+    case: PathName
     title: str
     report_chapter: int
     solver: Literal[SOLVERS]
