@@ -139,3 +139,25 @@ def test_pipeline_report_dir_refuses_dotdot(tmp_path: Path) -> None:
     with pytest.raises(NameError_):
         default_report_dir(tmp_path, Path(".."))
     assert default_report_dir(tmp_path, Path("campaigns/smoke")) == tmp_path / "report" / "out" / "smoke"
+
+
+# --- a rank count with no processor grid (issue 22, Link 12 x 84 x 7) ----------------------
+
+
+@pytest.mark.parametrize("np_", [8, 16])
+def test_generate_refuses_a_rank_count_without_a_grid(tmp_path: Path, np_: int) -> None:
+    proc = _harness("generate", "--tier", "release", "--case", "link", "--np", str(np_),
+                    "--out", str(tmp_path / "out"))
+    assert proc.returncode == 2, proc.stderr
+    lines = proc.stderr.strip().splitlines()
+    assert len(lines) == 1 and "--np" in lines[0] and f"{np_} ranks have no x-z processor grid" in lines[0], lines
+    assert "12 x 84 x 7" in lines[0] and "counts that work: 1, 2, 3, 4, 6, 7, 12, 14, 21, 28, 42" in lines[0], lines
+    assert not (tmp_path / "out").exists()
+
+
+def test_valid_rank_counts_of_link() -> None:
+    from harness.run_folder.generate import decomposition, tier_runs, valid_rank_counts
+
+    _, run = tier_runs("release", "link")[0]
+    assert valid_rank_counts(run) == [1, 2, 3, 4, 6, 7, 12, 14, 21, 28, 42]
+    assert decomposition(12, run) == (12, 1, 1) and decomposition(14, run) == (2, 1, 7)

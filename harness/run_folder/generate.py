@@ -148,12 +148,32 @@ def decomposition(np_: int, r: ResolvedRun) -> tuple[int, int, int]:
     leave the particles on one rank; then across the depth. px must divide the x cells
     and pz the z cells (the solver's aligned-decomposition check, coupling/README.md
     "Parallel design"): Goldschmidt's 40 x 4 cells on 16 ranks is 8 x 1 x 2, not 16 x 1 x 1."""
+    grid = _xz_grid(np_, r)
+    if grid is None:
+        # a y split leaves the bed on one rank, and the solver rejects it at start-up
+        raise SpecError("(command line)", "--np",
+                        f"{np_} ranks have no x-z processor grid for {r.case}'s {_cells(r)} mesh "
+                        f"(px must divide the x cells, pz the z cells); counts that work: "
+                        f"{', '.join(map(str, valid_rank_counts(r)))}")
+    return grid
+
+
+def _cells(r: ResolvedRun) -> str:
+    return f"{sum(s[2] for s in r.x_segments)} x {r.y_cells} x {sum(s[2] for s in r.z_segments)}"
+
+
+def _xz_grid(np_: int, r: ResolvedRun) -> tuple[int, int, int] | None:
     nx = sum(s[2] for s in r.x_segments)
     nz = sum(s[2] for s in r.z_segments)
     for px in range(min(np_, nx), 0, -1):
         if np_ % px == 0 and nx % px == 0 and nz % (np_ // px) == 0:
             return px, 1, np_ // px
-    return 1, np_, 1
+    return None
+
+
+def valid_rank_counts(r: ResolvedRun, up_to: int = 64) -> list[int]:
+    """The rank counts up to ``up_to`` with an x-z processor grid for the run's mesh."""
+    return [n for n in range(1, up_to + 1) if _xz_grid(n, r) is not None]
 
 
 def neighbor_skin(r: ResolvedRun) -> float:
@@ -284,6 +304,7 @@ def generate_campaign(tier: str, out: Path, case: str | None = None, np: int = 1
             run_folder_path(out, r.case, r.run_id)
         except NameError_ as exc:
             raise SpecError(path, "runs", str(exc)) from None
+        decomposition(np, r)  # a rank count with no grid for this mesh: SpecError, one line
     beds = []
     iterator: Any = runs
     if progress:
