@@ -106,17 +106,22 @@ def profile_figure(run: Run, quantity: str, profiles: list[dict[str, Any]], out_
     fig, axes = _grid(len(profiles))
     files: list[str] = []
     n_points = 0
+    no_x: list[str] = []  # profiles without x positions (a monitor with neither x_centres nor boxes)
     for ax, q in zip(axes, profiles):
         x, mean, ci = _array(q.get("x")) * 1e3, _array(q.get("mean")), _array(q.get("ci95"))
+        positioned = x.size == mean.size
+        if not positioned:  # drawn against the box number, and said so (issue 22)
+            no_x.append(str(q.get("name")))
+            x = np.arange(1, mean.size + 1, dtype=float)
         ax.errorbar(x, mean, yerr=ci if ci.size == mean.size else None, color=SIM_COLOUR, marker="s", ms=3.5,
                     lw=1.2, capsize=2.5, label="simulation, 95% CI")
-        exp = experiment_points(q)
+        exp = experiment_points(q) if positioned else None
         if exp:
             files.append(exp[2])
             n_points += exp[0].size
             ax.plot(exp[0] * 1e3, exp[1], label="experiment", **EXP_STYLE)
         ax.set_title(str(q.get("name")), fontsize=10)
-        ax.set_xlabel("x [mm]")
+        ax.set_xlabel("x [mm]" if positioned else "box number (no x positions)")
         ax.set_ylabel(_axis_label(q))
         ax.grid(alpha=0.3)
         ax.legend(fontsize=8, loc="best")
@@ -125,6 +130,9 @@ def profile_figure(run: Run, quantity: str, profiles: list[dict[str, Any]], out_
     rel = _save(fig, out_dir, f"{run.case}_{run.run_id}_{quantity}")
     note = (f"against the experimental points ({', '.join(files)}){_comparability_note(profiles)}" if files
             else "simulation alone (no experimental data for these profiles)")
+    if no_x:
+        note += (f"; {', '.join(no_x)} drawn against the box number: its monitor in run.json has neither "
+                 "x_centres nor boxes, so the profile has no x positions (not compared with the experiment)")
     return Figure(rel, f"{run.case} {run.run_id}: {_words(quantity)} profiles, mean with 95% CI error bars, {note}.",
                   tuple(files), n_points)
 
