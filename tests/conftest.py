@@ -2,12 +2,23 @@
 
 from __future__ import annotations
 
+import os
+import tempfile
 from pathlib import Path
 
 import pytest
 
 REPO_ROOT = Path(__file__).resolve().parent.parent
 ARTIFACTS = REPO_ROOT / "tests" / "artifacts"
+
+
+@pytest.hookimpl(tryfirst=True)
+def pytest_configure(config: pytest.Config) -> None:
+    """Temporary folders private to this pytest process (issue 22): without
+    --basetemp, pytest uses /tmp/pytest-of-<user>/pytest-current, shared with every
+    other run of the same user on the machine (and pruned by them)."""
+    if config.option.basetemp is None and not hasattr(config, "workerinput"):
+        config.option.basetemp = tempfile.mkdtemp(prefix=f"harness-pytest-{os.getpid()}-")
 
 
 @pytest.fixture

@@ -161,3 +161,33 @@ def test_valid_rank_counts_of_link() -> None:
     _, run = tier_runs("release", "link")[0]
     assert valid_rank_counts(run) == [1, 2, 3, 4, 6, 7, 12, 14, 21, 28, 42]
     assert decomposition(12, run) == (12, 1, 1) and decomposition(14, run) == (2, 1, 7)
+
+
+def test_tmp_path_is_private_to_this_process(tmp_path: Path, request: pytest.FixtureRequest) -> None:
+    """conftest.py gives each pytest process its own base folder (not pytest-current)."""
+    base = Path(request.config.option.basetemp)
+    assert base in tmp_path.parents and "pytest-current" not in str(tmp_path)
+
+
+def test_bench_settles_in_a_folder_of_its_own(tmp_path: Path, monkeypatch: pytest.MonkeyPatch) -> None:
+    """Two benches settling at once (worktrees sharing .cache) used one .cache/bench/settle_run."""
+    import numpy as np
+
+    from harness.benchmark import muller
+    from harness.commands import bench
+
+    monkeypatch.setattr(muller, "CACHE", tmp_path / "bench")
+    folders: list[Path] = []
+    monkeypatch.setattr(muller, "build_run_folder", lambda work, _o: folders.append(work))
+    monkeypatch.setattr(muller, "run_liggghts", lambda *_a, **_k: None)
+    monkeypatch.setattr(muller, "settle_options", lambda: None)
+    monkeypatch.setattr(muller, "read_dump", lambda _p: (np.zeros((muller.N_PARTICLES, 3)),
+                                                         np.zeros(muller.N_PARTICLES)))
+    monkeypatch.setattr(muller, "_cache_key", lambda: "k1")
+    muller.settled_bed(log=lambda _m: None)
+    monkeypatch.setattr(muller, "_cache_key", lambda: "k2")
+    muller.settled_bed(log=lambda _m: None)
+    assert len(folders) == 2 and folders[0] != folders[1] and str(os.getpid()) in str(folders[0])
+    assert sorted(p.name for p in (tmp_path / "bench").iterdir()) == ["settled_bed_k1.npy", "settled_bed_k2.npy"]
+    monkeypatch.setattr(bench, "REPO_ROOT", tmp_path)
+    assert bench._private_work_folder() != bench._private_work_folder()

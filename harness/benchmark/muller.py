@@ -2,14 +2,17 @@
 
 9240 spheres of 1.2 mm, 1000 kg/m^3 in 44 x 176 x 10 mm, mesh 32 x 128 x 8,
 U = 0.6 m/s, e = 0.95, mu = 0.1, tau_coll = 1e-4 s. The settled bed comes from a
-LIGGGHTS-alone settling run (cached under .cache/bench/, keyed by its inputs).
+LIGGGHTS-alone settling run (cached under .cache/bench/, keyed by its inputs; each
+process settles in a folder of its own and publishes the cache file atomically).
 """
 
 from __future__ import annotations
 
 import hashlib
 import json
+import os
 import shutil
+import tempfile
 from dataclasses import replace
 from pathlib import Path
 
@@ -88,16 +91,25 @@ def settled_bed(log=print) -> np.ndarray:
     if path.is_file():
         return np.load(path)
     log(f"[bench] settling the bed with LIGGGHTS alone ({SETTLE_TIME} s, cached to {path}) ...")
-    work = CACHE / "settle_run"
-    shutil.rmtree(work, ignore_errors=True)
-    build_run_folder(work, settle_options())
-    run_liggghts(work / "in.settle", work, timeout_s=1800)
-    pos, speed = read_dump(work / "settled.dump")
+    # a settling folder of this process's own: two benches settling at once (worktrees
+    # sharing .cache) do not write into one folder (issue 22)
+    CACHE.mkdir(parents=True, exist_ok=True)
+    scratch = Path(tempfile.mkdtemp(prefix=f"settle_run.{os.getpid()}.", dir=CACHE))
+    work = scratch / "settle_run"
+    try:
+        build_run_folder(work, settle_options())
+        run_liggghts(work / "in.settle", work, timeout_s=1800)
+        pos, speed = read_dump(work / "settled.dump")
+    finally:
+        shutil.rmtree(scratch, ignore_errors=True)
     log(f"[bench] settled: bed top {pos[:, 1].max() * 1e3:.2f} mm, particle speed mean {speed.mean():.2e} max {speed.max():.2e} m/s")
     if len(pos) != N_PARTICLES:
         raise RuntimeError(f"settling lost particles: {len(pos)} of {N_PARTICLES}")
-    CACHE.mkdir(parents=True, exist_ok=True)
-    np.save(path, pos)
+    # published whole: a reader sees the old file, no file, or the complete new one
+    tmp = path.with_name(f".{path.name}.{os.getpid()}.tmp")
+    with open(tmp, "wb") as f:
+        np.save(f, pos)
+    os.replace(tmp, path)
     return pos
 
 

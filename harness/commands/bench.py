@@ -31,8 +31,19 @@ def add_arguments(parser: argparse.ArgumentParser) -> None:
                         help="run each scaling leg that has its cores K times; median kept, spread shown (default 1)")
     parser.add_argument("--scaling-only", action="store_true",
                         help="only the scaling legs (no DEM-alone, gas-alone or DPMFoam legs)")
-    parser.add_argument("--work", metavar="DIR", default=str(REPO_ROOT / ".cache" / "bench" / "runs"),
-                        help="where the leg folders are written (kept for inspection)")
+    parser.add_argument("--work", metavar="DIR", default=None,
+                        help="where the leg folders are written (kept for inspection; default: a new "
+                             ".cache/bench/runs.<pid>.* folder of this process)")
+
+
+def _private_work_folder() -> Path:
+    """A work folder of this process only: two benches at once do not share leg folders."""
+    import os
+    import tempfile
+
+    root = REPO_ROOT / ".cache" / "bench"
+    root.mkdir(parents=True, exist_ok=True)
+    return Path(tempfile.mkdtemp(prefix=f"runs.{os.getpid()}.", dir=root))
 
 
 def _rank_counts(text: str) -> list[int]:
@@ -62,7 +73,9 @@ def run(args: argparse.Namespace) -> int:
     ranks = tuple(sorted({n for group in args.ranks for n in group}))
     if args.beds and 1 not in ranks:
         ranks = (1,) + ranks  # efficiency and the correctness check are relative to 1 rank
-    figures = run_bench(Path(args.work), args.sim_time, args.dpmfoam_time, ranks, log,
+    work = Path(args.work) if args.work else _private_work_folder()
+    log(f"[bench] leg folders in {work}")
+    figures = run_bench(work, args.sim_time, args.dpmfoam_time, ranks, log,
                         scaling_beds=tuple(args.beds), goldschmidt_time=args.goldschmidt_time,
                         repeat=args.repeat, comparison=not args.scaling_only)
     keys = ["coupled_s_per_s", "dem_alone_s_per_s", "gas_alone_s_per_s", "dpmfoam_s_per_s",
