@@ -11,7 +11,7 @@ same case and condition:
   solver wrote, evenly spread; the run's value is their time mean (trapezoids, the
   last count held to the end time);
 - velocity factor: the one that reproduces the run's gas steps (timing.json
-  n_gas_steps) with the adjustable-step model (harness.cost.model.velocity_factor); none when
+  n_gas_steps_kept of a resumed run, harness/execution/segments.py, else n_gas_steps) with the adjustable-step model (harness.cost.model.velocity_factor); none when
   maxDeltaT or a jet set the step;
 - DEM work factor: the run's DEM seconds over its gas and coupling seconds (timing.json
   split), divided by the same ratio of the model at the run's own steps and pairs:
@@ -74,7 +74,8 @@ def dem_work_factor(c: CostCoefficients, r: ResolvedRun, timing: dict[str, float
     the run's measured steps and contact pairs."""
     model = core_seconds(c, Work(solver=r.spec.solver, np=int(timing.get("np", 1)), n_particles=r.n_particles,
                                  n_cells=r.n_cells, n_dem_steps=float(timing["n_dem_steps"]),
-                                 n_gas_steps=float(timing["n_gas_steps"]), contact_pairs=pairs))
+                                 n_gas_steps=float(timing.get("split_n_gas_steps") or timing["n_gas_steps"]),
+                                 contact_pairs=pairs))
     measured_rest = float(timing["gas_s"]) + float(timing["coupling_s"])
     model_rest = model["gas"] + model["coupling"]
     if measured_rest <= 0 or model_rest <= 0 or model["dem"] <= 0:
@@ -90,7 +91,7 @@ def measure_run(run_dir: Path, r: ResolvedRun, scratch: Path, c: CostCoefficient
         samples.append((t, count_contact_pairs(folder, folder / "dem" / "restart" / f.name)))
     pairs = time_mean(samples, r.end_time)
     factor = velocity_factor(
-        float(timing["n_gas_steps"]), r.end_time, first_delta_t(r), r.max_delta_t, r.min_cell_size,
+        float(timing.get("n_gas_steps_kept") or timing["n_gas_steps"]), r.end_time, first_delta_t(r), r.max_delta_t, r.min_cell_size,
         velocity_reached(r.inlet_schedule, r.end_time),
         jet_speed(r), MAX_COURANT)
     return BedState(contact_pairs_per_particle=pairs / max(1, r.n_particles), courant_velocity_factor=factor,

@@ -7,9 +7,12 @@ fits the cores; a run wider than the machine runs alone. Progress: one bar per
 active run (simulated time / end time, read from the ``Time = <t>`` lines of its
 solver log as it grows, with tqdm's ETA) and one for the campaign.
 
-The child processes stay in the runner's process group on purpose: killing the
-group (Ctrl-C, or SIGKILL of the group) stops the solvers too, and the next
-``harness run`` resumes from what they wrote.
+The task processes stay in the runner's process group: Ctrl-C or SIGTERM of the
+group reaches them and each stops its solver job (mpirun and every rank). Each task
+starts its solver in a session of its own, so a SIGKILL of the group reaches the
+tasks only: mpirun then gets SIGTERM from the kernel (its parent died) and stops its
+ranks, and the next ``harness run`` stops whatever is left before it resumes the
+folder (harness/execution/job_lock.py).
 """
 
 from __future__ import annotations
@@ -25,6 +28,7 @@ from pathlib import Path
 from typing import TextIO
 
 from harness import progress as progress_output
+from harness.execution import job_lock
 from harness.execution.campaign_manifest import Manifest, RunRecord, RunState, new_manifest, now_iso, update_manifest
 from harness.execution.logwatch import LogWatcher, log_tail
 from harness.execution.run_state import (
@@ -145,6 +149,11 @@ class LocalRunner:
             self.finished.append(active.key)
             self._print(f"{active.key}: finished ({state.wall_time_s:.1f} s wall)")
             return
+        if active.proc.returncode == job_lock.BUSY_EXIT:
+            # another task took the folder between our check and this task's start
+            self.skipped.append(active.key)
+            self._print(f"{active.key}: {_last_line(active.run_dir / TASK_LOG)}; skipped")
+            return
         if state.state == RunState.running:
             # The task process died before it could record anything (e.g. killed).
             state.state = RunState.failed
@@ -162,13 +171,18 @@ class LocalRunner:
         """Run every unfinished run; True when all of them finished."""
         todo = [r for r in self.run_dirs if not _is_finished(r)]
         for run_dir in list(todo):
-            state = load_run_state(run_dir)
-            if task_is_alive(state):
-                # Another `harness run` is executing it right now: leave it alone.
-                self._print(f"{run_key(self.campaign, run_dir)}: already running "
-                            f"(pid {state.pid}); skipped")
+            # One job, one owner (job_lock.py): a folder whose job is alive under another
+            # task is left alone; an orphaned job of a killed harness is stopped first.
+            try:
+                lock = job_lock.acquire(run_dir)
+            except job_lock.RunBusy as err:
+                self._print(f"{run_key(self.campaign, run_dir)}: {err}; skipped")
                 todo.remove(run_dir)
                 self.skipped.append(run_key(self.campaign, run_dir))
+                continue
+            lock.release()
+            for message in lock.messages:
+                self._print(message)
         specs = {r: load_run_spec(r) for r in todo}
         todo.sort(key=lambda r: -(specs[r].estimated_cost_s or 0.0))
         done_before = len(self.run_dirs) - len(todo)
@@ -208,6 +222,11 @@ class LocalRunner:
                 campaign_bar.close()
             update_manifest(self.campaign, _set_ended)
         return not self.failed
+
+
+def _last_line(path: Path) -> str:
+    lines = (log_tail(path, 1) or "").strip().splitlines()
+    return lines[-1] if lines else f"task exited with status {job_lock.BUSY_EXIT} (busy)"
 
 
 def _raise_keyboard_interrupt(_signum: int, _frame: object) -> None:

@@ -22,6 +22,7 @@ import time
 from collections.abc import Mapping
 from pathlib import Path
 
+from harness.execution import job_lock, segments
 from harness.execution.campaign_manifest import Manifest, RunState, now_iso, update_manifest, update_run
 from harness.execution.logwatch import LogWatcher, log_tail
 from harness.execution.resume import discard_incomplete_writes, truncate_monitors
@@ -39,14 +40,15 @@ from harness.execution.run_state import (
 
 LOG_TAIL_LINES = 30
 POLL_S = 0.25
-# After asking a diverged solver to stop, wait this long before killing it.
-TERMINATE_GRACE_S = 10.0
+# After asking a solver (mpirun) to stop, wait this long before killing it and every
+# process of its job (harness/execution/job_lock.py): no rank is alive 10 s later.
+TERMINATE_GRACE_S = job_lock.STOP_GRACE_S
 # The shell's status for "command not found", for a command that could not start.
 COMMAND_NOT_STARTED = 127
 
 
 
-CPU_TIME_FILE = "cpu_time.json"
+CPU_TIME_FILE = segments.CPU_TIME_FILE
 
 
 def _children_cpu_s() -> float:
@@ -55,19 +57,6 @@ def _children_cpu_s() -> float:
 
     r = resource.getrusage(resource.RUSAGE_CHILDREN)
     return r.ru_utime + r.ru_stime
-
-
-def _add_cpu_time(run_dir: Path, cpu_s: float) -> None:
-    """cpu_time.json: the CPU seconds the run's processes got, over all attempts. The
-    cost model predicts CPU seconds; wall time on a shared machine is mostly load."""
-    import json
-
-    path = run_dir / CPU_TIME_FILE
-    try:
-        before = float(json.loads(path.read_text()).get("cpu_s", 0.0))
-    except (OSError, ValueError, AttributeError):
-        before = 0.0
-    path.write_text(json.dumps({"cpu_s": round(before + cpu_s, 3)}) + "\n")
 
 class Interrupted(Exception):
     def __init__(self, signum: int) -> None:
@@ -88,15 +77,19 @@ def _describe_exit(returncode: int) -> str:
     return f"exit status {returncode}"
 
 
-def _stop(proc: subprocess.Popen[bytes]) -> None:
-    if proc.poll() is not None:
-        return
-    proc.terminate()
-    try:
-        proc.wait(TERMINATE_GRACE_S)
-    except subprocess.TimeoutExpired:
-        proc.kill()
-        proc.wait()
+def _stop(proc: subprocess.Popen[bytes], run_dir: Path | None = None) -> None:
+    """SIGTERM to the command (mpirun forwards it to its ranks), SIGKILL after the
+    grace time; then every process of the run folder's job still alive (a rank that
+    outlived mpirun) is stopped the same way."""
+    if proc.poll() is None:
+        proc.terminate()
+        try:
+            proc.wait(TERMINATE_GRACE_S)
+        except subprocess.TimeoutExpired:
+            proc.kill()
+            proc.wait()
+    if run_dir is not None:
+        job_lock.stop_job(run_dir, grace_s=2.0)
 
 
 def _job_id() -> str | None:
@@ -159,9 +152,14 @@ class RunExecutor:
             out.flush()
             watcher = LogWatcher(log, offset=out.tell())
             try:
+                # Its own session: a kill of the harness's process group does not reach
+                # mpirun, which instead gets SIGTERM when this task dies (even by SIGKILL)
+                # and stops its ranks; every process of the job carries the run folder in
+                # its environment, so what outlives that is found (job_lock.py).
                 proc = subprocess.Popen(
-                    command, cwd=self.run_dir, env=dict(env), stdout=out,
-                    stderr=subprocess.STDOUT,
+                    command, cwd=self.run_dir, env=job_lock.job_environment(self.run_dir, dict(env)),
+                    stdout=out, stderr=subprocess.STDOUT, start_new_session=True,
+                    preexec_fn=job_lock.die_with_parent,  # noqa: PLW1509 - the task is single-threaded
                 )
             except OSError as err:  # not found / not executable: say so in the log
                 out.write(f"harness: cannot start {command[0]}: {err.strerror} "
@@ -172,11 +170,11 @@ class RunExecutor:
                     time.sleep(POLL_S)
                     watcher.poll()
                     if watcher.divergence is not None:
-                        _stop(proc)
+                        _stop(proc, self.run_dir)
                         break
                 watcher.poll()
             except BaseException:
-                _stop(proc)
+                _stop(proc, self.run_dir)
                 raise
         problem = f"diverged: {watcher.divergence}" if watcher.divergence is not None else None
         return proc.returncode, problem, start
@@ -211,6 +209,8 @@ class RunExecutor:
         restart = latest_written_time(self.run_dir)
         truncate_monitors(self.run_dir, self.spec, restart)
         for command in self.spec.commands.solve:
+            with open(log, "a", encoding="utf-8") as out:  # where this segment's kept steps start
+                out.write(segments.segment_start_line(restart))
             rc, problem, start = self._run_logged(command, log, env, append=True)
             if problem is not None:
                 self._fail(problem, log, start, rc)
@@ -225,6 +225,15 @@ class RunExecutor:
         self.state.exit_status = 0
         return True
 
+    def _account(self, finished: bool, exact: dict[int, dict[str, object]] | None = None) -> None:
+        """cpu_time.json and timing.json: every segment of the run, added up (segments.py)."""
+        try:
+            segments.account(self.run_dir, self.spec.np, finished=finished,
+                             latest_time=latest_written_time(self.run_dir), exact=exact,
+                             log=solver_log_path(self.run_dir, self.spec))
+        except OSError as err:  # bookkeeping must not fail the run
+            print(f"harness task: cannot write {CPU_TIME_FILE}: {err}", file=sys.stderr)
+
     def execute(self) -> RunStateFile:
         if self.state.state == RunState.finished:
             return self.state
@@ -238,8 +247,10 @@ class RunExecutor:
         self.state.log_tail = None
         self.state.exit_status = None
         self._record(job_id=_job_id())  # and the host, from the state (set above)
-        t0, cpu0 = time.monotonic(), _children_cpu_s()
-        previous = {s: signal.signal(s, _raise_interrupted) for s in (signal.SIGTERM,)}
+        # a segment killed with its task (SIGKILL, a shutdown) is counted from its log now
+        self._account(finished=False)
+        t0, cpu0, epoch0 = time.monotonic(), _children_cpu_s(), time.time()
+        previous = {s: signal.signal(s, _raise_interrupted) for s in (signal.SIGTERM, signal.SIGHUP)}
         try:
             env = self._environment()
             ok = (self.state.prepared or self._prepare(env)) and self._solve(env)
@@ -255,10 +266,22 @@ class RunExecutor:
             self.state.state = RunState.failed
             self.state.failure = f"{type(err).__name__}: {err}"
         finally:
+            # nothing of the job outlives its task (a rank that mpirun did not take down);
+            # a second Ctrl-C or SIGTERM (the runner's, after the group's SIGINT) must not
+            # cut this short
+            sigint = signal.signal(signal.SIGINT, signal.SIG_IGN)
+            for s in previous:
+                signal.signal(s, signal.SIG_IGN)
+            job_lock.stop_job(self.run_dir, grace_s=2.0)
+            signal.signal(signal.SIGINT, sigint)
             for s, handler in previous.items():
                 signal.signal(s, handler)
-            self.state.wall_time_s += time.monotonic() - t0
-            _add_cpu_time(self.run_dir, _children_cpu_s() - cpu0)
+            wall = time.monotonic() - t0
+            self.state.wall_time_s += wall
+            self._account(finished=self.state.state == RunState.finished, exact={self.state.attempts: {
+                "wall_s": round(wall, 3), "wall_source": "harness",
+                "cpu_s": round(_children_cpu_s() - cpu0, 3), "cpu_source": "harness",
+                **({"solver": t} if (t := segments.fresh_solver_timing(self.run_dir, epoch0)) else {})}})
             self.state.ended = now_iso()
             self._record()
             if self.campaign is not None:
@@ -287,7 +310,22 @@ def main(argv: list[str] | None = None) -> int:
     except RunFolderError as err:
         print(f"harness task: {err}", file=sys.stderr)
         return 2
-    state = executor.execute()
+    # One job, one owner: refuse a folder whose job is alive (nothing recorded), stop
+    # an orphaned job of a killed harness, take over a stale lock (job_lock.py).
+    try:
+        lock = job_lock.acquire(executor.run_dir)
+    except job_lock.RunBusy as err:
+        print(f"harness task: {err}", file=sys.stderr, flush=True)
+        return job_lock.BUSY_EXIT
+    if lock.messages:
+        with open(solver_log_path(executor.run_dir, executor.spec), "a", encoding="utf-8") as log:
+            log.writelines(f"// harness: lock: {m}\n" for m in lock.messages)
+        for m in lock.messages:
+            print(f"harness task: {m}", file=sys.stderr, flush=True)
+    try:
+        state = executor.execute()
+    finally:
+        lock.release()
     name = f"{executor.spec.case}/{executor.spec.run_id}"
     if state.state == RunState.finished:
         print(f"{name}: finished ({state.wall_time_s:.1f} s wall in {state.attempts} attempt(s))")

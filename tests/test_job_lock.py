@@ -1,0 +1,299 @@
+"""One job, one owner (issue 22): the run-folder lock and the processes of a solver job.
+
+Fast tests use `sleep` processes started by the test itself, marked with the run
+folder in their environment as the task marks mpirun and its ranks. The integration
+test runs the real coupled solver on 2 ranks (the small collapsing bed of
+test_restart_solver.py, run longer) and signals only processes it started or found
+by their own run folder's marker.
+"""
+
+from __future__ import annotations
+
+import dataclasses
+import json
+import os
+import signal
+import socket
+import subprocess
+import sys
+import time
+from pathlib import Path
+
+import pytest
+
+from harness.execution import job_lock
+from harness.execution.run_state import latest_written_time, load_run_state
+
+REPO_ROOT = Path(__file__).resolve().parent.parent
+
+
+def _marked_sleep(run_dir: Path, seconds: int = 300) -> subprocess.Popen[bytes]:
+    env = job_lock.job_environment(run_dir, dict(os.environ))
+    return subprocess.Popen(["sleep", str(seconds)], env=env, start_new_session=True)
+
+
+def _cleanup(*procs: subprocess.Popen[bytes]) -> None:
+    for p in procs:
+        if p.poll() is None:
+            p.kill()
+        p.wait()
+
+
+def test_job_processes_are_found_by_their_run_folder(tmp_path: Path) -> None:
+    mine, other = tmp_path / "a", tmp_path / "b"
+    mine.mkdir()
+    other.mkdir()
+    p, q = _marked_sleep(mine), _marked_sleep(other)
+    try:
+        assert job_lock.job_processes(mine) == [p.pid]
+        assert job_lock.job_processes(other) == [q.pid]
+    finally:
+        _cleanup(p, q)
+    assert job_lock.job_processes(mine) == []
+
+
+HOLD = """
+import sys, time
+from harness.execution import job_lock
+lock = job_lock.acquire(sys.argv[1])
+print("held", flush=True)
+time.sleep(300)
+"""
+
+
+def test_a_live_holder_refuses_a_second_owner_naming_the_pids(tmp_path: Path) -> None:
+    holder = subprocess.Popen([sys.executable, "-c", HOLD, str(tmp_path)], cwd=REPO_ROOT,
+                              stdout=subprocess.PIPE, start_new_session=True)
+    assert holder.stdout is not None and holder.stdout.readline().strip() == b"held"
+    rank = _marked_sleep(tmp_path)  # after: a marked process with no lock holder is an orphan
+    try:
+        time.sleep(0.2)
+        with pytest.raises(job_lock.RunBusy) as info:
+            job_lock.acquire(tmp_path)
+        line = str(info.value)
+        assert "\n" not in line and str(holder.pid) in line and str(rank.pid) in line, line
+        owned, pids, _ = job_lock.probe(tmp_path)
+        assert owned and holder.pid in pids and rank.pid in pids
+        assert rank.poll() is None  # a live owner's job is not touched
+    finally:
+        _cleanup(holder, rank)
+
+
+def test_an_orphaned_job_is_stopped_and_the_lock_taken_over(tmp_path: Path) -> None:
+    (tmp_path / job_lock.LOCK_FILE).write_text(json.dumps(
+        {"pid": 2 ** 22 - 7, "host": socket.gethostname(), "since": "2026-12-24T00:00:00+0000"}))
+    orphan = _marked_sleep(tmp_path)
+    lock = job_lock.acquire(tmp_path)
+    try:
+        assert orphan.wait(10) == -signal.SIGTERM
+        assert any(f"orphaned solver job" in m and str(orphan.pid) in m for m in lock.messages), lock.messages
+        assert any("took over the lock" in m and "all dead" in m for m in lock.messages), lock.messages
+        assert json.loads((tmp_path / job_lock.LOCK_FILE).read_text())["pid"] == os.getpid()
+    finally:
+        lock.release()
+        _cleanup(orphan)
+    # released cleanly: the next owner takes it without a word
+    again = job_lock.acquire(tmp_path)
+    assert again.messages == []
+    again.release()
+
+
+def test_stop_processes_kills_what_ignores_sigterm(tmp_path: Path) -> None:
+    stubborn = subprocess.Popen([sys.executable, "-c",
+                                 "import signal, time; signal.signal(signal.SIGTERM, signal.SIG_IGN); "
+                                 "print('ready', flush=True); time.sleep(300)"],
+                                env=job_lock.job_environment(tmp_path, dict(os.environ)),
+                                stdout=subprocess.PIPE, start_new_session=True)
+    assert stubborn.stdout is not None and stubborn.stdout.readline().strip() == b"ready"
+    t0 = time.monotonic()
+    assert job_lock.stop_job(tmp_path, grace_s=1.0) == [stubborn.pid]
+    assert stubborn.wait(5) == -signal.SIGKILL and time.monotonic() - t0 < 5
+
+
+# --- the real solver on 2 ranks -----------------------------------------------------------
+
+
+def _solver_folder(campaign: Path) -> Path:
+    from harness.toolchain_env import user_appbin
+
+    if not (user_appbin() / "cfdDemFoam").is_file():
+        pytest.skip("cfdDemFoam not built (coupling/Allwmake)")
+    import test_restart_solver as rs
+    from harness.verification.verification_case import write_run_folder
+
+    case = dataclasses.replace(rs._bed(2, rs.GAS_MONITORS), end_time=END_TIME)
+    folder = write_run_folder(campaign / "bed" / "r2", case, "bed")
+    return folder
+
+
+END_TIME = 0.003  # 4 attempts signalled, the 5th runs to the end (a 2-rank step of this bed
+# took 10-25 s of wall on the loaded 2-core development machine)
+RANKS = "cfdDemFoam"
+
+
+def _names(pids: list[int]) -> dict[int, str]:
+    out = {}
+    for pid in pids:
+        try:
+            out[pid] = Path(f"/proc/{pid}/comm").read_text().strip()
+        except OSError:
+            pass
+    return out
+
+
+def _task(run_dir: Path) -> list[str]:
+    return [sys.executable, "-m", "harness.execution.task", str(run_dir),
+            "--campaign", str(run_dir.parent.parent)]
+
+
+def _start_task(run_dir: Path) -> subprocess.Popen[bytes]:
+    return subprocess.Popen(_task(run_dir),
+                            cwd=REPO_ROOT, start_new_session=True,
+                            stdout=subprocess.PIPE, stderr=subprocess.PIPE)
+
+
+def _wait_for_ranks(run_dir: Path, timeout: float = 300) -> dict[int, str]:
+    deadline = time.monotonic() + timeout
+    while time.monotonic() < deadline:
+        names = _names(job_lock.job_processes(run_dir))
+        if list(names.values()).count(RANKS) == 2:
+            return names
+        time.sleep(0.2)
+    raise AssertionError(f"2 ranks never started: {names}")
+
+
+def _wait_for_a_new_write(run_dir: Path, timeout: float = 600) -> None:
+    """Until the solver has written a time beyond the one it resumed from."""
+    start = latest_written_time(run_dir)
+    deadline = time.monotonic() + timeout
+    while latest_written_time(run_dir) <= start:
+        assert time.monotonic() < deadline, "no new write"
+        time.sleep(0.2)
+
+
+def _seconds_until_gone(run_dir: Path, limit: float = 30) -> float:
+    t0 = time.monotonic()
+    while job_lock.job_processes(run_dir) and time.monotonic() - t0 < limit:
+        time.sleep(0.05)
+    return time.monotonic() - t0
+
+
+MEASURED: dict[str, float] = {}
+
+
+@pytest.mark.integration
+@pytest.mark.timeout(2400)
+def test_real_solver_one_job_one_owner(tmp_path: Path) -> None:
+    campaign = tmp_path / "campaign"
+    run_dir = _solver_folder(campaign)
+    from harness.execution.local import prepare_manifest
+
+    prepare_manifest(campaign, "smoke", [run_dir])
+    harness_run = [sys.executable, "-m", "harness", "run", "--campaign", str(campaign),
+                   "--no-calibration", "--no-progress"]
+
+    # 1. a second task and a second `harness run` on a live folder refuse it in one line
+    first = _start_task(run_dir)
+    try:
+        job = _wait_for_ranks(run_dir)
+        second = subprocess.run(_task(run_dir), cwd=REPO_ROOT, capture_output=True, text=True, timeout=60)
+        assert second.returncode == job_lock.BUSY_EXIT, second.stderr
+        line = second.stderr.strip()
+        assert "\n" not in line and "alive" in line, line
+        assert all(str(pid) in line for pid, name in job.items() if name == RANKS), (line, job)
+        assert load_run_state(run_dir).pid == first.pid  # the refused task wrote nothing
+        again = subprocess.run(harness_run, cwd=REPO_ROOT, capture_output=True, text=True, timeout=120)
+        assert again.returncode == 1 and "alive" in again.stderr and "skipped" in again.stderr, again.stderr
+        assert first.poll() is None and set(job) <= set(job_lock.job_processes(run_dir))
+
+        # 2. SIGTERM (Slurm's time limit, `kill`): mpirun and both ranks gone within 10 s
+        os.kill(first.pid, signal.SIGTERM)
+        MEASURED["SIGTERM"] = _seconds_until_gone(run_dir)
+        first.wait(30)
+    finally:
+        _cleanup(first)
+    assert MEASURED["SIGTERM"] < 10, MEASURED
+    assert load_run_state(run_dir).failure == "interrupted by SIGTERM"
+
+    # 3. SIGINT (Ctrl-C) the same
+    first = _start_task(run_dir)
+    try:
+        _wait_for_ranks(run_dir)
+        os.kill(first.pid, signal.SIGINT)
+        MEASURED["SIGINT"] = _seconds_until_gone(run_dir)
+        first.wait(30)
+    finally:
+        _cleanup(first)
+    assert MEASURED["SIGINT"] < 10, MEASURED
+
+    # 4. SIGKILL of the task (the OOM killer, kill -9 of the harness): the job stops by itself
+    first = _start_task(run_dir)
+    try:
+        _wait_for_ranks(run_dir)
+        _wait_for_a_new_write(run_dir)
+        os.kill(first.pid, signal.SIGKILL)
+        MEASURED["SIGKILL task, job stops by itself"] = _seconds_until_gone(run_dir)
+    finally:
+        _cleanup(first)
+    assert MEASURED["SIGKILL task, job stops by itself"] < 10, MEASURED
+
+    # 5. SIGKILL of the task and mpirun at once: the ranks are orphans; the next
+    #    `harness run` stops them before it resumes the folder, and says so
+    first = _start_task(run_dir)
+    try:
+        _wait_for_ranks(run_dir)
+        _wait_for_a_new_write(run_dir)
+        job = _names(job_lock.job_processes(run_dir))
+        for pid in [first.pid, *(p for p, n in job.items() if n != RANKS)]:
+            os.kill(pid, signal.SIGKILL)
+    finally:
+        _cleanup(first)
+    time.sleep(1.0)
+    orphans = [p for p, n in _names(job_lock.job_processes(run_dir)).items() if n == RANKS]
+    print("measured so far:", MEASURED, "orphan ranks:", orphans, flush=True)
+    resumed = subprocess.run(harness_run, cwd=REPO_ROOT, capture_output=True, text=True, timeout=900)
+    assert resumed.returncode == 0, resumed.stdout + resumed.stderr
+    if orphans:
+        assert "orphaned solver job" in resumed.stderr and all(str(p) in resumed.stderr for p in orphans), \
+            resumed.stderr
+    assert "took over the lock" in resumed.stderr, resumed.stderr
+    print("resumed run said:", resumed.stderr.strip().splitlines()[:4], flush=True)
+    MEASURED["orphan ranks alive 1 s after SIGKILL of task+mpirun"] = len(orphans)
+    assert load_run_state(run_dir).state == "finished"
+    assert job_lock.job_processes(run_dir) == []
+    print("measured:", MEASURED)
+    _check_the_whole_cost(run_dir)
+
+
+def _check_the_whole_cost(run_dir: Path) -> None:
+    """The same real kill-and-resume: cpu_time.json and timing.json add up all 5
+    segments, each from the source it left (issue 22, "The whole cost of a run")."""
+    from harness.execution import segments
+
+    ledger = json.loads((run_dir / "cpu_time.json").read_text())
+    timing = json.loads((run_dir / "timing.json").read_text())
+    by = {s["attempt"]: s for s in ledger["segments"]}
+    assert sorted(by) == [1, 2, 3, 4, 5], ledger
+    assert [by[a]["wall_source"] for a in (1, 2)] == ["harness", "harness"]  # SIGTERM, SIGINT
+    assert [by[a]["cpu_source"] for a in (1, 2)] == ["harness", "harness"]
+    for a in (3, 4):  # killed with their task: from the log
+        assert by[a]["wall_source"] == "log" and by[a]["cpu_source"].startswith("log"), by[a]
+        assert by[a]["wall_s"] > 0 and by[a]["cpu_s"] > 0 and by[a]["gas_steps"] > 0, by[a]
+    assert by[5]["wall_source"] == "timing.json" and by[5]["cpu_source"] == "harness"
+    total = sum(s["wall_s"] for s in ledger["segments"])
+    assert ledger["wall_s"] == pytest.approx(total, abs=1e-3)
+    assert timing["wall_time_s"] == pytest.approx(total, abs=1e-3)
+    assert timing["wall_time_s"] > timing["last_segment"]["wall_time_s"]
+    assert ledger["cpu_s"] == pytest.approx(sum(s["cpu_s"] for s in ledger["segments"]), abs=1e-3)
+    # the kept steps of all segments are the run's steps from 0 to the end, each once
+    kept: list[float] = []
+    log_segments = {s.attempt: s for s in segments.parse_log(run_dir / "log.cfdDemFoam")}
+    for a in sorted(by):
+        seg = log_segments.get(a)
+        if seg is not None:
+            kept += seg.times[:by[a]["gas_steps_kept"]]
+    assert kept == sorted(set(kept)) and kept[-1] == pytest.approx(END_TIME), kept
+    assert timing["n_gas_steps_kept"] == len(kept) <= timing["n_gas_steps"]
+    MEASURED["segments wall s"] = [by[a]["wall_s"] for a in sorted(by)]  # type: ignore[assignment]
+    print("whole cost:", {"wall_time_s": timing["wall_time_s"], "last segment": timing["last_segment"]["wall_time_s"],
+                          "cpu_s": ledger["cpu_s"], "steps run": timing["n_gas_steps"], "kept": len(kept)})
