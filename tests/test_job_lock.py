@@ -250,7 +250,13 @@ def test_real_solver_one_job_one_owner(tmp_path: Path) -> None:
         _cleanup(first)
     time.sleep(1.0)
     orphans = [p for p, n in _names(job_lock.job_processes(run_dir)).items() if n == RANKS]
-    print("measured so far:", MEASURED, "orphan ranks:", orphans, flush=True)
+    # Measured: both ranks outlive mpirun by a few seconds, then abort by themselves
+    # (their daemon is gone). Either way is allowed; what is left after 15 s must be
+    # stopped by the next `harness run` (the fast test above covers that path).
+    MEASURED["orphan ranks 1 s after SIGKILL of task+mpirun"] = len(orphans)
+    MEASURED["orphans gone by themselves after s"] = 1.0 + _seconds_until_gone(run_dir, limit=15)
+    orphans = [p for p, n in _names(job_lock.job_processes(run_dir)).items() if n == RANKS]
+    print("measured so far:", MEASURED, "orphan ranks left:", orphans, flush=True)
     resumed = subprocess.run(harness_run, cwd=REPO_ROOT, capture_output=True, text=True, timeout=900)
     assert resumed.returncode == 0, resumed.stdout + resumed.stderr
     if orphans:
@@ -258,7 +264,6 @@ def test_real_solver_one_job_one_owner(tmp_path: Path) -> None:
             resumed.stderr
     assert "took over the lock" in resumed.stderr, resumed.stderr
     print("resumed run said:", resumed.stderr.strip().splitlines()[:4], flush=True)
-    MEASURED["orphan ranks alive 1 s after SIGKILL of task+mpirun"] = len(orphans)
     assert load_run_state(run_dir).state == "finished"
     assert job_lock.job_processes(run_dir) == []
     print("measured:", MEASURED)
