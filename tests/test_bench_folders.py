@@ -5,6 +5,8 @@ and the builder's options alone give each solver what it reads. No solver runs."
 
 from __future__ import annotations
 
+import os
+
 import re
 from dataclasses import replace
 from pathlib import Path
@@ -79,7 +81,9 @@ def test_every_bench_leg_runs_the_folder_as_the_builder_wrote_it(
         assert tmp_path / f"{name}_np{np_}" in watched
     with pytest.raises(_FirstCommand):
         bed.settled_bed(lambda _msg: None)
-    assert tmp_path / "cache" / "settle_run" in watched
+    # settled in a folder of this process's own (issue 22): cache/settle_run.<pid>.*/settle_run
+    assert any(w.name == "settle_run" and w.parent.parent == tmp_path / "cache"
+               and w.parent.name.startswith(f"settle_run.{os.getpid()}.") for w in watched), watched
 
 
 def _foam(path: Path) -> ParsedParameterFile:
