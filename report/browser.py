@@ -60,8 +60,10 @@ def _run(args: list[str]) -> subprocess.CompletedProcess[str]:
         )
 
 
-def dump_dom(url: str, virtual_time_budget_ms: int = 10000) -> str:
-    proc = _run([f"--virtual-time-budget={virtual_time_budget_ms}", "--dump-dom", url])
+def dump_dom(url: str, virtual_time_budget_ms: int = 10000, width: int | None = None, height: int = 900) -> str:
+    """``width``: the window width in CSS pixels (Chromium's default when None)."""
+    size = [f"--window-size={width},{height}"] if width else []
+    proc = _run([*size, f"--virtual-time-budget={virtual_time_budget_ms}", "--dump-dom", url])
     if proc.returncode != 0 or "<html" not in proc.stdout:
         raise RuntimeError(f"chromium --dump-dom failed ({proc.returncode}): {proc.stderr[-2000:]}")
     return proc.stdout
@@ -72,3 +74,34 @@ def screenshot(url: str, out: Path, width: int = 1280, height: int = 2000) -> Pa
     if not out.is_file():
         raise RuntimeError(f"chromium --screenshot wrote nothing ({proc.returncode}): {proc.stderr[-2000:]}")
     return out
+
+
+PROBE = """<!DOCTYPE html><html><head><meta charset="utf-8"></head><body style="margin:0">
+<iframe id="page" src="report/index.html" style="border:0;width:{width}px;height:{height}px"></iframe>
+<script>
+var frame = document.getElementById("page");
+frame.addEventListener("load", function () {{
+  var inner = frame.contentDocument.body;
+  for (var i = 0; i < inner.attributes.length; i++) {{
+    var a = inner.attributes[i];
+    if (a.name.indexOf("data-") === 0) document.body.setAttribute(a.name, a.value);
+  }}
+  document.body.setAttribute("data-probe", "done");
+}});
+</script></body></html>"""
+
+
+def layout_at(folder: Path, width: int, height: int = 900) -> dict[str, str]:
+    """The report page's layout facts (the ``data-*`` attributes its inline script sets on
+    <body>) at a viewport ``width`` CSS pixels wide: the page is loaded in an iframe of that
+    width, since headless Chromium's window is never narrower than 500 px."""
+    import re
+
+    with tempfile.TemporaryDirectory(prefix="report-probe-") as tmp:
+        root = Path(tmp)
+        (root / "report").symlink_to(folder.resolve(), target_is_directory=True)
+        (root / "probe.html").write_text(PROBE.format(width=width, height=height))
+        with serve(root) as url:
+            dom = dump_dom(url + "probe.html", width=max(width + 40, 800), height=height)
+    body = re.search(r"<body([^>]*)>", dom)
+    return dict(re.findall(r'(data-[a-z-]+)="([^"]*)"', body.group(1) if body else ""))

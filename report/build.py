@@ -13,6 +13,7 @@ from tqdm import tqdm
 
 from report import tables
 from report.campaign import Campaign, load_campaign
+from report.evidence import CaseEvidence, load_evidence
 from report.figures import Figure, case_figures
 from report.history import TREND_NIGHTS, History, locate_history, read_history
 from report.paths import data_dir, default_out_dir
@@ -41,15 +42,22 @@ class Chapter:
     notes: list[str]
     figures: list[Figure]
     metrics: tables.Table
+    metrics_compact: tables.Table
     has_data: bool
     problems: list[tables.RunProblems]
+    evidence: CaseEvidence
+    parameter_groups: list[tuple[str, tables.Table]]
+    flat_notes: list[str]
+    tier: str
+    comparable: bool
 
 
-def _chapter(campaign: Campaign, case: str, number: int, out_dir: Path) -> Chapter:
+def _chapter(campaign: Campaign, case: str, number: int, out_dir: Path, evidence: CaseEvidence) -> Chapter:
     runs = campaign.runs_of(case)
     spec = campaign.specs.get(case)
     groups = campaign.replicate_groups(case)
-    figures = case_figures(campaign, case, out_dir)
+    flat_notes: list[str] = []
+    figures = case_figures(campaign, case, out_dir, flat_notes)
     quantities = [q for r in runs for q in r.quantities] + [q for g in groups for q in g.get("quantities", [])]
     has_data = any(q.get("experiment") for q in quantities)
     title = spec.title if spec and spec.title else case
@@ -63,8 +71,14 @@ def _chapter(campaign: Campaign, case: str, number: int, out_dir: Path) -> Chapt
         parameters=tables.parameter_table(spec) if spec and spec.data is not None else None,
         spec_path=str(spec.path) if spec else "", spec_problem=problem,
         notes=spec.notes if spec and spec.data is not None else [],
-        figures=figures, metrics=tables.metrics_table(runs, groups), has_data=has_data,
+        figures=figures, metrics=tables.metrics_table(runs, groups),
+        metrics_compact=tables.metrics_table(runs, groups, compact=True), has_data=has_data,
         problems=tables.recorded_problems(campaign, case),
+        evidence=evidence,
+        parameter_groups=tables.parameter_groups(spec) if spec and spec.data is not None else [],
+        flat_notes=flat_notes,
+        tier=str(next(((r.results or {}).get("tier") for r in runs if r.results), None) or campaign.tier),
+        comparable=any(tables.run_comparable(r) for r in runs),
     )
 
 
@@ -108,12 +122,37 @@ def history_section(campaign: Campaign, out_dir: Path, history_file: Path | None
     )
 
 
-def report_context(campaign: Campaign, out_dir: Path, history_file: Path | None = None) -> dict[str, Any]:
+def _figure_labels(chapters: list[Chapter], campaign: Campaign) -> dict[tuple[str, str, str], str]:
+    """(case, run_id, quantity name) -> "Figure c.n" of the figure that draws it (file names of
+    report/figures.py)."""
+    from report.figures import _slug
+
+    labels: dict[tuple[str, str, str], str] = {}
+    for ch in chapters:
+        by_stem = {Path(f.file).stem: f"Figure {ch.number}.{i}" for i, f in enumerate(ch.figures, start=1)}
+        for run in campaign.runs_of(ch.case):
+            for q in run.quantities:
+                name = str(q.get("name"))
+                for stem in (f"{ch.case}_{run.run_id}_{q.get('quantity') or name}", f"{ch.case}_run_{name}",
+                             f"{ch.case}_scalar_{name}"):
+                    if _slug(stem) in by_stem:
+                        labels[(ch.case, run.run_id, name)] = by_stem[_slug(stem)]
+        for g in campaign.replicate_groups(ch.case):
+            for q in g.get("quantities") or []:
+                stem = _slug(f"{ch.case}_replicate group_{q.get('name')}")
+                if stem in by_stem:
+                    labels[(ch.case, f"group {g.get('group')}", str(q.get("name")))] = by_stem[stem]
+    return labels
+
+
+def report_context(campaign: Campaign, out_dir: Path, history_file: Path | None = None,
+                   evidence_dir: Path | None = None) -> dict[str, Any]:
     chapters = []
     cases = campaign.cases()
+    evidence = load_evidence(cases, out_dir, evidence_dir)
     for i, case in enumerate(tqdm(cases, desc="report: figures", unit="case", leave=False,
                                           disable=not sys.stderr.isatty()), start=1):
-        chapters.append(_chapter(campaign, case, i, out_dir))
+        chapters.append(_chapter(campaign, case, i, out_dir, evidence[case]))
     problems = [f"{name} not found in the campaign folder: the tables that need it say 'not recorded'."
                 for name in campaign.missing]
     if campaign.comparison is None:
@@ -127,6 +166,12 @@ def report_context(campaign: Campaign, out_dir: Path, history_file: Path | None 
         "generated": _dt.datetime.now().astimezone().strftime("%Y-%m-%d %H:%M %Z"),
         "chapters": chapters,
         "problems": problems,
+        "evidence": [evidence[c] for c in cases],
+        "this_campaign": {c: tables.campaign_agreement(campaign, c) for c in cases},
+        "regression": (tables.regression_summary(campaign.comparison, cases, _figure_labels(chapters, campaign))
+                       if campaign.comparison else None),
+        "verification_summary": tables.verification_summary(campaign.verification),
+        "costs": [evidence[c].cost for c in cases if evidence[c].cost is not None],
         "summary": tables.summary_table(campaign),
         "case_summaries": tables.case_summary_tables(campaign),
         "problem_counts": tables.problem_counts(campaign),
@@ -146,15 +191,16 @@ def report_context(campaign: Campaign, out_dir: Path, history_file: Path | None 
 
 
 def build_report(campaign_dir: Path, out_dir: Path | None = None, pdf: bool = True,
-                 history_file: Path | None = None) -> ReportOutput:
-    """``history_file``: the nightly history to plot (default: history.jsonl beside the campaign)."""
+                 history_file: Path | None = None, evidence_dir: Path | None = None) -> ReportOutput:
+    """``history_file``: the nightly history to plot (default: history.jsonl beside the campaign);
+    ``evidence_dir``: the committed validation evidence (default: cases/baselines/validation)."""
     campaign = load_campaign(campaign_dir)
     out = (out_dir or default_out_dir(campaign.folder.name)).resolve()
     # Start clean so no figure of an earlier run of the report survives.
     if (out / "figures").is_dir():
         shutil.rmtree(out / "figures")
     out.mkdir(parents=True, exist_ok=True)
-    context = report_context(campaign, out, history_file)
+    context = report_context(campaign, out, history_file, evidence_dir)
     html = render_html(context, out)
     messages = [f"wrote {html}"]
     pdf_path: Path | None = None

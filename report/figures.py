@@ -178,7 +178,26 @@ def scalar_figure(case: str, name: str, points: list[tuple[str, dict[str, Any]]]
     return Figure(rel, f"{case}: {_words(name)} per run, mean with 95% CI error bars (simulation alone).")
 
 
-def case_figures(campaign: Campaign, case: str, out_dir: Path) -> list[Figure]:
+def flat_within_ci(q: dict[str, Any]) -> bool:
+    """A profile that one constant fits inside every point's 95 % CI (no CI: not flat)."""
+    mean, ci = _array(q.get("mean")), _array(q.get("ci95"))
+    ok = np.isfinite(mean) & np.isfinite(ci) if ci.size == mean.size else np.zeros(mean.size, bool)
+    if mean.size < 2 or not ok.all():
+        return False
+    return bool(np.max(mean - ci) <= np.min(mean + ci))
+
+
+def _flat_note(run: Run, quantity: str, profiles: list[dict[str, Any]]) -> str:
+    means = np.concatenate([_array(q.get("mean")) for q in profiles])
+    unit = profiles[0].get("unit")
+    unit = f" {unit}" if unit and unit != "-" else ""
+    return (f"{run.run_id} {_words(quantity)} ({', '.join(str(q.get('name')) for q in profiles)}): flat within "
+            f"its 95 % CI band ({np.nanmin(means):.3g}–{np.nanmax(means):.3g}{unit}): no figure.")
+
+
+def case_figures(campaign: Campaign, case: str, out_dir: Path, flat_notes: list[str] | None = None) -> list[Figure]:
+    """``flat_notes``: when given, a run not comparable with the experiment whose profiles of a
+    quantity are all flat within their CI gets a line there instead of a figure."""
     figures: list[Figure] = []
     runs = campaign.runs_of(case)
     curves: dict[str, list[tuple[str, dict[str, Any]]]] = {}
@@ -193,7 +212,11 @@ def case_figures(campaign: Campaign, case: str, out_dir: Path) -> list[Figure]:
                 curves.setdefault(str(q.get("name")), []).append((run.run_id, q))
             elif kind == "scalar":
                 scalars.setdefault(str(q.get("name")), []).append((run.run_id, q))
+        comparable = (run.results or {}).get("comparable_with_experiment") is True
         for quantity, profiles in by_quantity.items():
+            if flat_notes is not None and not comparable and all(flat_within_ci(q) for q in profiles):
+                flat_notes.append(_flat_note(run, quantity, profiles))
+                continue
             figures.append(profile_figure(run, quantity, profiles, out_dir))
     groups = campaign.replicate_groups(case)
     group_curves: dict[str, list[tuple[str, dict[str, Any]]]] = {}

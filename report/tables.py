@@ -252,7 +252,22 @@ def conditions_table(runs: list[Run]) -> Table:
     return table
 
 
-def metrics_table(runs: list[Run], groups: list[dict[str, Any]]) -> Table:
+def _short_warnings(warnings: list[str]) -> list[str]:
+    """Each warning's first clause without its figures, counted: for the PDF appendix."""
+    import re
+
+    counts: dict[str, int] = {}
+    for w in warnings:
+        key = re.sub(r"\s*\([^)]*\)", "", str(w).split(":")[0]).strip()
+        counts[key] = counts.get(key, 0) + 1
+    return [k if n == 1 else f"{k} (×{n})" for k, n in counts.items()]
+
+
+def metrics_table(runs: list[Run], groups: list[dict[str, Any]], compact: bool = False) -> Table:
+    """``compact`` (the PDF appendix): warnings shortened, and no agreement column when no run
+    is comparable with the experiment (the caption says so)."""
+    comparable_any = any(run_comparable(r) for r in runs) or any(g.get("comparable_with_experiment") is True for g in groups)
+    drop_agreement = compact and not comparable_any
     table = Table(["run", "quantity", "mean ± 95% CI", "batches", "warnings", "agreement with experiment"])
     for label, quantities, comparable in [(r.run_id, r.quantities, run_comparable(r)) for r in runs] + [
         (f"group {g.get('group')}", g.get("quantities", []), g.get("comparable_with_experiment") is True) for g in groups
@@ -269,6 +284,8 @@ def metrics_table(runs: list[Run], groups: list[dict[str, Any]]) -> Table:
             diags = q.get("diagnostics") or []
             batches = sorted({d.get("n_batches") for d in diags if isinstance(d, dict) and d.get("n_batches") is not None})
             warnings = sorted({w for d in diags if isinstance(d, dict) for w in (d.get("warnings") or [])})
+            if compact:
+                warnings = _short_warnings([w for d in diags if isinstance(d, dict) for w in (d.get("warnings") or [])])
             excluded = sum(int(d.get("n_excluded_empty") or 0) for d in diags if isinstance(d, dict))
             if excluded:
                 warnings.append(f"{excluded} empty-region samples excluded")
@@ -276,9 +293,12 @@ def metrics_table(runs: list[Run], groups: list[dict[str, Any]]) -> Table:
             table.add(
                 [label, f"{q.get('name')} [{unit}]" if unit else str(q.get("name")), value,
                  ", ".join(str(b) for b in batches) or (f"{q.get('n_replicates')} replicate(s)" if q.get("n_replicates") else DASH),
-                 "; ".join(warnings) or "none", agreement_text(q, comparable)],
+                 "; ".join(warnings) or "none", agreement_text(q, comparable)][:5 if drop_agreement else 6],
                 "warn" if warnings else "",
             )
+    if drop_agreement:
+        table.columns = table.columns[:5]
+        table.caption = f"No run of this case is comparable with the experiment: every quantity is a {PIPELINE_CHECK.split(':')[0]}."
     return table
 
 
@@ -534,3 +554,130 @@ def problem_counts(campaign: Campaign) -> list[CaseProblemCount]:
         if runs:
             counts.append(CaseProblemCount(case, chapter_anchor(case), len(runs), sum(len(r.problems) for r in runs)))
     return counts
+
+
+# ------------------------------------------------------------------ page 1 and the exceptions
+
+
+@dataclass(frozen=True)
+class RegressionSummary:
+    """The regression as exceptions: counts of what passed, the flagged items listed."""
+
+    passed: bool
+    n_quantities: int
+    n_within: int
+    n_not_compared: int
+    n_runs: int
+    n_runs_within: int
+    flagged: Table  # flagged quantities and runs only
+
+    @property
+    def sentence(self) -> str:
+        text = f"{self.n_within} of {self.n_quantities} quantities within tolerance"
+        if self.n_not_compared:
+            text += f" ({self.n_not_compared} not compared: not in the baseline or not measured)"
+        if self.n_runs:
+            text += f"; {self.n_runs_within} of {self.n_runs} run wall times within the limit"
+        return text
+
+
+def regression_summary(comparison: dict[str, Any], case_order: list[str],
+                       figure_of: dict[tuple[str, str, str], str] | None = None) -> RegressionSummary:
+    """``figure_of``: (case, run_id, quantity name) -> the label of the figure that shows it."""
+    figure_of = figure_of or {}
+    quantities = list(comparison.get("quantities") or [])
+    performance = list(comparison.get("performance") or [])
+    order = {case: i for i, case in enumerate(case_order)}
+    table = Table(["case", "run", "quantity or wall time", "points flagged", "max |difference|", "reason", "figure"])
+    for q in sorted(quantities, key=lambda q: order.get(str(q.get("case")), len(order))):
+        if q.get("verdict") == "fail":
+            key = (str(q.get("case")), str(q.get("run_id")), str(q.get("name")))
+            table.add([key[0], key[1], key[2], f"{q.get('n_flagged')}/{q.get('n_points')}",
+                       fmt(q.get("max_abs_difference"), 3), "; ".join(q.get("reasons") or []) or DASH,
+                       figure_of.get(key, DASH)], "fail")
+    for p in performance:
+        if p.get("verdict") == "fail":
+            table.add([str(p.get("case")), str(p.get("run_id")), "wall time / calibration", DASH,
+                       DASH if p.get("ratio") is None else f"×{p['ratio']:.2f} the baseline's",
+                       "; ".join(p.get("reasons") or []) or DASH, DASH], "fail")
+    compared = [q for q in quantities if q.get("verdict") in ("pass", "fail")]
+    runs = [p for p in performance if p.get("verdict") in ("pass", "fail")]
+    return RegressionSummary(
+        passed=bool(comparison.get("passed")), n_quantities=len(compared),
+        n_within=sum(q.get("verdict") == "pass" for q in compared),
+        n_not_compared=len(quantities) - len(compared), n_runs=len(runs),
+        n_runs_within=sum(p.get("verdict") == "pass" for p in runs), flagged=table)
+
+
+@dataclass(frozen=True)
+class VerificationSummary:
+    n_checks: int
+    n_passed: int
+    failed: list[str]
+
+    @property
+    def sentence(self) -> str:
+        text = f"{self.n_passed} of {self.n_checks} physics checks passed"
+        return text + (f"; failed: {', '.join(self.failed)}" if self.failed else "")
+
+
+def verification_summary(checks: list[dict[str, Any]] | None) -> VerificationSummary | None:
+    if checks is None:
+        return None
+    failed = [str(c.get("name")) for c in checks if not c.get("passed")]
+    return VerificationSummary(len(checks), len(checks) - len(failed), failed)
+
+
+def campaign_agreement(campaign: Campaign, case: str) -> str:
+    """Page 1's "this campaign" cell: a pipeline check, or its headline agreement figures."""
+    runs = campaign.runs_of(case)
+    if not runs:
+        return "no runs"
+    tier = str((runs[0].results or {}).get("tier") or campaign.tier)
+    if not any(run_comparable(r) for r in runs):
+        return f"{tier} tier: pipeline check, not comparable with the experiment"
+    spec = campaign.specs.get(case)
+    parts = []
+    for run in runs:
+        for q in _headline(spec, run.quantities):
+            exp = q.get("experiment") or {}
+            if exp.get("rms_difference") is not None:
+                inside = exp.get("fraction_inside_ci")
+                parts.append(f"{run.run_id} {q.get('name')}: RMS {fmt(exp.get('rms_difference'), 3)}"
+                             + ("" if inside is None else f", {100 * inside:.0f} % inside the CI"))
+    return f"{tier} tier: " + ("; ".join(parts) if parts else "comparable, but no experimental data in the data directory")
+
+
+# ------------------------------------------------------------------ spec parameters, grouped
+
+PARAMETER_GROUPS: tuple[tuple[str, tuple[str, ...]], ...] = (
+    ("geometry", ("geometry", "mesh")),
+    ("gas", ("gas",)),
+    ("particles", ("particles", "initial_bed")),
+    ("contact", ("contact",)),
+    ("inlet", ("inlet",)),
+    ("monitors", ("monitors", "headline_quantities")),
+    ("tiers", ("tiers",)),
+    ("runs", ("runs", "seeds")),
+)
+
+
+def parameter_groups(spec: Spec) -> list[tuple[str, Table]]:
+    """The spec's parameters by group (geometry, gas, particles, contact, inlet, monitors,
+    tiers, runs, then anything else), keys relative to their group."""
+    data = {k: v for k, v in (spec.data or {}).items() if k not in SKIP_SPEC_KEYS | {"report_chapter"}}
+    out: list[tuple[str, Table]] = []
+    used: set[str] = set()
+    for group, keys in (*PARAMETER_GROUPS, ("other", tuple(k for k in data if k not in
+                                                          {k for _, ks in PARAMETER_GROUPS for k in ks}))):
+        entries: list[tuple[str, str]] = []
+        for key in keys:
+            if key in data and key not in used:
+                used.add(key)
+                _flatten("" if key == group else key, data[key], entries)
+        if entries:
+            table = Table(["parameter", "value"], caption=group)
+            for name, value in entries[:MAX_ROWS]:
+                table.add([name.lstrip(".") or group, value])
+            out.append((group, table))
+    return out

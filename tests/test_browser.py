@@ -9,7 +9,7 @@ from pathlib import Path
 
 import pytest
 
-from report.browser import chromium, dump_dom, screenshot, serve
+from report.browser import chromium, dump_dom, layout_at, screenshot, serve
 from harness.postprocess import ensure_results
 from report.build import build_report
 from fixtures.synthetic_campaign import write_campaign
@@ -72,6 +72,28 @@ def test_page_loads_with_every_image(report_dir: Path, artifacts_dir: Path) -> N
         assert section in parsed.ids
     assert parsed.toc_links and all(link in parsed.ids for link in parsed.toc_links)
     assert shot.stat().st_size > 50_000  # a rendered page, not a blank one
+
+
+@pytest.mark.parametrize("width", [1280, 390])
+def test_summary_has_no_horizontal_scroll(report_dir: Path, width: int) -> None:
+    layout = layout_at(report_dir, width)
+    assert int(layout["data-viewport-width"]) == width, layout
+    assert int(layout["data-page-scroll-width"]) <= width, layout  # the page does not scroll sideways
+    assert int(layout["data-summary-overflow"]) == 0, layout  # nor does anything inside the summary
+    if width == 1280:
+        assert int(layout["data-summary-bottom"]) <= 800, layout  # page 1 is one screen
+
+
+def test_horizontal_scroll_is_detected(report_dir: Path, tmp_path: Path) -> None:
+    # The check must be able to fail: a wide block in the summary.
+    wide = tmp_path / "wide"
+    wide.mkdir()
+    html = (report_dir / "index.html").read_text()
+    (wide / "index.html").write_text(html.replace('<section id="summary"><h2>Summary</h2>',
+                                                  '<section id="summary"><h2>Summary</h2><div class="table-wrap">'
+                                                  '<pre>' + "x" * 400 + '</pre></div>', 1))
+    (wide / "figures").symlink_to(report_dir / "figures")
+    assert int(layout_at(wide, 390)["data-summary-overflow"]) > 0
 
 
 def test_broken_image_is_detected(report_dir: Path, tmp_path: Path) -> None:

@@ -77,14 +77,19 @@ def test_chapters_carry_spec_parameters_notes_and_metrics(built: tuple[Path, Pat
     _, out, _ = built
     chapters = _chapters((out / "index.html").read_text())
     muller = chapters["muller"]
-    assert "particles.diameter" in muller and "1.2 mm" in muller  # from the spec YAML
+    # the spec's parameters, grouped, one click away (a collapsed section at the chapter's end)
+    parameters = muller.split('<details id="case-muller-parameters">')[1]
+    assert "<caption>particles</caption>" in parameters and "diameter" in parameters and "1.2 mm" in parameters
     assert "synthetic muller spec for tests" in muller  # the spec's notes
+    assert '<details id="case-muller-metrics">' in muller
+    # this campaign's part of the chapter, after the committed evidence
+    campaign_part = muller.split('id="case-muller-campaign"')[1]
     root = data_dir()
     if root is not None and (root / "muller").is_dir():
         # a smoke run is a pipeline check: no agreement metric, whatever data there is
-        assert "pipeline check: not comparable with the experiment" in muller and "RMS" not in muller
+        assert "pipeline check: not comparable with the experiment" in campaign_part and "RMS" not in campaign_part
     else:  # no data directory beside this checkout: the chapter must say so
-        assert "No experimental data for this case" in muller
+        assert "No experimental data for this case" in campaign_part
     for case in ("link", "goldschmidt", "patil", "li_janssen"):
         assert "No experimental data for this case" in chapters[case], case
 
@@ -190,21 +195,21 @@ def _muller_data(root: Path) -> Path:
 
 
 @pytest.mark.parametrize("tier", ["smoke", "validation"])
-def test_summary_opens_with_one_compact_table_per_case(tmp_path: Path, monkeypatch: pytest.MonkeyPatch, tier: str) -> None:
+def test_summary_says_this_campaigns_standing_per_case(tmp_path: Path, monkeypatch: pytest.MonkeyPatch, tier: str) -> None:
     monkeypatch.setenv("HARNESS_DATA_DIR", str(_muller_data(tmp_path)))
     campaign = _comparable_campaign(tmp_path, tier)
     ensure_results(campaign)  # as `harness report` does: the report only reads files
     summary = _summary(build_report(campaign, tmp_path / "out", pdf=False).html.read_text())
-    captions = re.findall(r"<caption>([^<]+)</caption>", summary)
-    assert len(captions) == 5 and summary.index("<caption>") < summary.index("Every quantity")
-    compact = summary.split("Every quantity")[0]
-    rows = re.findall(r"<tr[^>]*>(.*?)</tr>", compact, re.S)
-    body = [r for r in rows if "<td" in r]
-    assert 0 < len(body) <= 30  # headline quantities only, not every monitor
+    compact = summary.split("<details")[0]
+    rows = re.findall(r'<tr class="(?:evidence|never)">(.*?)</tr>', compact, re.S)
+    assert len(rows) == 5  # one line per case
+    this_campaign = [re.findall(r"<td>(.*?)</td>", r, re.S)[-1] for r in rows]
     if tier == "smoke":
-        assert compact.count("pipeline check: not comparable with the experiment") == len(body)
-        assert "RMS" not in summary
+        assert all(c == "smoke tier: pipeline check, not comparable with the experiment" for c in this_campaign)
     else:
-        muller = compact.split("</table>")[0]
-        assert muller.count("RMS") == 2 and "points agree" in muller  # U0.6, U0.9 at 16.5 mm have data
-        assert "pipeline check" not in compact
+        muller = this_campaign[0]
+        assert muller.count("RMS") == 2 and "inside the CI" in muller  # U0.6, U0.9 at 16.5 mm have data
+        assert "pipeline check" not in " ".join(this_campaign)
+    # every quantity of the campaign one click away
+    rows_all = re.findall(r"<tr[^>]*>(.*?)</tr>", summary.split('<details id="every-quantity">')[1], re.S)
+    assert len([r for r in rows_all if "<td" in r]) > 30

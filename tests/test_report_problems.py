@@ -64,10 +64,10 @@ def test_chapter_starts_with_its_problems(broken: tuple[Path, Path]) -> None:
     _, out = broken
     html = (out / "index.html").read_text()
     muller = _section(html, "case-muller")
-    top = muller.split("<h3>Runs and conditions</h3>")[0]
+    top = muller.split('<h3 id="case-muller-evidence">')[0]
     assert 'id="case-muller-problems"' in top
     assert "<strong>U0.6</strong>" in top and MISSING in top and "monitor file missing" in top
-    link = _section(html, "case-link").split("<h3>Runs and conditions</h3>")[0]
+    link = _section(html, "case-link").split('<h3 id="case-link-evidence">')[0]
     assert "<strong>B2</strong>" in link and "monitors/velocity_y15.csv line 8" in link
     assert "&#39;abc&#39; in column n_0 is not a number" in link
     # a chapter without problems has no such block
