@@ -11,6 +11,7 @@ from __future__ import annotations
 from pathlib import Path
 from typing import Any
 
+from contracts.names import NameError_, check_inside, check_name
 from contracts.run_manifest import RUN_SCHEMA, RunManifest, write_run_manifest
 from harness.cost.calibration_file import CostCalibrationError, CostModelChoice, choose_cost_model
 from harness.cost.model import FALLBACK, predicted_core_s, predicted_wall_s
@@ -31,6 +32,10 @@ def tier_runs(tier: str, case: str | None = None, cases_dir: Path | None = None)
         raise SpecError("(command line)", "--tier", f"unknown tier {tier!r}; one of {', '.join(TIERS)}")
     root = cases_dir or cases_dir_from_env()
     if case is not None:
+        try:
+            check_name("--case", case)
+        except NameError_ as exc:
+            raise SpecError("(command line)", "--case", str(exc).removeprefix("--case ")) from None
         known = case_names(root)
         if case not in known:
             raise SpecError("(command line)", "--case", f"unknown case {case!r}; one of {', '.join(known)}")
@@ -143,12 +148,32 @@ def decomposition(np_: int, r: ResolvedRun) -> tuple[int, int, int]:
     leave the particles on one rank; then across the depth. px must divide the x cells
     and pz the z cells (the solver's aligned-decomposition check, coupling/README.md
     "Parallel design"): Goldschmidt's 40 x 4 cells on 16 ranks is 8 x 1 x 2, not 16 x 1 x 1."""
+    grid = _xz_grid(np_, r)
+    if grid is None:
+        # a y split leaves the bed on one rank, and the solver rejects it at start-up
+        raise SpecError("(command line)", "--np",
+                        f"{np_} ranks have no x-z processor grid for {r.case}'s {_cells(r)} mesh "
+                        f"(px must divide the x cells, pz the z cells); counts that work: "
+                        f"{', '.join(map(str, valid_rank_counts(r)))}")
+    return grid
+
+
+def _cells(r: ResolvedRun) -> str:
+    return f"{sum(s[2] for s in r.x_segments)} x {r.y_cells} x {sum(s[2] for s in r.z_segments)}"
+
+
+def _xz_grid(np_: int, r: ResolvedRun) -> tuple[int, int, int] | None:
     nx = sum(s[2] for s in r.x_segments)
     nz = sum(s[2] for s in r.z_segments)
     for px in range(min(np_, nx), 0, -1):
         if np_ % px == 0 and nx % px == 0 and nz % (np_ // px) == 0:
             return px, 1, np_ // px
-    return 1, np_, 1
+    return None
+
+
+def valid_rank_counts(r: ResolvedRun, up_to: int = 64) -> list[int]:
+    """The rank counts up to ``up_to`` with an x-z processor grid for the run's mesh."""
+    return [n for n in range(1, up_to + 1) if _xz_grid(n, r) is not None]
 
 
 def neighbor_skin(r: ResolvedRun) -> float:
@@ -244,6 +269,14 @@ def run_folder_options(r: ResolvedRun, spec_file: Path, np_: int, bed: Bed,
     )
 
 
+def run_folder_path(out: Path, case: str, run_id: str) -> Path:
+    """``<out>/<case>/<run_id>``, each a name (contracts/names.py) and the folder inside
+    ``out``; raises NameError_ in one line otherwise."""
+    target = Path(out) / check_name("case", case) / check_name("run id", run_id)
+    check_inside(target, out, f"run folder {case}/{run_id}")
+    return target
+
+
 def write_run_folder(target: Path, r: ResolvedRun, spec_file: Path, np_: int, bed: Bed,
                      cost: CostModelChoice | None = None) -> Path:
     """Write one run folder with the run-folder builder (replacing an old one)."""
@@ -266,6 +299,12 @@ def generate_campaign(tier: str, out: Path, case: str | None = None, np: int = 1
         except CostCalibrationError as exc:
             raise SpecError("(cost calibration)", "file", str(exc)) from None
     runs = tier_runs(tier, case, cases_dir)
+    for path, r in runs:  # before anything is written
+        try:
+            run_folder_path(out, r.case, r.run_id)
+        except NameError_ as exc:
+            raise SpecError(path, "runs", str(exc)) from None
+        decomposition(np, r)  # a rank count with no grid for this mesh: SpecError, one line
     beds = []
     iterator: Any = runs
     if progress:
@@ -280,5 +319,5 @@ def generate_campaign(tier: str, out: Path, case: str | None = None, np: int = 1
     if progress:
         pairs = iterate(pairs, f"writing {tier}", unit="run")
     for (path, r), bed in pairs:
-        written.append(write_run_folder(Path(out) / r.case / r.run_id, r, path, np, bed, cost))
+        written.append(write_run_folder(run_folder_path(out, r.case, r.run_id), r, path, np, bed, cost))
     return written
