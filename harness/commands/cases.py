@@ -39,7 +39,7 @@ def run(args: argparse.Namespace) -> int:
     rows = []
     for r in runs:
         row = run_summary(r)
-        found = model.bed_state(r.case, r.run_id, r.condition_id, r.end_time, r.n_particles)
+        found = model.bed_state(r.case, *r.bed_state_ids, r.end_time, r.n_particles)
         bed = found[1] if found else None
         work = run_work(r, args.np, model.coefficients, bed)
         row["estimated_wall_s"] = round(predicted_wall_s(model.coefficients, work), 1)

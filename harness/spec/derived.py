@@ -156,6 +156,9 @@ class ResolvedRun:
     estimated_cost_s: float
     reductions: list[str]
     time_origin: float  # simulated time of the reported t = 0 (run.json time_origin)
+    # (run id, condition id) of the case's run whose measured bed state prices this one:
+    # None, its own; a study variant (harness/study/plan.py), its base run's
+    priced_as_run: tuple[str, str] | None = None
 
     @property
     def n_particles(self) -> int:
@@ -165,6 +168,11 @@ class ResolvedRun:
     def condition_id(self) -> str:
         """The run's condition without its replicate seed (run.json replicate_group)."""
         return self.run_id.rsplit("_seed", 1)[0] if self.seed is not None else self.run_id
+
+    @property
+    def bed_state_ids(self) -> tuple[str, str]:
+        """(run id, condition id) under which the cost model looks up a measured bed state."""
+        return self.priced_as_run or (self.run_id, self.condition_id)
 
     @property
     def n_cells(self) -> int:
@@ -218,6 +226,45 @@ def lattice_fill_count(bed: LatticeBed, spec: CaseSpec, axes: tuple[np.ndarray, 
         return bed.count
     notes.append(f"reduced bed: every lattice site ({n_sites}), not the full bed's count {bed.count}")
     return n_sites
+
+
+# Box monitors that average over the cells whose centre lies in the box (the solver's
+# gasVolumeFraction, coupling/src/cfdDemCoupling/monitors/monitorTypes.C, boundBox::contains
+# with its edges included); particleVelocity boxes hold particles, not cells.
+CELL_BOX_MONITORS: tuple[str, ...] = ("gasVolumeFraction",)
+
+
+def _centres(segments: list[tuple[float, float, int]]) -> np.ndarray:
+    return np.concatenate([a + (np.arange(n) + 0.5) * (b - a) / n for a, b, n in segments])
+
+
+def _mesh_text(x_segments: list[tuple[float, float, int]], ny: int, z_segments: list[tuple[float, float, int]]) -> str:
+    return f"{sum(s[2] for s in x_segments)} x {ny} x {sum(s[2] for s in z_segments)}"
+
+
+def cell_box_problem(boxes: list[tuple[tuple[float, float, float], tuple[float, float, float]]],
+                     x_segments: list[tuple[float, float, int]], y_axis: tuple[float, int],
+                     z_segments: list[tuple[float, float, int]]) -> str | None:
+    """Why a cell-averaging box row cannot be trusted on this mesh, or None: an edge of a
+    box that passes through a row of cell centres (whether those cells are in the box is
+    then decided by round-off: a 16 x 64 x 4 Müller mesh puts the centres of two cell rows
+    exactly on the edges of the 2.75 mm box at 16.5 mm), or a box that holds no cell centre
+    (its mean is always nan)."""
+    Ly, ny = y_axis
+    axes = (_centres(x_segments), (np.arange(ny) + 0.5) * Ly / ny, _centres(z_segments))
+    sizes = [np.min(np.diff(np.concatenate([[0.0], c]))) if c.size else 1.0 for c in axes]
+    for lo, hi in boxes:
+        for axis, (centres, a, b, size) in enumerate(zip(axes, lo, hi, sizes)):
+            tol = 1e-6 * size
+            for edge in (a, b):
+                on = centres[np.abs(centres - edge) <= tol]
+                if on.size:
+                    return (f"the box edge {'xyz'[axis]} = {edge * 1e3:.6g} mm passes through cell centres, so which "
+                            f"cells it averages is decided by round-off; give a box_height (or width) that holds "
+                            f"whole cells of this mesh")
+            if not np.any((centres > a) & (centres < b)):
+                return f"a box ({'xyz'[axis]} {a * 1e3:.6g}..{b * 1e3:.6g} mm) holds no cell centre: its mean would always be nan"
+    return None
 
 
 def time_origin(spec: CaseSpec, end_time: float) -> float:
@@ -355,6 +402,11 @@ def resolve_run(spec: CaseSpec, tier_name: str, run_index: int, seed_index: int 
             if y0 < -1e-12 or y1 > Ly + 1e-12 or z0 < -1e-12 or z1 > Lz + 1e-12 or z1 <= z0:
                 raise SpecError("", f"monitors[{k}]", f"monitor {m.name} ({y0:g}..{y1:g} m high, z {z0:g}..{z1:g} m) is outside the domain")
             boxes = [((i * m.box_width, y0, z0), ((i + 1) * m.box_width, y1, z1)) for i in range(nbox)]
+            if m.type in CELL_BOX_MONITORS:
+                problem = cell_box_problem(boxes, x_segments, (Ly, cells[1]), z_segments)
+                if problem is not None:
+                    raise SpecError("", f"monitors[{k}]", f"monitor {m.name} on the {_mesh_text(x_segments, cells[1], z_segments)} "
+                                    f"mesh: {problem}")
             monitors.append(BoxMonitor(m.name, m.type, m.quantity, interval, m.elevation, boxes,
                                        [(i + 0.5) * m.box_width for i in range(nbox)]))
         else:
@@ -433,7 +485,7 @@ class BedStates(Protocol):
 
 def bed_of(model: BedStates, r: ResolvedRun) -> BedState | None:
     """The measured bed state that prices r, None: the packing estimate."""
-    found = model.bed_state(r.case, r.run_id, r.condition_id, r.end_time, r.n_particles)
+    found = model.bed_state(r.case, *r.bed_state_ids, r.end_time, r.n_particles)
     return found[1] if found else None
 
 
