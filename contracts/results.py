@@ -19,6 +19,9 @@ import numpy as np
 
 RESULTS_JSON = "results.json"
 RESULTS_SCHEMA = 1
+# a parameter study's statistics beside its campaign's results.json (RESULTS.md, "Per study")
+STUDY_RESULTS_JSON = "study_results.json"
+STUDY_RESULTS_SCHEMA = 1
 
 
 def to_json_safe(obj: Any) -> Any:

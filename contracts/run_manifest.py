@@ -109,6 +109,24 @@ class CostModelEntry(BaseModel):
     text: str | None = None
 
 
+class StudyEntry(BaseModel):
+    """The study a run belongs to (harness/study/): which study file, which of its runs
+    this is and what it overrides in the case spec, so that the run folder explains
+    itself without the study file (RUN_FOLDER.md, "run.json")."""
+
+    model_config = ConfigDict(extra="forbid")
+
+    name: str
+    file: str  # the study file, relative to the repository when inside it
+    file_hash: str  # "sha256:..." of the study file
+    base_run: str  # the case spec's run the study varies (e.g. "U0.9")
+    base: str  # the base's run id in the study campaign
+    variant: str  # this run's variant id (= base for the base run)
+    # dotted spec path -> value as the study file writes it; empty for the base
+    overrides: dict[str, Any] = Field(default_factory=dict)
+    note: str = ""
+
+
 class RunManifest(BaseModel):
     """run.json. Field order is the order in the file (written with ``exclude_unset``:
     a key a writer did not set is not written)."""
@@ -152,6 +170,7 @@ class RunManifest(BaseModel):
     cost_model: CostModelEntry | None = None
     tier_reductions: list[str] = Field(default_factory=list)
     expected_outputs: list[str] = Field(default_factory=list)
+    study: StudyEntry | None = None  # only in a study's run folders
 
     @property
     def solver_name(self) -> str:

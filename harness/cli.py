@@ -19,6 +19,7 @@ SUBCOMMANDS: tuple[str, ...] = (
     "run",
     "submit",
     "status",
+    "study",
     "verify",
     "bench",
     "calibrate",

@@ -124,6 +124,35 @@ class GitInfo(BaseModel):
     dirty: bool | None
 
 
+class StudyMember(BaseModel):
+    """One run of a parameter study: its id (the run id of its run folders), why, and
+    what it overrides in the case spec (dotted path -> value as the study file writes it)."""
+
+    model_config = ConfigDict(extra="forbid")
+
+    id: str
+    note: str = ""
+    overrides: dict[str, Any] = Field(default_factory=dict)
+    run_dirs: list[str] = Field(default_factory=list)  # relative to the campaign
+
+
+class StudyRecord(BaseModel):
+    """The parameter study a campaign runs (harness/study/, `harness study generate`)."""
+
+    model_config = ConfigDict(extra="forbid")
+
+    name: str
+    title: str
+    file: str
+    file_hash: str  # "sha256:..." of the study file when the campaign was generated
+    case: str
+    tier: str
+    base_run: str  # the case spec's run the study varies
+    base: StudyMember
+    variants: list[StudyMember]
+    notes: list[str] = Field(default_factory=list)
+
+
 class Manifest(BaseModel):
     model_config = ConfigDict(extra="forbid")
 
@@ -137,9 +166,13 @@ class Manifest(BaseModel):
     ended: str | None = None
     runs: dict[str, RunRecord] = Field(default_factory=dict)
     submissions: list[Submission] = Field(default_factory=list)
+    study: StudyRecord | None = None  # a parameter study's campaign only
 
     def to_json(self) -> dict[str, Any]:
-        return self.model_dump(mode="json", by_alias=True)
+        data = self.model_dump(mode="json", by_alias=True)
+        if data.get("study") is None:
+            data.pop("study", None)  # an ordinary campaign's file is as it was
+        return data
 
 
 def now_iso() -> str:

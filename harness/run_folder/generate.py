@@ -83,9 +83,12 @@ def particle_roles(r: ResolvedRun) -> list[str]:
     return ["mixed"] * len(d)
 
 
-def run_manifest(r: ResolvedRun, spec_file: Path, np_: int, cost: CostModelChoice | None = None) -> RunManifest:
+def run_manifest(r: ResolvedRun, spec_file: Path, np_: int, cost: CostModelChoice | None = None,
+                 study: dict[str, Any] | None = None) -> RunManifest:
+    """run.json of a run; ``study``: its block when the run belongs to a parameter study
+    (contracts/run_manifest.py StudyEntry)."""
     cost = cost or CostModelChoice(FALLBACK, None)
-    found = cost.bed_state(r.case, r.run_id, r.condition_id, r.end_time, r.n_particles)
+    found = cost.bed_state(r.case, *r.bed_state_ids, r.end_time, r.n_particles)
     work = run_work(r, np_, cost.coefficients, found[1] if found else None)
     solver = r.spec.solver
     if np_ == 1:
@@ -140,6 +143,7 @@ def run_manifest(r: ResolvedRun, spec_file: Path, np_: int, cost: CostModelChoic
         "cost_model": cost.to_json(found[0] if found else None),
         "tier_reductions": r.reductions,
         "expected_outputs": [m["file"] for m in monitors] + ["timing.json"],
+        **({"study": study} if study is not None else {}),
     })
 
 
@@ -242,7 +246,7 @@ def _thermal_options(r: ResolvedRun) -> ThermalOptions | None:
 
 
 def run_folder_options(r: ResolvedRun, spec_file: Path, np_: int, bed: Bed,
-                       cost: CostModelChoice | None = None) -> RunFolderOptions:
+                       cost: CostModelChoice | None = None, study: dict[str, Any] | None = None) -> RunFolderOptions:
     """The builder's options for one run of a case (tolerances: the builder's defaults;
     run.json priced by `cost`, default the fallback figures)."""
     gas = r.spec.gas
@@ -263,7 +267,7 @@ def run_folder_options(r: ResolvedRun, spec_file: Path, np_: int, bed: Bed,
         dem=DemOptions(bed=bed, n_types=len(r.spec.particles), dem_timestep=c.dem_timestep, k_n=c.k_n,
                        gamma_n=c.gamma_n, friction=c.friction, neighbour_skin=neighbor_skin(r),
                        title=f"{r.case} {r.run_id} ({r.tier}): written by harness generate"),
-        manifest=run_manifest(r, spec_file, np_, cost),
+        manifest=run_manifest(r, spec_file, np_, cost, study),
         decomposition=decomposition(np_, r),
         monitors=tuple(MonitorOption(m.name, m.type, m.interval, tuple(m.boxes), m.field) for m in r.monitors),
     )
@@ -278,9 +282,9 @@ def run_folder_path(out: Path, case: str, run_id: str) -> Path:
 
 
 def write_run_folder(target: Path, r: ResolvedRun, spec_file: Path, np_: int, bed: Bed,
-                     cost: CostModelChoice | None = None) -> Path:
+                     cost: CostModelChoice | None = None, study: dict[str, Any] | None = None) -> Path:
     """Write one run folder with the run-folder builder (replacing an old one)."""
-    return build_run_folder(target, run_folder_options(r, spec_file, np_, bed, cost))
+    return build_run_folder(target, run_folder_options(r, spec_file, np_, bed, cost, study))
 
 
 def generate_campaign(tier: str, out: Path, case: str | None = None, np: int = 1,
