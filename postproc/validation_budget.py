@@ -356,3 +356,17 @@ def summary_row(label: Mapping[str, Any], summary: ProfileSummary) -> dict[str, 
         missing_terms=list(summary.missing),
     )
     return row
+
+
+def regular_pitch_scatter(x: ArrayLike) -> float:
+    """Scatter of points that should lie on a regular pitch about the best straight line
+    x_i = x_0 + i dx (least squares in the index i; sample standard deviation of the
+    residuals with n - 2 degrees of freedom). For digitised MRI profiles, whose values sit
+    on the voxel pitch, it is the digitiser's x error."""
+    xs = _arr(x)
+    if xs.size < 3:
+        return float("nan")
+    i = np.arange(xs.size, dtype=float)
+    coef = np.polyfit(i, xs, 1)
+    resid = xs - np.polyval(coef, i)
+    return float(np.sqrt(np.sum(resid**2) / (xs.size - 2)))

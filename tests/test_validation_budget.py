@@ -133,3 +133,12 @@ def test_rows_are_plain_json_dicts() -> None:
     summary = vb.summary_row({"run": "U0.9"}, vb.profile_summary(b))
     assert summary["run"] == "U0.9" and summary["n_points"] == 1
     json.dumps(rows + [summary], allow_nan=False)
+
+
+def test_regular_pitch_scatter_measures_the_digitisers_x_error() -> None:
+    # points on a 1.9 mm pitch with N(0, 0.1 mm) errors: the scatter estimates 0.1 mm
+    rng = np.random.default_rng(3)
+    pitch = 1.9e-3 * np.arange(2000) + 0.9e-3
+    assert vb.regular_pitch_scatter(pitch) == pytest.approx(0.0, abs=1e-12)
+    scatter = vb.regular_pitch_scatter(pitch + rng.normal(0.0, 1e-4, pitch.size))
+    assert scatter == pytest.approx(1e-4, rel=0.05)
