@@ -70,6 +70,11 @@ def test_baseline_budget_reproduces_the_committed_agreement_figures() -> None:
         assert set(budget.terms) == {vb.SAMPLING, vb.VOXEL, vb.DIGITISATION}
         assert budget.missing == (vb.GRID, "input:friction", "input:restitution", "input:particle_diameter")
         assert np.all(budget.u_val >= budget.terms[vb.SAMPLING])
+        # the sampling term lies between the monitor points' standard errors ci95 / t(0.975, 9)
+        q = next(q for r in results["runs"] if r["run_id"] == label["run"] for q in r["quantities"]
+                 if q["name"] == label["quantity"])
+        se = np.array(q["ci95"]) / 2.2621571627982053
+        assert np.all((budget.terms[vb.SAMPLING] >= se.min() - 1e-15) & (budget.terms[vb.SAMPLING] <= se.max() + 1e-15))
 
 
 def test_baseline_budget_reads_the_data_files_like_the_harness() -> None:
