@@ -75,7 +75,7 @@ class GridStudy:
 
     coarse: SimulatedProfile
     refinement_ratio: float  # h_coarse / h_fine
-    order: float  # the scheme's formal order, assumed (two grids cannot give it)
+    order: float = vb.SOLVER_FORMAL_ORDER  # assumed, two grids cannot give it (see that constant)
     safety_factor: float = vb.TWO_GRID_SAFETY_FACTOR
     coverage_factor: float = vb.GRID_COVERAGE_FACTOR
 

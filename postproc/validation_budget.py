@@ -56,6 +56,17 @@ VALIDATION_COVERAGE_FACTOR = 2.0
 TWO_GRID_SAFETY_FACTOR = 3.0
 # GCI (an expanded ~95 % uncertainty) -> standard uncertainty: same k as the budget's interval.
 GRID_COVERAGE_FACTOR = 2.0
+# The order p assumed for this project's solver in a two-grid study: 1. The schemes it writes
+# (harness/run_folder/foamcase.py, fv_schemes) are second order in space (Gauss linear)
+# except the gas momentum convection, limitedLinearV, which falls to upwind (first order) at
+# steep gradients and extrema, and implicit Euler (first order) in time, whose step follows
+# the mesh through the Courant limit; so the lowest order of the parts, 1, is the formal
+# order of the whole. With p = 1, r = 2 and Fs = 3: GCI = 3 |f_fine - f_coarse|.
+# Caveat, stated with it: in unresolved CFD-DEM a finer mesh also changes the model (the
+# void fraction is a cell average over fewer particles; dx/d_p = 1.15 on the base mesh,
+# 2.3 on the coarse one), so the two-grid difference measures mesh sensitivity, not only a
+# discretisation error in Roache's asymptotic range.
+SOLVER_FORMAL_ORDER = 1.0
 
 SAMPLING = "sampling"
 GRID = "grid"

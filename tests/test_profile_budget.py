@@ -37,7 +37,7 @@ def test_grid_and_input_terms_at_the_experimental_points() -> None:
     table = load_experiment_uncertainty(MULLER / "experiment_uncertainty.yaml")
     budget = pb.profile_budget(
         base, exp, table.quantities["void_fraction"], table.x_axis_span,
-        grid=pb.GridStudy(coarse, refinement_ratio=2.0, order=1.0),
+        grid=pb.GridStudy(coarse, refinement_ratio=2.0),  # order: the solver's formal 1
         inputs=[pb.InputVariant("friction", friction, step=0.2, standard_uncertainty=0.087)],
         inputs_without_variant=["particle_diameter"])
     assert budget.x.tolist() == exp_x[1:].tolist()  # 0.5 mm lies outside the monitors
