@@ -133,7 +133,10 @@ def benjamini_hochberg_adjusted(p_values: ArrayLike) -> FloatArray:
 
 def _power(delta_over_se: float, dof: float, alpha: float) -> float:
     t_crit = stats.t.ppf(1.0 - alpha / 2, dof)
-    return float(stats.nct.sf(t_crit, dof, delta_over_se) + stats.nct.cdf(-t_crit, dof, delta_over_se))
+    # The far lower tail is negligible for delta > 0; scipy's nct.cdf returns nan there at
+    # small dof and large non-centrality (e.g. dof 1.5, t_crit 385, delta 20).
+    lower = stats.nct.cdf(-t_crit, dof, delta_over_se)
+    return float(stats.nct.sf(t_crit, dof, delta_over_se) + (lower if np.isfinite(lower) else 0.0))
 
 
 def minimum_detectable_difference(
@@ -143,7 +146,8 @@ def minimum_detectable_difference(
 
     ``alpha`` is the per-point level actually used: with a family-wise correction over m
     points, pass the level the correction gives (alpha / m for Bonferroni, the bound Holm
-    starts from). nan where the standard error or dof is missing.
+    starts from). nan where the standard error or dof is missing; inf where no difference
+    up to 1e6 standard errors reaches the power (a dof near 1 at a small alpha).
     """
     se = np.atleast_1d(np.asarray(standard_error, dtype=float))
     nu = np.broadcast_to(np.asarray(dof, dtype=float), se.shape)
@@ -153,6 +157,12 @@ def minimum_detectable_difference(
             continue
         # delta/se lies between the normal-approximation value and a few times it.
         z = stats.norm.ppf(1 - alpha / 2) + stats.norm.ppf(power)
-        k = optimize.brentq(lambda d: _power(d, v, alpha) - power, 0.5 * z, 50.0 * z + 50.0, xtol=1e-10)
+        hi = 50.0 * z + 50.0
+        while _power(hi, v, alpha) < power and hi < 1e6:  # small dof: the t quantile, not z, sets the scale
+            hi *= 4.0
+        if _power(hi, v, alpha) < power:
+            out.ravel()[i] = np.inf
+            continue
+        k = optimize.brentq(lambda d: _power(d, v, alpha) - power, 0.5 * z, hi, xtol=1e-10)
         out.ravel()[i] = k * s
     return out.reshape(np.shape(standard_error))

@@ -72,7 +72,9 @@ def test_edited_baseline_quantity_fails(campaign: Path, tmp_path: Path) -> None:
     failed = [x for x in comparison["quantities"] if x["verdict"] == "fail"]
     assert [(x["case"], x["run_id"], x["name"]) for x in failed] == [("muller", "U0.6", q["name"])]
     assert failed[0]["n_flagged"] == 1
-    assert any("no longer overlap" in r for r in failed[0]["reasons"])
+    # the smoke tier is judged by its tolerances (3 batches: no test with power; comparison.py)
+    assert any("moved beyond tolerance" in r for r in failed[0]["reasons"])
+    assert "note: smoke tier: 4 batches of 200 ms per point are too few" in proc.stdout
     assert "FAIL" in proc.stdout
 
 

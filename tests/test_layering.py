@@ -13,7 +13,9 @@ orchestrates and may import every layer below it. Inside harness, the subcommand
 Two stage rules are stricter than the order: the report reads results.json, never
 postproc's code (it imports nothing of postproc), and the regression (harness/regression:
 two results.json -> comparison.json) imports nothing of postproc, report or the rest of
-harness. Imports are read with ``ast``, so an import inside a function (a lazy import)
+harness, except postproc's pure statistics of two runs' batch means
+(postproc.mean_difference, postproc.batch_trend: numpy/scipy functions without I/O, which
+the regression's test shares with the studies rather than keeping a second copy). Imports are read with ``ast``, so an import inside a function (a lazy import)
 counts as much as one at the top of a module, and the import graph of all four packages
 has no cycle, lazy imports included. Each module also imports alone in a fresh interpreter.
 """
@@ -44,7 +46,8 @@ COMMANDS = "harness.commands"
 # packages it must not import, and the subpackages of those it may import all the same.
 FORBIDDEN: dict[str, tuple[set[str], set[str]]] = {
     "report": ({"postproc"}, set()),
-    "harness.regression": ({"harness", "postproc", "report"}, {"harness.regression"}),
+    "harness.regression": ({"harness", "postproc", "report"},
+                           {"harness.regression", "postproc.mean_difference", "postproc.batch_trend"}),
 }
 
 

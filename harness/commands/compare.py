@@ -5,6 +5,10 @@ from __future__ import annotations
 import argparse
 import sys
 from pathlib import Path
+from typing import TYPE_CHECKING
+
+if TYPE_CHECKING:
+    from harness.regression.batch_test import ComparisonContext
 
 HELP = "compare a campaign with the committed baseline of its tier"
 
@@ -24,6 +28,23 @@ def add_arguments(parser: argparse.ArgumentParser) -> None:
     )
 
 
+def spec_context(campaign: Path) -> "ComparisonContext":
+    """The inlet-ramp ends and headline quantities of the campaign's runs, from the spec
+    file each names (the regression does not read specs itself: harness/regression)."""
+    import json
+
+    from harness.regression.batch_test import ComparisonContext
+    from harness.spec.startup import spec_facts
+    from harness.toolchain_env import REPO_ROOT
+
+    try:
+        results = json.loads((campaign / "results.json").read_text())
+    except (OSError, ValueError) as err:
+        return ComparisonContext(notes=(f"case specs not read ({err}): inlet ramps not known",))
+    facts = spec_facts(results, REPO_ROOT)
+    return ComparisonContext(facts.inlet_ramp_end, facts.headline_quantities, tuple(facts.notes))
+
+
 def run(args: argparse.Namespace) -> int:
     from harness.execution.integrity import CampaignStateError, check_campaign_state
     from harness.postprocess import ResultsError, ensure_results
@@ -35,7 +56,8 @@ def run(args: argparse.Namespace) -> int:
         # The regression reads results.json only: make it here, in the orchestration.
         ensure_results(Path(args.campaign))
         comparison, written = run_compare(
-            Path(args.campaign), Path(args.baseline) if args.baseline else None, args.case
+            Path(args.campaign), Path(args.baseline) if args.baseline else None, args.case,
+            spec_context(Path(args.campaign)),
         )
     except (BaselineError, ResultsError, CampaignStateError) as err:
         print(f"harness compare: {err}", file=sys.stderr)
