@@ -492,6 +492,55 @@ def comparison_table(comparison: dict[str, Any], case_order: list[str]) -> Table
     return table
 
 
+def regression_method_text(comparison: dict[str, Any]) -> str:
+    """How the quantities were judged, from comparison.json's ``statistical_test`` and notes
+    (harness/regression/comparison.py); an older comparison.json without them: CI overlap."""
+    test = comparison.get("statistical_test")
+    if not test:
+        return "A quantity is flagged when its 95% CI no longer overlaps the baseline's."
+    if not test.get("applies"):
+        return ("A quantity is flagged when it moves beyond its tolerance (table below): "
+                + "; ".join(n for n in comparison.get("notes") or [] if n.startswith("smoke tier")) + ".")
+    alpha = test.get("per_point_alpha")
+    text = (f"Each point with batch means on both sides is tested by {test.get('test')}, "
+            f"{test.get('correction')} over {test.get('family')} (m = {test.get('family_size')}), "
+            f"family-wise error rate {fmt(test.get('family_wise_alpha'))}"
+            + (f", i.e. a per-point level of {fmt(alpha, 2)} for a single changed point" if alpha else "")
+            + f". The minimum detectable difference (MDD) is the true change found with probability "
+              f"{fmt(test.get('power'))} at that level; batches that start before a run's inlet ramp ends are "
+              f"dropped, and a quantity with fewer than {test.get('min_batches_after_ramp')} batches after the ramp "
+              "is refused. Points without batch means are compared by tolerance, or by CI overlap where both "
+              "sides have a CI.")
+    return text
+
+
+def power_table(comparison: dict[str, Any]) -> Table | None:
+    """The MDD at 80 % power of each run's headline quantities (comparison.json
+    ``headline_mdd``), beside the regression verdict; None for an older comparison.json."""
+    rows = comparison.get("headline_mdd")
+    if rows is None:
+        return None
+    table = Table(["case", "run", "headline quantity", "MDD (80 % power, median)", "range over points",
+                   "points tested", "verdict"],
+                  caption="Minimum detectable difference of the headline quantities: a change smaller "
+                          "than this is likely to pass unnoticed.")
+    for h in rows:
+        unit = f" {h['unit']}" if h.get("unit") and h.get("unit") != "-" else ""
+        if h.get("mdd") is None:
+            mdd, spread = f"none: {h.get('why_none')}", DASH
+        else:
+            mdd, spread = f"{fmt(h['mdd'], 3)}{unit}", f"{fmt(h.get('mdd_min'), 3)}-{fmt(h.get('mdd_max'), 3)}{unit}"
+        verdict = str(h.get("verdict"))
+        table.add([str(h.get("case")), str(h.get("run_id")), str(h.get("name")), mdd, spread,
+                   fmt(h.get("n_tested")), verdict], "fail" if verdict == "fail" else "warn" if verdict == "refused" else "")
+    return table
+
+
+def regression_notes(comparison: dict[str, Any]) -> list[str]:
+    """The comparison's notes (fallbacks, refusals, spec problems), one line each."""
+    return [str(n) for n in comparison.get("notes") or []]
+
+
 def tolerance_table(comparison: dict[str, Any]) -> Table:
     table = Table(["quantity", "absolute", "relative", "meaning"])
     for name, tol in (comparison.get("tolerances") or {}).items():
@@ -575,7 +624,7 @@ class RegressionSummary:
     def sentence(self) -> str:
         text = f"{self.n_within} of {self.n_quantities} quantities within tolerance"
         if self.n_not_compared:
-            text += f" ({self.n_not_compared} not compared: not in the baseline or not measured)"
+            text += f" ({self.n_not_compared} not compared: not in the baseline, not measured, or refused)"
         if self.n_runs:
             text += f"; {self.n_runs_within} of {self.n_runs} run wall times within the limit"
         return text
