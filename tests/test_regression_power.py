@@ -67,11 +67,15 @@ def test_unchanged_campaign_is_green_at_the_family_wise_rate() -> None:
 def test_shift_of_one_and_a_half_mdd_at_one_quantity_is_flagged_four_times_in_five() -> None:
     rng = np.random.default_rng(2121)
     target = ("muller", "U0.9", "void_fraction_y31.625")
-    reported = _by_key(compare_results(campaign(rng), campaign(rng), CONSTANT_INLET))[target]["mdd"]["median"]
+    # One point of the quantity moved by 1.5 x the MDD the comparison reports for it (a
+    # whole profile moved would be found through its 16 points even with a wrong MDD).
+    reported = _by_key(compare_results(campaign(rng), campaign(rng), CONSTANT_INLET))[target]["mdd_per_point"][5]
     assert reported is not None and reported > 0
+    shift = np.zeros(N_POINTS)
+    shift[5] = 1.5 * reported
     flagged = other = 0
     for _ in range(DRAWS):
-        comparison = compare_results(campaign(rng, shifts={target: 1.5 * reported}), campaign(rng), CONSTANT_INLET)
+        comparison = compare_results(campaign(rng, shifts={target: shift}), campaign(rng), CONSTANT_INLET)
         q = _by_key(comparison)
         flagged += q[target]["verdict"] == "fail"
         other += any(v["verdict"] == "fail" for k, v in q.items() if k != target)
