@@ -13,6 +13,8 @@ import numpy as np
 from tqdm import tqdm
 
 from contracts.results import RESULTS_JSON, RESULTS_SCHEMA, to_json_safe, write_json_atomic
+from postproc.completeness import campaign_completeness, run_completeness
+from postproc.provenance import provenance
 from postproc.replicates import replicate_curve
 from postproc.run_results import attach_experiment, run_results
 
@@ -142,6 +144,7 @@ def campaign_results(campaign_dir: Path, data_root: Path | None = None, progress
         if "state" in entry:
             result["state"] = entry["state"]
         result["run_dir"] = str(run_dir.relative_to(campaign_dir))
+        result["completeness"] = run_completeness(result, entry)
         runs.append(result)
     tiers = {r["tier"] for r in runs if r.get("tier")}
     results = to_json_safe({
@@ -151,6 +154,8 @@ def campaign_results(campaign_dir: Path, data_root: Path | None = None, progress
         "runs": runs,
         "replicate_groups": replicate_groups(runs, data_root),
         "failures": failures,
+        "completeness": campaign_completeness(runs, failures),
+        "provenance": provenance(manifest),
         "calibration": read_calibration(campaign_dir),
     })
     write_json_atomic(campaign_dir / RESULTS_JSON, results)

@@ -109,11 +109,28 @@ def _void_fraction(manifest, monitor, frame, protocol, taken):
     cols = indexed_columns(frame, "eps")
     if protocol is None:
         return [], ["no averaging protocol in run.json: void fraction not averaged"]
-    est = nobm(frame["time"].to_numpy(), frame[cols].to_numpy(dtype=float), protocol, monitor.interval)
+    values = frame[cols].to_numpy(dtype=float)
+    est = nobm(frame["time"].to_numpy(), values, protocol, monitor.interval)
     quantity = "void_fraction"  # canonical name whatever the spec calls it (kept in inputs)
     name = _name(quantity, monitor, taken)
     inputs = _inputs(manifest, monitor, cols, protocol, monitor_quantity=monitor.quantity)
-    return [_nobm_quantity(name, quantity, monitor, est, inputs, "mean")], []
+    return [_nobm_quantity(name, quantity, monitor, est, inputs, "mean")], void_fraction_nan_problems(monitor, cols, values)
+
+
+def void_fraction_nan_problems(monitor: Monitor, columns: list[str], values: np.ndarray) -> list[str]:
+    """A nan in a void-fraction monitor is a defect, never an empty box: every box holds
+    gas, so eps is defined in every cell at every sample (unlike a Lagrangian box with
+    no particle in it, whose velocity is missing). nobm leaves nan samples out of the
+    batch means either way; this says that they were there."""
+    bad = np.isnan(values)
+    if not bad.any():
+        return []
+    rows = np.flatnonzero(bad.any(axis=1))
+    boxes = [columns[j] for j in np.flatnonzero(bad.any(axis=0))]
+    return [f"{monitor.name}: {monitor.file}: {int(bad.sum())} void-fraction sample(s) are nan in {len(rows)} "
+            f"line(s), first line {int(rows[0]) + 2} ({', '.join(boxes[:5])}{', ...' if len(boxes) > 5 else ''}): "
+            "a void fraction is never empty, so this is a solver or write defect; those samples are left out of "
+            "the batch means"]
 
 
 def _particle_velocity(manifest, monitor, frame, protocol, taken):
@@ -340,6 +357,7 @@ def compute_run_results(run_dir: Path, data_root: Path | None = None) -> dict[st
     monitor_problems: list[dict[str, Any]] = []  # structured: monitor, file, line, reason, action
     excluded: list[str] = []
     taken: set[str] = set()
+    coverage: list[dict[str, Any]] = []  # per monitor read: its last sample time (postproc/completeness.py)
 
     def record(monitor: Monitor, problem: MonitorProblem) -> None:
         problems.append(problem.message(monitor.name))
@@ -371,6 +389,8 @@ def compute_run_results(run_dir: Path, data_root: Path | None = None) -> dict[st
         if frame.empty:
             record(monitor, MonitorProblem(monitor.file, None, "no samples", True))
             continue
+        coverage.append({"monitor": monitor.name, "last_sample_time": float(frame["time"].iloc[-1]),
+                         "interval": monitor.interval})
         protocol = protocol_of(manifest, float(frame["time"].iloc[-1]))
         qs, probs = builder(manifest, monitor, frame, protocol, taken)
         quantities += qs
@@ -398,6 +418,8 @@ def compute_run_results(run_dir: Path, data_root: Path | None = None) -> dict[st
         "replicate_group": manifest.replicate_group,
         "run_dir": str(run_dir),
         "wall_time_s": wall_time(run_dir),
+        "end_time": manifest.end_time,
+        "monitor_coverage": coverage,
         "averaging": None if manifest.averaging is None else manifest.averaging.model_dump(),
         "data_dir": None if root is None else str(root),
         "methods": METHODS,

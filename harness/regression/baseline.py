@@ -14,6 +14,7 @@ from typing import Any
 
 from contracts.results import RESULTS_JSON
 from harness.regression.comparison import compare_results
+from harness.regression.results_status import results_status
 
 REPO_ROOT = Path(__file__).resolve().parents[2]
 
@@ -130,7 +131,13 @@ def run_compare(
     command_file = baseline_file.parent / "command"
     if command_file.is_file():
         comparison["baseline_command"] = command_file.read_text().strip()
+    # Whether the campaign judged is this tree's and whole (results_status.py): said beside
+    # the verdict, so a partial or reused campaign is never judged silently.
+    status = results_status(current)
+    comparison["results_status"] = status.to_json()
     print(format_table(comparison))
+    for line in status.lines():
+        print(f"results: {line}")
     out = campaign_dir / "comparison.json"
     write_json_atomically(out, comparison)
     return comparison, out
