@@ -44,13 +44,14 @@ test-fast:
 	$(VENV)/bin/python -m pytest -m "$(FAST_MARKERS)" -n $(FAST_WORKERS) $(PYTEST_ARGS)
 
 ## report: run the $(TIER) campaign, post-process it and write the report
-## (harness pipeline: harness/pipeline/driver.py; VERIFY=0 skips the physics verification)
+## (harness pipeline: harness/pipeline/driver.py; VERIFY=0 skips the physics verification);
+## always writes the report, then exits 1 when a run, the verification or the results failed
 VERIFY      ?= 1
 NO_VERIFY    = $(if $(filter 0,$(VERIFY)), --no-verify)
 report:
 	$(HARNESS) pipeline $(TIER) --scheduler $(SCHEDULER) --on-regression print$(NO_VERIFY)
 
-## nightly: the nightly tier in $(NIGHTLY_ROOT)/<date>-<commit>/; exit status = verdict
+## nightly: the nightly tier in $(NIGHTLY_ROOT)/<date>-<commit>/; exit 1 on any failure (runs, verification, results, regression)
 nightly:
 	$(HARNESS) pipeline nightly --scheduler $(SCHEDULER) --on-regression exit$(NO_VERIFY)
 

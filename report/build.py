@@ -171,6 +171,7 @@ def report_context(campaign: Campaign, out_dir: Path, history_file: Path | None 
         "regression": (tables.regression_summary(campaign.comparison, cases, _figure_labels(chapters, campaign))
                        if campaign.comparison else None),
         "verification_summary": tables.verification_summary(campaign.verification),
+        "check_rows": [tables.runs_row(campaign), tables.results_row(campaign)],
         "costs": [evidence[c].cost for c in cases if evidence[c].cost is not None],
         "summary": tables.summary_table(campaign),
         "case_summaries": tables.case_summary_tables(campaign),

@@ -27,6 +27,8 @@ from report.campaign import CampaignError
 HISTORY_FILE = "history.jsonl"
 TREND_NIGHTS = 30  # nights shown by the regression chapter's trend plots
 DATE = re.compile(r"^\d{4}-\d{2}-\d{2}$")
+# The history line fields "<name>_verdict" of the checks besides the regression (harness/pipeline/night_checks.py).
+CHECKS = ("runs", "verification", "results")
 
 
 @dataclass(frozen=True)
@@ -62,11 +64,18 @@ class Night:
     n_flagged: int | None
     calibration_s: float | None
     runs: list[TrendRun]
+    # the night's other checks (runs, verification, results): "pass", "fail", "not run"; None: not recorded
+    checks: dict[str, str | None] = field(default_factory=dict)
+
+    @property
+    def failed_checks(self) -> list[str]:
+        return [name for name, verdict in self.checks.items() if verdict == "fail"]
 
     @property
     def flagged(self) -> bool:
-        """The regression flagged this night: its verdict failed or it counted flagged items."""
-        return self.verdict == "fail" or (self.n_flagged or 0) > 0
+        """The night failed: its regression verdict failed or counted flagged items, or a
+        run, the verification or the results (fresh and complete) failed."""
+        return self.verdict == "fail" or (self.n_flagged or 0) > 0 or bool(self.failed_checks)
 
     @property
     def label(self) -> str:
@@ -137,6 +146,8 @@ def parse_night(text: str, line: int) -> Night:
         n_flagged=flagged if isinstance(flagged, int) and not isinstance(flagged, bool) else None,
         calibration_s=_number(data.get("calibration_s")),
         runs=[r for r in (_run(x) for x in runs) if r is not None],
+        checks={name: (data.get(f"{name}_verdict") if data.get(f"{name}_verdict") in ("pass", "fail", "not run")
+                       else None) for name in CHECKS},
     )
 
 

@@ -501,10 +501,12 @@ def tolerance_table(comparison: dict[str, Any]) -> Table:
 
 def history_table(history: History) -> Table:
     """The nights of the trend window, one row each; flagged nights carry status "fail"."""
-    table = Table(["night", "commit", "host", "calibration", "flagged items", "verdict"])
+    table = Table(["night", "commit", "host", "calibration", "runs", "verification", "results", "flagged items",
+                   "verdict"])
     for n in history.nights:
+        checks = [n.checks.get(name) or "not recorded" for name in ("runs", "verification", "results")]
         table.add([n.date, n.commit or "not recorded", n.host or "not recorded",
-                   fmt_seconds(n.calibration_s) if n.calibration_s is not None else "not recorded",
+                   fmt_seconds(n.calibration_s) if n.calibration_s is not None else "not recorded", *checks,
                    fmt(n.n_flagged) if n.n_flagged is not None else "not recorded", n.verdict or "not recorded"],
                   "fail" if n.flagged else "pass" if n.verdict == "pass" else "")
     return table
@@ -607,6 +609,53 @@ def regression_summary(comparison: dict[str, Any], case_order: list[str],
         n_within=sum(q.get("verdict") == "pass" for q in compared),
         n_not_compared=len(quantities) - len(compared), n_runs=len(runs),
         n_runs_within=sum(p.get("verdict") == "pass" for p in runs), flagged=table)
+
+
+@dataclass(frozen=True)
+class CheckRow:
+    """A row of page 1's verdicts besides the regression and the verification (issue 21)."""
+
+    check: str  # "Runs", "Results"
+    verdict: str  # "pass", "fail", "none"
+    sentence: str
+
+    @property
+    def word(self) -> str:
+        return {"pass": "PASS", "fail": "FAIL"}.get(self.verdict, "not judged")
+
+
+def runs_row(campaign: Campaign) -> CheckRow:
+    """Did every run finish: each run's state in campaign.json."""
+    states = {r.key: r.state.get("state") or (r.results or {}).get("state") for r in campaign.runs}
+    recorded = {k: v for k, v in states.items() if v is not None}
+    if not recorded:
+        return CheckRow("Runs", "none", "no run state recorded (no campaign.json)")
+    unfinished = [f"{k} ({v})" for k, v in recorded.items() if v != "finished"]
+    text = f"{len(recorded) - len(unfinished)} of {len(recorded)} runs finished"
+    return CheckRow("Runs", "fail" if unfinished else "pass", text + (f"; not finished: {', '.join(unfinished)}"
+                                                                        if unfinished else ""))
+
+
+def results_row(campaign: Campaign) -> CheckRow:
+    """Fresh and complete: results.json's ``completeness`` and ``provenance`` (contracts/RESULTS.md)."""
+    completeness = campaign.results.get("completeness")
+    made = campaign.results.get("provenance")
+    if not isinstance(completeness, dict) or not isinstance(made, dict):
+        return CheckRow("Results", "none", "results.json records no completeness or provenance "
+                                           "(post-processed before they were recorded)")
+    parts: list[str] = []
+    if made.get("same_commit") is False:
+        parts.append(f"stale: campaign made by commit {str(made.get('campaign_commit'))[:10]} (this tree is "
+                     f"{str(made.get('postprocessed_commit'))[:10]}); its runs were not rerun for this tree")
+    for p in completeness.get("partial_runs") or []:
+        parts.append(f"partial: {p.get('case')}/{p.get('run_id')}: {'; '.join(p.get('reasons') or [])}")
+    for folder in completeness.get("unprocessed_run_folders") or []:
+        parts.append(f"partial: {folder} could not be post-processed")
+    if parts:
+        return CheckRow("Results", "fail", " | ".join(parts))
+    commit = made.get("campaign_commit")
+    return CheckRow("Results", "pass", f"fresh and complete: {len(campaign.results.get('runs') or [])} runs"
+                                       + (f", made by commit {str(commit)[:10]}, this tree's" if commit else ""))
 
 
 @dataclass(frozen=True)

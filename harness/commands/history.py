@@ -7,7 +7,7 @@ import json
 import sys
 from pathlib import Path
 
-HELP = "print the last nights of the nightly regression (verdict, calibrated wall time, headline quantities)"
+HELP = "print the last nights of the nightly regression (runs, verification, results, verdict, calibrated wall time, headline quantities)"
 
 
 def add_arguments(parser: argparse.ArgumentParser) -> None:
@@ -35,11 +35,13 @@ def run(args: argparse.Namespace) -> int:
     if args.json:
         print(json.dumps([n.model_dump() for n in nights], indent=2))
         return 0
-    header = f"{'date':<10}  {'commit':<10}  {'host':<16}  {'verdict':<7}  {'flagged':>7}  {'calib s':>8}  {'wall/calib':>10}  runs"
+    header = (f"{'date':<10}  {'commit':<10}  {'host':<16}  {'runs':<7}  {'verif.':<7}  {'results':<7}  "
+              f"{'verdict':<7}  {'flagged':>7}  {'calib s':>8}  {'wall/calib':>10}  runs")
     print(header)
     for n in nights:
         calibrated = [r.calibrated_wall_time for r in n.runs if r.calibrated_wall_time is not None]
-        print(f"{n.date:<10}  {n.commit:<10}  {n.host[:16]:<16}  {n.verdict:<7}  {_fmt(n.n_flagged):>7}  "
+        checks = "  ".join(f"{v or '-':<7}" for v in (n.runs_verdict, n.verification_verdict, n.results_verdict))
+        print(f"{n.date:<10}  {n.commit:<10}  {n.host[:16]:<16}  {checks}  {n.verdict:<7}  {_fmt(n.n_flagged):>7}  "
               f"{_fmt(n.calibration_s):>8}  {_fmt(sum(calibrated) if calibrated else None):>10}  {len(n.runs)}")
     if nights:
         latest = nights[-1]

@@ -14,8 +14,15 @@ the one before it wrote in the campaign folder.
 Which stages stop the pipeline: only the report. Runs that did not finish, failed
 verification checks, a night that could not be recorded are said on stderr (which
 stage, which command, where its details are) and the pipeline goes on, because the
-report is where they are shown. The exit status is then the regression policy of
-:func:`exit_status`.
+report is where they are shown.
+
+Every failure fails the night (issue 21). Four checks are judged, each one line of
+the pipeline's output (``== runs: ...``, ``== verification: ...``, ``== results: ...``,
+``== regression verdict: ...``), a field of the nightly history line and a row of the
+report's verdicts: the runs (every run finished, the run stage exited 0), the physics
+verification, the results (fresh and complete: no partial run, made by this tree's
+commit; harness/regression/results_status.py) and the regression. The exit status is
+:func:`exit_status` of them.
 """
 
 from __future__ import annotations
@@ -31,6 +38,7 @@ from typing import Literal, get_args
 
 from contracts.names import check_name
 from harness.pipeline.history import REPO_ROOT, git_commit, night_folder_name, nightly_root
+from harness.pipeline.night_checks import Check, results_check, runs_check, verification_check
 
 Scheduler = Literal["local", "slurm"]
 RegressionMode = Literal["print", "exit", "exit-if-baseline"]
@@ -65,13 +73,24 @@ def verdict_of(compare_status: int | None) -> Verdict:
     return Verdict.NONE
 
 
-def exit_status(verdict: Verdict, mode: RegressionMode, has_baseline: bool) -> int:
+# The exit status of a pipeline whose runs, verification or results failed, in every mode.
+EXIT_FAILED = 1
+
+
+def exit_status(verdict: Verdict, mode: RegressionMode, has_baseline: bool,
+                checks: Sequence[Check] = ()) -> int:
     """The pipeline's exit status once the report is written.
 
-    ``exit``: the verdict (0 pass, 1 fail, 2 none). ``exit-if-baseline``: the same
-    when the tier has a baseline, else 0 (a tier whose first baseline is still to be
-    made is not a failure). ``print``: 0, the verdict is only printed.
+    ``checks`` (runs, verification, results): any of them failed gives EXIT_FAILED
+    (1) in every mode, since then the report is not of a whole, fresh, verified
+    campaign. Otherwise the regression verdict: ``exit``: the verdict (0 pass, 1
+    fail, 2 none). ``exit-if-baseline``: the same when the tier has a baseline, else 0
+    (a tier whose first baseline is still to be made is not a failure). ``print``: 0,
+    the verdict is only printed (`make report`: a smoke regression is expected to move
+    on every physics change, and the report is where it is looked at).
     """
+    if any(c.failed for c in checks):
+        return EXIT_FAILED
     if mode == "exit" or (mode == "exit-if-baseline" and has_baseline):
         return int(verdict)
     return 0
@@ -80,7 +99,7 @@ def exit_status(verdict: Verdict, mode: RegressionMode, has_baseline: bool) -> i
 def stage_plan(tier: str, scheduler: Scheduler, *, verify: bool = True) -> tuple[str, ...]:
     """The stages, in order, of a pipeline of this tier and scheduler.
 
-    ``compare`` is always there: without a baseline it says so and removes an earlier
+    ``postprocess`` and ``compare`` are always there: without a baseline it says so and removes an earlier
     comparison.json. A nightly campaign is post-processed and recorded in the history
     before its report, so that the report's trend plots (regression chapter, last 30
     nights of history.jsonl) end with this night; its runs' bed states then go into
@@ -89,9 +108,11 @@ def stage_plan(tier: str, scheduler: Scheduler, *, verify: bool = True) -> tuple
     stages: list[str] = ["submit", "wait"] if scheduler == "slurm" else ["run"]
     if verify:
         stages.append("verify")
-    stages.append("compare")
+    # Post-processed before the comparison in every tier: the results check reads the
+    # fresh results.json, and compare and report then find it fresh (harness/postprocess.py).
+    stages += ["postprocess", "compare"]
     if tier == NIGHTLY_TIER:
-        stages += ["postprocess", "record night", "bed states"]
+        stages += ["record night", "bed states"]
     stages.append("report")
     return tuple(stages)
 
@@ -254,9 +275,11 @@ def postprocess(p: Pipeline, run: Runner) -> int:
     return status
 
 
-def record_night(p: Pipeline, verdict: Verdict, run: Runner) -> int:
-    """One line for this night in <nightly root>/history.jsonl (harness/pipeline/history.py)."""
-    argv = [sys.executable, "-m", "harness.pipeline.history", str(p.campaign), "--verdict-status", str(int(verdict))]
+def record_night(p: Pipeline, verdict: Verdict, run: Runner, checks: Sequence[Check] = ()) -> int:
+    """One line for this night in <nightly root>/history.jsonl (harness/pipeline/history.py),
+    with the verdict of each check (runs, verification, results) as a field."""
+    argv = [sys.executable, "-m", "harness.pipeline.history", str(p.campaign), "--verdict-status", str(int(verdict)),
+            *[arg for c in checks for arg in (f"--{c.name}", c.verdict)]]
     status = run(argv)
     if status != 0:
         stage_failed("record night", argv, status,
@@ -294,28 +317,41 @@ def run_pipeline(p: Pipeline, run: Runner | None = None) -> int:
     progress(f"{p.tier} campaign ({p.scheduler}) in {p.campaign}")
     verdict = Verdict.NONE
     submitted = True
+    run_statuses: list[tuple[str, int]] = []
+    verify_status: int | None = None
+    checks: list[Check] = []
     for stage in stage_plan(p.tier, p.scheduler, verify=p.verify):
         if stage == "run":
-            run_local(p, run)
+            run_statuses.append(("harness run", run_local(p, run)))
         elif stage == "submit":
-            submitted = submit(p, run) == 0
+            status = submit(p, run)
+            submitted = status == 0
+            run_statuses.append(("harness submit", status))
         elif stage == "wait" and submitted:
-            wait(p, run)
+            run_statuses.append(("wait", wait(p, run)))
         elif stage == "verify":
-            verify_physics(p, run)
-        elif stage == "compare":
-            verdict = compare(p, run)
+            verify_status = verify_physics(p, run)
         elif stage == "postprocess":
             postprocess(p, run)
+            # judged here, before the night is recorded: the history line carries them
+            checks = [runs_check(p.campaign, run_statuses), verification_check(p.campaign, verify_status),
+                      results_check(p.campaign)]
+        elif stage == "compare":
+            verdict = compare(p, run)
         elif stage == "record night":
-            record_night(p, verdict, run)
+            record_night(p, verdict, run, checks)
         elif stage == "bed states":
             record_bed_states(p, run)
         elif stage == "report" and write_report(p, run) != 0:
             return EXIT_NO_REPORT
     progress(f"report: {p.report_dir / 'index.html'}" + (" (and report.pdf)" if p.pdf else ""))
+    for check in checks:
+        progress(check.line)
     progress(VERDICT_LINES[verdict])
-    return exit_status(verdict, p.on_regression, p.has_baseline)
+    status = exit_status(verdict, p.on_regression, p.has_baseline, checks)
+    failed = [c.name for c in checks if c.failed] + (["regression"] if verdict is Verdict.FAIL else [])
+    progress(f"night: {'FAIL (' + ', '.join(failed) + ')' if failed else 'no failure'}; exit status {status}")
+    return status
 
 
 def resolve(tier: str, scheduler: Scheduler, on_regression: RegressionMode, *, repo: Path = REPO_ROOT,

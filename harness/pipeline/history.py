@@ -9,6 +9,9 @@ Each night's campaign is kept in its own folder ``<root>/<YYYY-MM-DD>-<commit>/`
   so that wall times of nights on different machines can be compared;
 * the regression verdict (``comparison.json``): pass / fail / none and the number
   of flagged items;
+* the verdict of each other check of the night (harness/pipeline/night_checks.py):
+  ``runs`` (every run finished), ``verification`` (the physics checks) and
+  ``results`` (fresh and complete), each pass / fail / not run (null: not recorded);
 * per run: wall time, wall time in calibration units, and its headline quantities
   with their 95 % CIs (see :func:`headline`).
 
@@ -38,6 +41,9 @@ NIGHTLY_ROOT_ENV = "NIGHTLY_ROOT"
 
 class HistoryError(RuntimeError):
     """The history index or a campaign file cannot be read."""
+
+
+CheckVerdict = Literal["pass", "fail", "not run"]
 
 
 class Headline(BaseModel):
@@ -76,6 +82,17 @@ class NightEntry(BaseModel):
     verdict: Literal["pass", "fail", "none"]
     n_flagged: int | None
     runs: list[RunEntry]
+    # The night's other checks (issue 21); null in lines written before they were recorded.
+    runs_verdict: CheckVerdict | None = None
+    verification_verdict: CheckVerdict | None = None
+    results_verdict: CheckVerdict | None = None
+
+    @property
+    def failed_checks(self) -> list[str]:
+        """The checks of the night that failed, the regression included."""
+        checks = {"runs": self.runs_verdict, "verification": self.verification_verdict,
+                  "results": self.results_verdict, "regression": self.verdict}
+        return [name for name, verdict in checks.items() if verdict == "fail"]
 
 
 def nightly_root() -> Path:
@@ -147,12 +164,29 @@ def calibration_seconds(calibration: dict[str, Any] | None) -> float | None:
     return float(value) if isinstance(value, (int, float)) and value > 0 else None
 
 
+def checks_from_files(results: dict[str, Any], verification: Any) -> dict[str, CheckVerdict | None]:
+    """The night's checks as far as its files tell them (a line written by hand, without the
+    pipeline's verdicts): runs from the run states in results.json, verification from
+    verification.json, results from its completeness and provenance."""
+    from harness.regression.results_status import results_status
+
+    states = [r.get("state") for r in results.get("runs", []) if r.get("state") is not None]
+    runs: CheckVerdict | None = None if not states else ("pass" if all(s == "finished" for s in states) else "fail")
+    checks: CheckVerdict | None = None
+    if isinstance(verification, list):
+        checks = "pass" if all(isinstance(c, dict) and c.get("passed") for c in verification) else "fail"
+    return {"runs": runs, "verification": checks, "results": "pass" if results_status(results).passed else "fail"}
+
+
 def night_entry(campaign: Path, *, date: str, commit: str, host: str | None = None,
-                verdict_status: int | None = None) -> NightEntry:
+                verdict_status: int | None = None,
+                checks: dict[str, CheckVerdict | None] | None = None) -> NightEntry:
     """The history line of a finished night, from the campaign's files.
 
     ``verdict_status`` is `harness compare`'s exit status (0 pass, 1 fail, other:
-    none); without it the verdict is read from ``comparison.json``.
+    none); without it the verdict is read from ``comparison.json``. ``checks``: the
+    pipeline's verdicts of runs, verification and results; one not given is read
+    from the files (:func:`checks_from_files`).
     """
     results = _read_json(campaign / "results.json")
     if results is None:
@@ -174,11 +208,20 @@ def night_entry(campaign: Path, *, date: str, commit: str, host: str | None = No
             calibrated_wall_time=None if wall is None or cal_s is None else wall / cal_s,
             headlines=[headline(q) for q in r.get("quantities", [])],
         ))
+    verification_file = campaign / "verification.json"
+    try:
+        verification = json.loads(verification_file.read_text()) if verification_file.is_file() else None
+    except (OSError, json.JSONDecodeError):
+        verification = []  # unreadable: the verification did not pass
+    given = {k: v for k, v in (checks or {}).items() if v is not None}
+    judged = {**checks_from_files(results, verification), **given}
     return NightEntry(
         date=date, recorded_at=datetime.now(timezone.utc).isoformat(timespec="seconds"),
         commit=commit, host=host or socket.gethostname(), tier=str(results.get("tier")),
         campaign=str(campaign), calibration_s=cal_s, calibration=calibration, verdict=verdict,
         n_flagged=comparison.get("n_failed") if comparison else None, runs=runs,
+        runs_verdict=judged["runs"], verification_verdict=judged["verification"],
+        results_verdict=judged["results"],
     )
 
 
@@ -223,17 +266,23 @@ def main(argv: list[str] | None = None) -> int:
     parser.add_argument("campaign", type=Path)
     parser.add_argument("--verdict-status", type=int, help="exit status of `harness compare`")
     parser.add_argument("--commit", default=None)
+    for name in ("runs", "verification", "results"):
+        parser.add_argument(f"--{name}", choices=["pass", "fail", "not run"], default=None,
+                            help=f"the pipeline's verdict of the night's {name} (default: read from the files)")
     args = parser.parse_args(argv)
     campaign = args.campaign.resolve()
     date = campaign.name[:10] if campaign.name[:4].isdigit() else datetime.now(timezone.utc).date().isoformat()
     try:
         entry = night_entry(campaign, date=date, commit=args.commit or git_commit(),
-                            verdict_status=args.verdict_status)
+                            verdict_status=args.verdict_status,
+                            checks={"runs": args.runs, "verification": args.verification, "results": args.results})
         path = append_entry(campaign.parent, entry)
     except HistoryError as err:
         print(f"history: {err}", file=sys.stderr)
         return 2
-    print(f"history: appended {entry.date} {entry.commit} ({entry.verdict}) to {path}")
+    failed = entry.failed_checks
+    print(f"history: appended {entry.date} {entry.commit} (regression {entry.verdict}; "
+          f"{'failed: ' + ', '.join(failed) if failed else 'no check failed'}) to {path}")
     return 0
 
 
