@@ -3,9 +3,13 @@
 
 from __future__ import annotations
 
+import os
 import re
+import signal
 import subprocess
+import threading
 from pathlib import Path
+from typing import TextIO
 
 import numpy as np
 import pandas as pd
@@ -33,29 +37,56 @@ def solver_path() -> Path:
     return path
 
 
+def _copy_output(proc: subprocess.Popen[str], out: TextIO, bar: Progress | None) -> None:
+    """The child's output into its log (and the progress bar), until the child closes it."""
+    assert proc.stdout is not None
+    for line in proc.stdout:
+        out.write(line)
+        m = TIME_LINE.match(line)
+        if m and bar is not None:
+            try:
+                bar.advance_to(float(m.group(1)))
+            except ValueError:
+                pass
+
+
+def _stop(proc: subprocess.Popen[str]) -> None:
+    """SIGKILL the child's process group (it was started in its own session, so the group is
+    the child and what it started: mpirun and its ranks), never anything else."""
+    try:
+        os.killpg(proc.pid, signal.SIGKILL)
+    except ProcessLookupError:
+        pass
+    proc.wait()
+
+
 def _run_logged(cmd: list[str], cwd: Path, log: Path, end_time: float | None, timeout_s: float, label: str) -> None:
+    """Run ``cmd`` with its output in ``log``; SolverFailed when it fails or runs past ``timeout_s``.
+
+    The output is copied by a thread, and the timeout is the wait of this one: a solver
+    that hangs with its output open (printed, then stuck in a solve or an MPI wait) is
+    stopped at the timeout. Reading the output to its end before waiting, as this did
+    before, waited for ever on such a solver (issue 21).
+    """
     env = foam_environment()
     with log.open("w") as out, subprocess.Popen(
-        cmd, cwd=cwd, env=env, stdout=subprocess.PIPE, stderr=subprocess.STDOUT, text=True
+        cmd, cwd=cwd, env=env, stdout=subprocess.PIPE, stderr=subprocess.STDOUT, text=True, start_new_session=True
     ) as proc:
         bar = None if end_time is None else Progress(
             end_time, label, unit="s", leave=False,
             bar_format="{desc}: {percentage:3.0f}%|{bar}| {n:.4g}/{total:.4g} s [{elapsed}<{remaining}]")
-        assert proc.stdout is not None
+        reader = threading.Thread(target=_copy_output, args=(proc, out, bar), daemon=True)
+        reader.start()
         try:
-            for line in proc.stdout:
-                out.write(line)
-                m = TIME_LINE.match(line)
-                if m and bar is not None:
-                    try:
-                        bar.advance_to(float(m.group(1)))
-                    except ValueError:
-                        pass
             proc.wait(timeout=timeout_s)
         except subprocess.TimeoutExpired:
-            proc.kill()
-            raise SolverFailed(f"{' '.join(cmd)} ran past {timeout_s} s in {cwd}")
+            _stop(proc)
+            reader.join(timeout=10.0)
+            raise SolverFailed(f"{' '.join(cmd)} ran past {timeout_s} s in {cwd}: stopped (log {log})") from None
         finally:
+            if proc.poll() is None:  # an exception other than the timeout (Ctrl-C): do not leave it running
+                _stop(proc)
+            reader.join(timeout=10.0)
             if bar is not None:
                 bar.close()
     if proc.returncode != 0:
