@@ -9,6 +9,8 @@ import math
 from collections.abc import Callable
 import pytest
 
+from fixtures.built import HOW
+
 from harness.benchmark import muller as bed
 from harness.benchmark.legs import LegResult
 from harness.benchmark.runner import MIN_CPU_UTILISATION, measure_leg, run_bench, starved_legs
@@ -25,7 +27,7 @@ def figures(tmp_path_factory: pytest.TempPathFactory) -> dict[str, object]:
     try:
         solver_path()
     except SolverMissing as err:
-        pytest.skip(str(err))
+        pytest.fail(f"{err}: {HOW}", pytrace=False)
     work = tmp_path_factory.mktemp("bench")
     return run_bench(work, SIM_TIME, DPMFOAM_TIME, ranks=(1,), log=lambda _msg: None)
 

@@ -18,7 +18,9 @@ from pathlib import Path
 
 import pytest
 
-from harness.toolchain_env import foam_environment, user_appbin
+from fixtures.built import require_built
+
+from harness.toolchain_env import foam_environment
 
 pytestmark = pytest.mark.toolchain
 
@@ -95,10 +97,7 @@ def _run(cmd: list[str], cwd: Path, check: bool = True) -> subprocess.CompletedP
 
 
 def _exe() -> Path:
-    exe = user_appbin() / "boxCellLocatorTest"
-    if not exe.is_file():
-        pytest.skip(f"{exe} not built (coupling/Allwmake)")
-    return exe
+    return require_built("boxCellLocatorTest")
 
 
 @pytest.fixture(scope="module")

@@ -29,6 +29,8 @@ from pathlib import Path
 
 import pytest
 
+from fixtures.built import require_built
+
 from harness.toolchain_env import foam_environment, user_appbin
 
 pytestmark = pytest.mark.toolchain
@@ -106,8 +108,7 @@ def _run(cmd: list[str], cwd: Path) -> str:
 
 @pytest.fixture(scope="module")
 def case(tmp_path_factory: pytest.TempPathFactory) -> Path:
-    if not (user_appbin() / "depositionTest").is_file():
-        pytest.skip("depositionTest not built (coupling/Allwmake)")
+    require_built("depositionTest")
     folder = tmp_path_factory.mktemp("deposition") / "box"
     shutil.copytree(FIXTURE, folder)
     write_particles(folder, particles())

@@ -11,7 +11,9 @@ import subprocess
 
 import pytest
 
-from harness.toolchain_env import foam_environment, user_appbin
+from fixtures.built import require_built
+
+from harness.toolchain_env import foam_environment
 from harness.verification import references as ref
 
 pytestmark = pytest.mark.toolchain
@@ -24,9 +26,7 @@ SLIPS = (0.05, 0.5, 5.0, 20.0)
 
 def run_drag_test(model: str, eps: list[float], slips: list[float], d: float = D_P,
                   extra: tuple[str, ...] = ()) -> subprocess.CompletedProcess[str]:
-    exe = user_appbin() / "dragModelTest"
-    if not exe.is_file():
-        pytest.skip(f"{exe} not built (coupling/Allwmake)")
+    exe = require_built("dragModelTest")
     cmd = [str(exe), "-dragModel", model, "-rho", repr(RHO_G), "-mu", repr(MU_G), "-d", repr(d),
            "-eps", "(" + " ".join(repr(e) for e in eps) + ")", "-slip", "(" + " ".join(repr(s) for s in slips) + ")",
            *extra]
@@ -87,9 +87,7 @@ def test_lone_particle_is_stokes_drag() -> None:
 
 
 def test_unknown_drag_model_names_the_valid_ones() -> None:
-    exe = user_appbin() / "dragModelTest"
-    if not exe.is_file():
-        pytest.skip(f"{exe} not built (coupling/Allwmake)")
+    exe = require_built("dragModelTest")
     proc = subprocess.run([str(exe), "-dragModel", "Gidaspow", "-rho", "1.2", "-mu", "1.8e-5", "-d", "1e-3",
                            "-eps", "(0.5)", "-slip", "(0.1)"], env=foam_environment(), capture_output=True,
                           text=True, timeout=60)

@@ -21,7 +21,9 @@ from dataclasses import dataclass
 
 import pytest
 
-from harness.toolchain_env import foam_environment, user_appbin
+from fixtures.built import require_built
+
+from harness.toolchain_env import foam_environment
 
 pytestmark = pytest.mark.toolchain
 
@@ -67,9 +69,7 @@ class FreeStep:
 
 
 def run_program(lines: list[str], dt_start: float, dt_dem: float = DT_DEM) -> list[list[str]]:
-    exe = user_appbin() / "gasStepControlTest"
-    if not exe.is_file():
-        pytest.skip(f"{exe} not built (coupling/Allwmake)")
+    exe = require_built("gasStepControlTest")
     proc = subprocess.run([str(exe), "-dtDem", repr(dt_dem), "-dtStart", repr(dt_start)],
                           input="\n".join(lines) + "\n", env=foam_environment(), capture_output=True,
                           text=True, timeout=60)

@@ -21,6 +21,8 @@ from pathlib import Path
 
 import pytest
 
+from fixtures.built import require_built
+
 from harness.execution import job_lock
 from harness.execution.run_state import latest_written_time, load_run_state
 
@@ -114,10 +116,7 @@ def test_stop_processes_kills_what_ignores_sigterm(tmp_path: Path) -> None:
 
 
 def _solver_folder(campaign: Path) -> Path:
-    from harness.toolchain_env import user_appbin
-
-    if not (user_appbin() / "cfdDemFoam").is_file():
-        pytest.skip("cfdDemFoam not built (coupling/Allwmake)")
+    require_built("cfdDemFoam")
     import test_restart_solver as rs
     from harness.verification.verification_case import write_run_folder
 

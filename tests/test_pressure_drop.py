@@ -23,6 +23,8 @@ from pathlib import Path
 import numpy as np
 import pytest
 
+from fixtures.built import require_built
+
 from fixtures.solver_case import SolverCase, patch_average, write_case
 from fixtures.solver_run import prepare_and_solve, read_csv, read_internal_scalar_field
 
@@ -237,11 +239,9 @@ RHO_END = 0.03
 def ideal_gas_column(tmp_path_factory: pytest.TempPathFactory) -> tuple[Path, float]:
     from dataclasses import replace
 
-    from harness.toolchain_env import user_appbin
     from harness.verification import thermal
 
-    if not (user_appbin() / thermal.SOLVER).is_file():
-        pytest.skip("cfdDemRhoFoam not built (coupling/Allwmake)")
+    require_built(thermal.SOLVER)
     case, setup, u_sup = thermal.lumped_case()
     case = replace(case, end_time=RHO_END, function_objects=patch_average("inletPressure", "p", "inlet"))
     folder = thermal.write_thermal_folder(tmp_path_factory.mktemp("rho_column") / "run", case, setup, "rho_column")

@@ -12,21 +12,17 @@ import numpy as np
 import pandas as pd
 import pytest
 
-from harness.toolchain_env import ToolchainError, foam_environment, user_appbin
+from fixtures.built import needs_built
+
+from harness.toolchain_env import foam_environment
 from harness.verification import thermal
 
 REPO = Path(__file__).resolve().parents[1]
 
 
-def _solver_built() -> bool:
-    # Without the toolchain (no OpenFOAM source tree yet) the unit tests here still run.
-    try:
-        return (user_appbin() / thermal.SOLVER).is_file()
-    except ToolchainError:
-        return False
-
-
-needs_solver = pytest.mark.skipif(not _solver_built(), reason="cfdDemRhoFoam not built (coupling/Allwmake)")
+# The unit tests here run without the toolchain; a solver test fails, naming the binary and
+# `make setup`, when cfdDemRhoFoam is not built (fixtures/built.py).
+needs_solver = needs_built(thermal.SOLVER)
 
 
 def test_gunn_nusselt_limits() -> None:

@@ -9,6 +9,8 @@ from pathlib import Path
 
 import pytest
 
+from fixtures.built import HOW
+
 from harness.verification.registry import all_checks
 from harness.verification.solver import SolverMissing, solver_path
 
@@ -27,7 +29,7 @@ def _solver_missing_reason() -> str | None:
 @pytest.mark.timeout(600)  # a hang guard: a loaded 2-core machine runs a check for minutes
 def test_verification_check(check, tmp_path: Path) -> None:
     if check.needs_solver and (reason := _solver_missing_reason()):
-        pytest.skip(f"coupled solver not built yet: {reason}")
+        pytest.fail(f"coupled solver not built: {reason}: {HOW}", pytrace=False)
     results = check.run(tmp_path)
     assert results, f"{check.name} returned no result"
     failed = [f"{r.name}: value {r.value} vs {r.reference} (tol {r.tolerance} {r.tolerance_kind}) {r.detail}"
