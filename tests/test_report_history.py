@@ -177,6 +177,11 @@ def test_nightly_pipeline_appends_the_night_before_its_report(tmp_path: Path) ->
 
     def logged(argv: Sequence[str]) -> int:
         calls.append(list(argv))
+        if list(argv)[1:3] == ["-m", "postproc"]:  # what the post-processing writes: a whole, fresh campaign
+            from test_pipeline_driver import fresh_results
+
+            Path(argv[3]).mkdir(parents=True, exist_ok=True)
+            (Path(argv[3]) / "results.json").write_text(json.dumps(fresh_results()))
         return 0
 
     baseline = tmp_path / "baseline.json"
@@ -185,6 +190,7 @@ def test_nightly_pipeline_appends_the_night_before_its_report(tmp_path: Path) ->
     assert pipeline.campaign.parent == tmp_path / "nightly"
     assert run_pipeline(pipeline, run=logged) == 0
     order = [c[2:4] if c[2] == "harness" else c[2:3] for c in calls]
-    assert order == [["harness", "run"], ["harness", "compare"], ["postproc"],
+    assert order == [["harness", "run"], ["postproc"], ["harness", "compare"],
                      ["harness.pipeline.history"], ["harness", "calibrate"], ["harness", "report"]], calls
-    assert calls[3][3:] == [str(pipeline.campaign), "--verdict-status", "0"]
+    assert calls[3][3:] == [str(pipeline.campaign), "--verdict-status", "0", "--runs", "pass",
+                            "--verification", "not run", "--results", "pass"]
