@@ -94,3 +94,39 @@ def test_wall_time_of_postproc_is_the_total(tmp_path: Path) -> None:
     segments.account(run, 2, finished=True, latest_time=0.1,
                      exact={3: {"wall_s": 23.0, "cpu_s": 44.0, "solver": {"wall_time_s": 21.5, "n_gas_steps": 4}}})
     assert wall_time(run) == pytest.approx(50.0 + 35.0 + 21.5)
+
+
+def test_an_old_format_ledger_is_carried_as_one_segment(tmp_path: Path) -> None:
+    """A run resumed by this harness after attempts of one before segments existed: its
+    cpu_time.json is {"cpu_s": X} (every earlier attempt's CPU seconds, added up) and
+    harness-run.json has their wall time; both become one segment, whose attempts' log
+    segments are not counted a second time."""
+    run = _run(tmp_path)
+    log = run / "log.cfdDemFoam"
+    text = log.read_text()
+    third = text.index(segments.segment_start_line(0.06))
+    # the two old attempts wrote no 'segment starts' line
+    log.write_text("".join(l for l in text[:third].splitlines(keepends=True) if "segment starts" not in l)
+                   + text[third:])
+    (run / "cpu_time.json").write_text(json.dumps({"cpu_s": 151.25}) + "\n")
+    prior = segments.Prior(attempts=2, wall_s=88.5)
+    ledger = segments.account(run, 2, finished=False, latest_time=0.06, prior=prior)  # attempt 3 starts
+    assert len(ledger["segments"]) == 2  # the carried one and attempt 3's (its log is already there)
+    old = ledger["segments"][0]
+    assert old["attempts"] == [1, 2] and old["cpu_s"] == 151.25 and old["wall_s"] == 88.5
+    assert old["cpu_source"] == segments.LEGACY_CPU_SOURCE and old["wall_source"] == segments.LEGACY_WALL_SOURCE
+    assert old["gas_steps"] == 9 and old["gas_steps_kept"] == 6  # 0.01-0.05 then 0.04-0.07, kept to 0.03 and 0.06
+    solver = {"wall_time_s": 21.5, "n_gas_steps": 4, "dem_s": 10.0}
+    ledger = segments.account(run, 2, finished=True, latest_time=0.1, prior=prior,
+                              exact={3: {"wall_s": 23.0, "wall_source": "harness", "cpu_s": 44.0,
+                                         "cpu_source": "harness", "solver": solver}})
+    by = {s["attempt"]: s for s in ledger["segments"]}
+    assert sorted(by) == [2, 3] and by[2]["cpu_s"] == 151.25 and by[3]["wall_source"] == "timing.json"
+    assert ledger["cpu_s"] == pytest.approx(151.25 + 44.0)
+    assert ledger["wall_s"] == pytest.approx(88.5 + 21.5)
+    timing = json.loads((run / "timing.json").read_text())
+    assert timing["wall_time_s"] == pytest.approx(110.0)
+    assert timing["n_gas_steps"] == 13 and timing["n_gas_steps_kept"] == 10
+    # read back without a Prior (a later attempt): the carried segment stays as it is
+    again = segments.account(run, 2, finished=True, latest_time=0.1)
+    assert again == ledger

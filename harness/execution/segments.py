@@ -28,6 +28,13 @@ segments with a split; ``split_wall_s`` is their wall), ``n_gas_steps`` (run) an
 ``n_gas_steps_kept``, ``start_time`` of the first segment, ``segments`` and
 ``last_segment`` (the solver's own file). Accounting runs at the start of each attempt
 too, so a segment killed by a shutdown counts as soon as the folder is touched again.
+
+A ``cpu_time.json`` written before segments existed is ``{"cpu_s": X}``: the CPU seconds
+of every attempt whose task ended, added up, nothing per attempt. It becomes one
+segment (``"attempts": [1, L]``, the attempts before the task that found it) with that
+``cpu_s`` (source ``cpu_time.json before segments``), the wall time harness-run.json had
+added up for those attempts (source ``harness-run.json before segments``) and the gas
+steps of their log segments; their log segments are not counted again.
 """
 
 from __future__ import annotations
@@ -124,16 +131,49 @@ def fresh_solver_timing(run_dir: Path, since_epoch: float) -> dict[str, Any] | N
     return data if data and "segments" not in data else None
 
 
+@dataclass(frozen=True)
+class Prior:
+    """What harness-run.json says of the attempts before the current task's: read only
+    to carry a ledger written before segments existed (which has no per-attempt figures)."""
+
+    attempts: int  # attempts that ran before this one
+    wall_s: float  # their wall time, as harness-run.json added it up
+
+
+LEGACY_CPU_SOURCE = "cpu_time.json before segments"
+LEGACY_WALL_SOURCE = "harness-run.json before segments"
+
+
+def legacy_segment(ledger: dict[str, Any], prior: Prior | None) -> dict[str, Any] | None:
+    """The one segment an old-format ledger (``{"cpu_s": X}``, no ``segments``) stands
+    for, or None when the ledger is not of that form."""
+    if "segments" in ledger or not isinstance(ledger.get("cpu_s"), (int, float)):
+        return None
+    last = prior.attempts if prior is not None else 0
+    entry: dict[str, Any] = {"attempt": last, "attempts": [1, last],
+                             "cpu_s": float(ledger["cpu_s"]), "cpu_source": LEGACY_CPU_SOURCE}
+    if prior is not None:
+        entry["wall_s"], entry["wall_source"] = float(prior.wall_s), LEGACY_WALL_SOURCE
+    return entry
+
+
 def account(run_dir: Path, np_: int, *, finished: bool, latest_time: float | None,
-            exact: dict[int, dict[str, Any]] | None = None, log: Path | None = None) -> dict[str, Any]:
+            exact: dict[int, dict[str, Any]] | None = None, log: Path | None = None,
+            prior: Prior | None = None) -> dict[str, Any]:
     """Rebuild cpu_time.json and timing.json from the log and what the task measured.
 
     ``exact``: per attempt, what this task measured ({"wall_s", "cpu_s", "solver"}).
     ``latest_time``: the time a resume would start from now (the kept steps of the
-    last segment of an unfinished run). Returns the new cpu_time.json."""
+    last segment of an unfinished run). ``prior``: the attempts before this task's, for
+    a ledger of the format before segments. Returns the new cpu_time.json."""
     run_dir = Path(run_dir)
     ledger = _read(run_dir / CPU_TIME_FILE)
-    known = {int(s["attempt"]): s for s in ledger.get("segments", []) if isinstance(s, dict) and "attempt" in s}
+    old = legacy_segment(ledger, prior)
+    known = {int(s["attempt"]): s for s in ([old] if old else ledger.get("segments", []))
+             if isinstance(s, dict) and "attempt" in s}
+    # attempts that a carried-over old ledger stands for: not segments of their own
+    covered = {a: attempt for attempt, s in known.items() if isinstance(s.get("attempts"), list)
+               for a in range(int(s["attempts"][0]), int(s["attempts"][1]) + 1)}
     for attempt, figures in (exact or {}).items():
         known[attempt] = {**known.get(attempt, {}), **figures, "attempt": attempt}
     segments_in_log: list[LogSegment] = []
@@ -151,27 +191,43 @@ def account(run_dir: Path, np_: int, *, finished: bool, latest_time: float | Non
     by_attempt: dict[int, LogSegment] = {}
     for seg in segments_in_log:
         by_attempt[seg.attempt] = seg
-    attempts = sorted(set(by_attempt) | set(known))
+    in_log = sorted(by_attempt)
+    steps: dict[int, dict[str, Any]] = {}  # per log segment: its times and the steps kept
+    for i, attempt in enumerate(in_log):
+        seg = by_attempt[attempt]
+        boundary = _restart_of(by_attempt[in_log[i + 1]]) if i + 1 < len(in_log) else (
+            math.inf if finished else latest_time)
+        steps[attempt] = {
+            "started": seg.started, "host": seg.host,
+            "t_start": seg.restart_time if seg.restart_time is not None else (min(seg.times) if seg.times else None),
+            "t_end": max(seg.times) if seg.times else None,
+            "gas_steps": len(seg.times),
+            "gas_steps_kept": len(seg.times) if boundary is None else sum(
+                t <= boundary * (1 + 1e-9) + 1e-12 for t in seg.times)}
+    attempts = sorted((set(by_attempt) - set(covered)) | set(known))
     out = []
-    for i, attempt in enumerate(attempts):
-        seg = by_attempt.get(attempt)
+    for attempt in attempts:
         entry: dict[str, Any] = {"attempt": attempt}
         had = known.get(attempt, {})
-        if seg is not None:
-            entry.update(started=seg.started, host=seg.host)
-            later = [by_attempt[a] for a in attempts[i + 1:] if a in by_attempt]
-            boundary = _restart_of(later[0]) if later else (math.inf if finished else latest_time)
-            entry["t_start"] = seg.restart_time if seg.restart_time is not None else (
-                min(seg.times) if seg.times else None)
-            entry["t_end"] = max(seg.times) if seg.times else None
-            entry["gas_steps"] = len(seg.times)
-            entry["gas_steps_kept"] = len(seg.times) if boundary is None else sum(
-                t <= boundary * (1 + 1e-9) + 1e-12 for t in seg.times)
+        if isinstance(had.get("attempts"), list):
+            entry["attempts"] = had["attempts"]
+        mine = [steps[a] for a, owner in covered.items() if owner == attempt and a in steps] \
+            if attempt in covered.values() else ([steps[attempt]] if attempt in steps else [])
+        if mine:
+            entry.update(started=mine[0]["started"], host=mine[-1]["host"], t_start=mine[0]["t_start"])
+            ends = [m["t_end"] for m in mine if m["t_end"] is not None]
+            entry["t_end"] = max(ends) if ends else None
+            entry["gas_steps"] = sum(m["gas_steps"] for m in mine)
+            entry["gas_steps_kept"] = sum(m["gas_steps_kept"] for m in mine)
+        # the log's clock and CPU lines stand for one attempt, not for a carried-over ledger
+        seg = None if "attempts" in entry else by_attempt.get(attempt)
         solver = had.get("solver")
         if isinstance(solver, dict):
             entry["solver"] = solver
         # wall: solver's own > task's clock > log
-        if isinstance(solver, dict) and isinstance(solver.get("wall_time_s"), (int, float)):
+        if had.get("wall_source") == LEGACY_WALL_SOURCE and isinstance(had.get("wall_s"), (int, float)):
+            entry["wall_s"], entry["wall_source"] = float(had["wall_s"]), LEGACY_WALL_SOURCE
+        elif isinstance(solver, dict) and isinstance(solver.get("wall_time_s"), (int, float)):
             entry["wall_s"], entry["wall_source"] = float(solver["wall_time_s"]), "timing.json"
         elif isinstance(had.get("wall_s"), (int, float)) and had.get("wall_source", "harness") == "harness":
             entry["wall_s"], entry["wall_source"] = float(had["wall_s"]), "harness"
@@ -179,7 +235,9 @@ def account(run_dir: Path, np_: int, *, finished: bool, latest_time: float | Non
             entry["wall_s"], entry["wall_source"] = seg.clock_s, "log"
         else:
             entry["wall_s"], entry["wall_source"] = 0.0, "none"
-        if isinstance(had.get("cpu_s"), (int, float)) and had.get("cpu_source", "harness") == "harness":
+        if isinstance(had.get("cpu_s"), (int, float)) and had.get("cpu_source") == LEGACY_CPU_SOURCE:
+            entry["cpu_s"], entry["cpu_source"] = float(had["cpu_s"]), LEGACY_CPU_SOURCE
+        elif isinstance(had.get("cpu_s"), (int, float)) and had.get("cpu_source", "harness") == "harness":
             entry["cpu_s"], entry["cpu_source"] = float(had["cpu_s"]), "harness"
         elif seg is not None and seg.cpu_s is not None:
             entry["cpu_s"], entry["cpu_source"] = round(seg.cpu_s * np_, 3), "log (rank 0 x ranks)"

@@ -113,6 +113,7 @@ class RunExecutor:
         self.spec: RunSpec = load_run_spec(self.run_dir)
         self.state: RunStateFile = load_run_state(self.run_dir)
         self._env = env
+        self._prior: segments.Prior | None = None
 
     # --- bookkeeping -------------------------------------------------------
     def _record(self, **manifest_fields: object) -> None:
@@ -230,13 +231,16 @@ class RunExecutor:
         try:
             segments.account(self.run_dir, self.spec.np, finished=finished,
                              latest_time=latest_written_time(self.run_dir), exact=exact,
-                             log=solver_log_path(self.run_dir, self.spec))
+                             log=solver_log_path(self.run_dir, self.spec), prior=self._prior)
         except OSError as err:  # bookkeeping must not fail the run
             print(f"harness task: cannot write {CPU_TIME_FILE}: {err}", file=sys.stderr)
 
     def execute(self) -> RunStateFile:
         if self.state.state == RunState.finished:
             return self.state
+        # the attempts before this one, as harness-run.json has them: what a cpu_time.json
+        # of the format before segments stands for (segments.Prior)
+        self._prior = segments.Prior(self.state.attempts, self.state.wall_time_s)
         self.state.attempts += 1
         self.state.state = RunState.running
         self.state.started = now_iso()
