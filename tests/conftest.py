@@ -38,3 +38,13 @@ def _without_this_machines_cost_calibration(tmp_path_factory: pytest.TempPathFac
     patch.delenv("HARNESS_COST_CALIBRATION", raising=False)
     yield
     patch.undo()
+
+
+@pytest.fixture(scope="session")
+def fixture_data_dir(tmp_path_factory: pytest.TempPathFactory) -> Path:
+    """A data directory filled by the harness's own fetch (SHA-256 checked) from a small
+    fixture in the upstream's format served on loopback (tests/fixtures/upstream_data.py):
+    the data-driven postproc and report tests run on any clone, without the real data."""
+    from fixtures.upstream_data import fetched_data_dir
+
+    return fetched_data_dir(tmp_path_factory.mktemp("fixture-data"))

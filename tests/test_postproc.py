@@ -126,7 +126,31 @@ def quantity(result: dict, name: str) -> dict:
     return next(q for q in result["quantities"] if q["name"] == name)
 
 
-@pytest.mark.skipif(data_dir() is None, reason="experimental data directory not present")
+def test_muller_data_files_are_found_in_a_fetched_data_directory(fixture_data_dir: Path) -> None:
+    """The lookup by case, condition and elevation on the files `harness data fetch`
+    writes (from the fixture upstream: the real names and columns, made-up values)."""
+    from fixtures.upstream_data import muller_files
+
+    rows = {f.file: len(f.csv_text.splitlines()) - 1 for f in muller_files()}
+    vf = find_experiment("muller", "void_fraction", "U0.6", {"U_in": 0.6}, elevation=0.0165, root=fixture_data_dir)
+    assert vf is not None and vf.file == "muller/U0.6_voidfraction_y16.4mm.csv"
+    assert vf.x_column == "x_m" and vf.value_column == "void_fraction"
+    assert len(vf.x) == rows["U0.6_voidfraction_y16.4mm.csv"] and 0.0 < vf.x.min() < vf.x.max() < MULLER_WIDTH
+    upper = find_experiment("muller", "void_fraction", "U0.6", {"U_in": 0.6}, elevation=0.031625, root=fixture_data_dir)
+    assert upper is not None and upper.file == "muller/U0.6_voidfraction_y31.2mm.csv"
+    for elevation, name in ((0.015125, "y15mm"), (0.02475, "y25mm"), (0.034375, "y35mm")):
+        v = find_experiment("muller", "particle_vertical_velocity", "U0.9", {"U_in": 0.9}, elevation=elevation,
+                            root=fixture_data_dir)
+        assert v is not None and v.file == f"muller/U0.9_velocity_{name}.csv"
+        assert v.value_column == "v_p_mean_m_per_s" and len(v.x) == rows[f"U0.9_velocity_{name}.csv"]
+    assert find_experiment("muller", "particle_vertical_velocity", "U0.6", {"U_in": 0.6}, elevation=0.015125,
+                           root=fixture_data_dir) is None
+    assert find_experiment("muller", "void_fraction", "U0.6", {"U_in": 0.6}, elevation=0.045, root=fixture_data_dir) is None
+
+
+@pytest.mark.skipif(data_dir() is None, reason="the real experimental data directory is not present ($HARNESS_DATA_DIR "
+                    "or ../shared/validation-data): the real files' values are not checked; the lookup is, on the "
+                    "fixture (test_muller_data_files_are_found_in_a_fetched_data_directory)")
 def test_muller_data_files_are_found_and_parsed() -> None:
     vf = find_experiment("muller", "void_fraction", "U0.6", {"U_in": 0.6}, elevation=0.0165)
     assert vf is not None and vf.file == "muller/U0.6_voidfraction_y16.4mm.csv"
@@ -164,7 +188,9 @@ def test_experiment_csv_units_from_header(tmp_path: Path) -> None:
     assert exp.x.tolist() == pytest.approx([0.01, 0.02]) and exp.value.tolist() == [0.2, 0.3]
 
 
-def test_run_results_structure_and_values(campaign: Path) -> None:
+def test_run_results_structure_and_values(campaign: Path, fixture_data_dir: Path,
+                                         monkeypatch: pytest.MonkeyPatch) -> None:
+    monkeypatch.setenv("HARNESS_DATA_DIR", str(fixture_data_dir))
     run_dir = campaign / "muller" / "U0.9"
     result = run_results(run_dir)
     on_disk = json.loads((run_dir / "results.json").read_text())
@@ -193,20 +219,21 @@ def test_run_results_structure_and_values(campaign: Path) -> None:
                             "monitor_quantity": "void_fraction"}
     assert result["comparable_with_experiment"] is False
     assert result["agreement"] == "pipeline check: not comparable with the experiment"
-    if data_dir() is not None:
-        # a smoke run names the data but carries no agreement metric
-        exp = vf["experiment"]
-        assert exp["file"] == "muller/U0.9_voidfraction_y16.4mm.csv" and exp["comparable_with_experiment"] is False
-        assert len(exp["x"]) == len(exp["value"]) == 22
-        assert not set(exp) & set(AGREEMENT_METRICS)
-        # the same run as a comparable tier's: metrics against the data
-        manifest = json.loads((run_dir / "run.json").read_text())
-        (run_dir / "run.json").write_text(json.dumps({**manifest, "tier": "validation", "comparable_with_experiment": True}))
-        exp = quantity(run_results(run_dir), "void_fraction_y16.5")["experiment"]
-        assert exp["n_points"] + exp["n_outside_range"] == 22 and exp["n_outside_range"] >= 1  # x < first box centre
-        for key in ("rms_difference", "mean_bias", "fraction_inside_ci"):
-            assert isinstance(exp[key], float)
-        assert 0.0 <= exp["fraction_inside_ci"] <= 1.0
+    # a smoke run names the data but carries no agreement metric
+    exp = vf["experiment"]
+    assert exp["file"] == "muller/U0.9_voidfraction_y16.4mm.csv" and exp["comparable_with_experiment"] is False
+    rows = (fixture_data_dir / exp["file"]).read_text().splitlines()[1:]
+    assert len(exp["x"]) == len(exp["value"]) == len(rows)
+    assert exp["value"] == pytest.approx([float(r.split(",")[1]) for r in rows])
+    assert not set(exp) & set(AGREEMENT_METRICS)
+    # the same run as a comparable tier's: metrics against the data
+    manifest = json.loads((run_dir / "run.json").read_text())
+    (run_dir / "run.json").write_text(json.dumps({**manifest, "tier": "validation", "comparable_with_experiment": True}))
+    exp = quantity(run_results(run_dir), "void_fraction_y16.5")["experiment"]
+    assert exp["n_points"] + exp["n_outside_range"] == len(rows) and exp["n_outside_range"] == 2  # 1 and 43 mm
+    for key in ("rms_difference", "mean_bias", "fraction_inside_ci"):
+        assert isinstance(exp[key], float)
+    assert 0.0 <= exp["fraction_inside_ci"] <= 1.0
 
     vel = quantity(result, "particle_vertical_velocity_y15.125")
     # empty boxes (n_k = 0, written as uy = 0) are excluded: the mean stays at -0.1, not pulled towards 0

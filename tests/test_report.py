@@ -5,6 +5,7 @@ from __future__ import annotations
 
 import csv
 import json
+import os
 import re
 import shutil
 import subprocess
@@ -16,7 +17,6 @@ import pytest
 from harness.postprocess import ensure_results
 from report.build import build_report
 from report.campaign import CampaignError
-from report.paths import data_dir
 from fixtures.synthetic_campaign import write_campaign
 
 # builds whole reports from synthetic campaigns: integration, not part of `make test-fast`
@@ -25,16 +25,20 @@ pytestmark = pytest.mark.integration
 CASES = ("muller", "link", "goldschmidt", "patil", "li_janssen")
 
 
-def _harness(*args: str) -> subprocess.CompletedProcess[str]:
-    return subprocess.run([sys.executable, "-m", "harness", *args], capture_output=True, text=True, timeout=600)
+def _harness(*args: str, data: Path | None = None) -> subprocess.CompletedProcess[str]:
+    env = {**os.environ, "HARNESS_DATA_DIR": str(data)} if data is not None else None
+    return subprocess.run([sys.executable, "-m", "harness", *args], capture_output=True, text=True, timeout=600, env=env)
 
 
 @pytest.fixture(scope="module")
-def built(tmp_path_factory: pytest.TempPathFactory) -> tuple[Path, Path, subprocess.CompletedProcess[str]]:
+def built(tmp_path_factory: pytest.TempPathFactory,
+          fixture_data_dir: Path) -> tuple[Path, Path, subprocess.CompletedProcess[str]]:
+    """`harness report` on a synthetic smoke campaign, with the data directory `harness
+    data fetch` writes from the fixture upstream (conftest.py), on any clone."""
     root = tmp_path_factory.mktemp("rep")
     campaign = write_campaign(root / "smoke")
     assert not (campaign / "results.json").exists()  # `harness report` must run the post-processing
-    proc = _harness("report", "--campaign", str(campaign), "--out", str(root / "out"))
+    proc = _harness("report", "--campaign", str(campaign), "--out", str(root / "out"), data=fixture_data_dir)
     return campaign, root / "out", proc
 
 
@@ -84,12 +88,8 @@ def test_chapters_carry_spec_parameters_notes_and_metrics(built: tuple[Path, Pat
     assert '<details id="case-muller-metrics">' in muller
     # this campaign's part of the chapter, after the committed evidence
     campaign_part = muller.split('id="case-muller-campaign"')[1]
-    root = data_dir()
-    if root is not None and (root / "muller").is_dir():
-        # a smoke run is a pipeline check: no agreement metric, whatever data there is
-        assert "pipeline check: not comparable with the experiment" in campaign_part and "RMS" not in campaign_part
-    else:  # no data directory beside this checkout: the chapter must say so
-        assert "No experimental data for this case" in campaign_part
+    # a smoke run is a pipeline check: no agreement metric, whatever data there is
+    assert "pipeline check: not comparable with the experiment" in campaign_part and "RMS" not in campaign_part
     for case in ("link", "goldschmidt", "patil", "li_janssen"):
         assert "No experimental data for this case" in chapters[case], case
 
@@ -102,10 +102,12 @@ def test_report_reads_files_and_never_runs_the_post_processing(tmp_path: Path) -
     assert not (tmp_path / "out").exists()
 
 
-def test_muller_figures_show_the_experimental_points(tmp_path: Path) -> None:
-    root = data_dir()
-    if root is None or not (root / "muller").is_dir():
-        pytest.skip("no Muller data in the data directory ($HARNESS_DATA_DIR or ../shared/validation-data)")
+def test_muller_figures_show_the_experimental_points(tmp_path: Path, fixture_data_dir: Path,
+                                                    monkeypatch: pytest.MonkeyPatch) -> None:
+    """The report's comparison figures on the files `harness data fetch` writes (from the
+    fixture upstream: conftest.py), so that it runs on any clone."""
+    monkeypatch.setenv("HARNESS_DATA_DIR", str(fixture_data_dir))
+    root = fixture_data_dir
     campaign = write_campaign(tmp_path / "smoke")
     ensure_results(campaign)  # as `harness report` does: the report only reads files
     result = build_report(campaign, tmp_path / "out", pdf=False)
