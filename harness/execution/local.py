@@ -28,7 +28,7 @@ from pathlib import Path
 from typing import TextIO
 
 from harness import progress as progress_output
-from harness.execution import job_lock
+from harness.execution import disk, job_lock
 from harness.execution.campaign_manifest import Manifest, RunRecord, RunState, new_manifest, now_iso, update_manifest
 from harness.execution.logwatch import LogWatcher, log_tail
 from harness.execution.run_state import (
@@ -155,13 +155,20 @@ class LocalRunner:
             self._print(f"{active.key}: {_last_line(active.run_dir / TASK_LOG)}; skipped")
             return
         if state.state == RunState.running:
-            # The task process died before it could record anything (e.g. killed).
+            # The task process died before it could record anything (e.g. killed, or a
+            # disk so full that not even its reserve was enough: disk.py).
             state.state = RunState.failed
-            state.failure = f"task process ended with status {active.proc.returncode}"
+            state.failure = (disk.full_disk_line(active.run_dir, latest_written_time(active.run_dir))
+                             if disk.is_full(active.run_dir)
+                             else f"task process ended with status {active.proc.returncode}")
             state.log_tail = log_tail(active.run_dir / TASK_LOG)
             state.ended = now_iso()
-            save_run_state(active.run_dir, state)
-            update_manifest(self.campaign, _set_failed(active.key, state.failure, state.log_tail))
+            try:
+                save_run_state(active.run_dir, state)
+                update_manifest(self.campaign, _set_failed(active.key, state.failure, state.log_tail))
+            except OSError as err:  # the outcome is printed below all the same
+                if not disk.is_no_space(err):
+                    raise
         self.failed.append(active.key)
         tail = (state.log_tail or "").rstrip()
         indented = "\n".join(f"    {line}" for line in tail.splitlines())
@@ -220,7 +227,11 @@ class LocalRunner:
             signal.signal(signal.SIGTERM, previous)
             if campaign_bar is not None:
                 campaign_bar.close()
-            update_manifest(self.campaign, _set_ended)
+            try:
+                update_manifest(self.campaign, _set_ended)
+            except OSError as err:  # a full disk: each run's outcome is already said
+                if not disk.is_no_space(err):
+                    raise
         return not self.failed
 
 

@@ -22,7 +22,7 @@ import time
 from collections.abc import Mapping
 from pathlib import Path
 
-from harness.execution import job_lock, segments
+from harness.execution import disk, job_lock, segments
 from harness.execution.campaign_manifest import Manifest, RunState, now_iso, update_manifest, update_run
 from harness.execution.logwatch import LogWatcher, log_tail
 from harness.execution.resume import discard_incomplete_writes, truncate_monitors
@@ -213,12 +213,16 @@ class RunExecutor:
             with open(log, "a", encoding="utf-8") as out:  # where this segment's kept steps start
                 out.write(segments.segment_start_line(restart))
             rc, problem, start = self._run_logged(command, log, env, append=True)
-            if problem is not None:
-                self._fail(problem, log, start, rc)
-                return False
-            if rc != 0:
-                self._fail(f"solver {_describe_exit(rc)}", log, start, rc)
-                return False
+            if problem is None and rc == 0:
+                continue
+            # A full disk first: the solver's own message may not have reached the log
+            # (it is on the same disk), or be a bare "FOAM FATAL IO ERROR" of a stream;
+            # the free space says it (disk.py).
+            if disk.is_full(self.run_dir) or disk.NO_SPACE in (log_tail(log, LOG_TAIL_LINES, start) or ""):
+                self._fail(disk.full_disk_line(self.run_dir, latest_written_time(self.run_dir)), log, start, rc)
+            else:
+                self._fail(problem or f"solver {_describe_exit(rc)}", log, start, rc)
+            return False
         missing = [p for p in self.spec.expected_outputs if not (self.run_dir / p).exists()]
         if missing:
             self._fail(f"solver exited 0 but wrote no {', '.join(missing)}", log, 0, 0)
@@ -250,7 +254,15 @@ class RunExecutor:
         self.state.failure = None
         self.state.log_tail = None
         self.state.exit_status = None
-        self._record(job_id=_job_id())  # and the host, from the state (set above)
+        try:
+            self._record(job_id=_job_id())  # and the host, from the state (set above)
+        except OSError as err:
+            if not disk.is_no_space(err):
+                raise
+            return self._full_before_start()
+        # room to record the outcome even if the solver fills the disk (disk.py)
+        if not disk.write_reserve(self.run_dir) and disk.is_full(self.run_dir):
+            return self._full_before_start()
         # a segment killed with its task (SIGKILL, a shutdown) is counted from its log now
         self._account(finished=False)
         t0, cpu0, epoch0 = time.monotonic(), _children_cpu_s(), time.time()
@@ -268,7 +280,8 @@ class RunExecutor:
                 raise
         except Exception as err:  # noqa: BLE001 - any error is this run's failure
             self.state.state = RunState.failed
-            self.state.failure = f"{type(err).__name__}: {err}"
+            self.state.failure = (disk.full_disk_line(self.run_dir, latest_written_time(self.run_dir))
+                                  if disk.is_no_space(err) else f"{type(err).__name__}: {err}")
         finally:
             # nothing of the job outlives its task (a rank that mpirun did not take down);
             # a second Ctrl-C or SIGTERM (the runner's, after the group's SIGINT) must not
@@ -277,6 +290,7 @@ class RunExecutor:
             for s in previous:
                 signal.signal(s, signal.SIG_IGN)
             job_lock.stop_job(self.run_dir, grace_s=2.0)
+            disk.release_reserve(self.run_dir)  # its room is for what follows
             signal.signal(signal.SIGINT, sigint)
             for s, handler in previous.items():
                 signal.signal(s, handler)
@@ -287,9 +301,27 @@ class RunExecutor:
                 "cpu_s": round(_children_cpu_s() - cpu0, 3), "cpu_source": "harness",
                 **({"solver": t} if (t := segments.fresh_solver_timing(self.run_dir, epoch0)) else {})}})
             self.state.ended = now_iso()
+            try:
+                self._record()
+                if self.campaign is not None:
+                    update_manifest(self.campaign, _close_if_done)
+            except OSError as err:  # full even after the reserve: main() still prints the outcome
+                if not disk.is_no_space(err):
+                    raise
+                print(f"harness task: cannot record the outcome: {err.strerror}", file=sys.stderr)
+        return self.state
+
+    def _full_before_start(self) -> RunStateFile:
+        """The disk is full before the solver could start: say so; nothing is run."""
+        disk.release_reserve(self.run_dir)
+        self.state.state = RunState.failed
+        self.state.failure = disk.full_disk_line(self.run_dir, latest_written_time(self.run_dir))
+        self.state.ended = now_iso()
+        try:
             self._record()
-            if self.campaign is not None:
-                update_manifest(self.campaign, _close_if_done)
+        except OSError as err:  # not even the state file: the line still goes to stderr
+            if not disk.is_no_space(err):
+                raise
         return self.state
 
 
