@@ -21,7 +21,7 @@ from pathlib import Path
 
 import pytest
 
-from harness.execution import job_lock
+from harness.execution import job_lock, segments
 from harness.execution.run_state import latest_written_time, load_run_state
 
 REPO_ROOT = Path(__file__).resolve().parent.parent
@@ -302,3 +302,70 @@ def _check_the_whole_cost(run_dir: Path) -> None:
     MEASURED["segments wall s"] = [by[a]["wall_s"] for a in sorted(by)]  # type: ignore[assignment]
     print("whole cost:", {"wall_time_s": timing["wall_time_s"], "last segment": timing["last_segment"]["wall_time_s"],
                           "cpu_s": ledger["cpu_s"], "steps run": timing["n_gas_steps"], "kept": len(kept)})
+
+
+def _parent(pid: int) -> int:
+    return int(Path(f"/proc/{pid}/stat").read_text().rsplit(")", 1)[1].split()[1])
+
+
+@pytest.mark.integration
+@pytest.mark.timeout(2400)
+def test_real_orphaned_ranks_are_stopped_by_the_next_harness_run(tmp_path: Path) -> None:
+    """The orphan path with the real solver's ranks (issue 22, "One job, one owner").
+
+    Normally nothing is left to stop: a SIGKILL of the task sends mpirun its parent-death
+    SIGTERM and mpirun stops its ranks (test above). To leave live ranks behind, the test
+    makes that signal unable to act: it stops mpirun (SIGSTOP, as a debugger, a Ctrl-Z of
+    the job or a hung mpirun holds it) and then SIGKILLs the task. The kernel still
+    delivers mpirun's SIGTERM, but a stopped process does not act on it: mpirun and both
+    ranks stay alive, the ranks re-parented to nobody who will stop them. Then `harness
+    run` on the campaign must stop exactly those processes (found by the run folder's
+    marker in their environment, never by name) before it resumes the folder from its
+    last write, and leave every other process alone: here a process marked with another
+    run folder and an unmarked one, both started by the test."""
+    campaign = tmp_path / "campaign"
+    run_dir = _solver_folder(campaign)
+    from harness.execution.local import prepare_manifest
+
+    prepare_manifest(campaign, "smoke", [run_dir])
+    other = tmp_path / "other-run"
+    other.mkdir()
+    bystanders = [_marked_sleep(other), subprocess.Popen(["sleep", "600"], start_new_session=True)]
+    first = _start_task(run_dir)
+    job: dict[int, str] = {}
+    try:
+        _wait_for_ranks(run_dir)
+        _wait_for_a_new_write(run_dir)
+        resume_from = latest_written_time(run_dir)
+        job = _names(job_lock.job_processes(run_dir))
+        mpirun = [p for p in job if _parent(p) == first.pid]
+        ranks = [p for p, n in job.items() if n == RANKS]
+        assert len(mpirun) == 1 and len(ranks) == 2, job
+        os.kill(mpirun[0], signal.SIGSTOP)
+        os.kill(first.pid, signal.SIGKILL)
+        first.wait(30)
+        time.sleep(5.0)  # longer than the 1-2 s orphaned ranks took to stop by themselves
+        alive = set(job_lock.job_processes(run_dir))
+        assert set(mpirun + ranks) <= alive, (job, alive)  # real orphans, still alive
+        MEASURED["orphans alive 5 s after SIGKILL of the task, mpirun stopped"] = len(alive)
+        resumed = subprocess.run([sys.executable, "-m", "harness", "run", "--campaign", str(campaign),
+                                  "--no-calibration", "--no-progress"],
+                                 cwd=REPO_ROOT, capture_output=True, text=True, timeout=1800)
+        assert resumed.returncode == 0, resumed.stdout + resumed.stderr
+        said = [line for line in resumed.stderr.splitlines() if "orphaned solver job" in line]
+        assert len(said) == 1 and all(str(p) in said[0] for p in [*mpirun, *ranks]), resumed.stderr
+        print("harness run said:", said[0], flush=True)
+        assert not any(job_lock._alive(p) for p in [*mpirun, *ranks])  # noqa: SLF001 - the module's own liveness test
+        assert all(b.poll() is None for b in bystanders)  # only the job's own processes were stopped
+        log = (run_dir / "log.cfdDemFoam").read_text()
+        assert "// harness: lock: " in log and "stopped the orphaned solver job" in log
+        starts = [s.restart_time for s in segments.parse_log(run_dir / "log.cfdDemFoam")]
+        # resumed from a write of the orphaned job (the ranks may have written more before they were stopped)
+        assert starts[-1] is not None and starts[-1] >= resume_from > 0, starts
+        assert load_run_state(run_dir).state == "finished"
+        assert job_lock.job_processes(run_dir) == []
+    finally:
+        for pid in job:  # only what this test recorded, should an assertion have stopped it early
+            if job_lock._alive(pid):  # noqa: SLF001
+                os.kill(pid, signal.SIGKILL)
+        _cleanup(first, *bystanders)
