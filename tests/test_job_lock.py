@@ -330,7 +330,8 @@ def test_real_orphaned_ranks_are_stopped_by_the_next_harness_run(tmp_path: Path)
     prepare_manifest(campaign, "smoke", [run_dir])
     other = tmp_path / "other-run"
     other.mkdir()
-    bystanders = [_marked_sleep(other), subprocess.Popen(["sleep", "600"], start_new_session=True)]
+    # outlive the test (it takes 10 min on the loaded machine), so that a stop would show
+    bystanders = [_marked_sleep(other, 7200), subprocess.Popen(["sleep", "7200"], start_new_session=True)]
     first = _start_task(run_dir)
     job: dict[int, str] = {}
     try:
