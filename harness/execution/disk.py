@@ -1,10 +1,10 @@
 """A full disk is a clear failure, not a corrupt run (issue 22).
 
-When the file system of a run folder fills up, the solver's writes fail (its monitors
-and the write of a coupled time stop it with "No space left on device":
-coupling/src/cfdDemCoupling/monitors/csvFile.H, coupledWrite/coupledWrite.C), and so do
-the harness's own: its state files, the campaign manifest, even the solver log that
-would carry the solver's message. So the task
+When the file system of a run folder fills up, the solver's writes fail (measured on a
+full tmpfs: OpenFOAM's stream check stops it at the gas field it cannot write, "FOAM
+FATAL IO ERROR: error in IOstream .../0.05/U", with no word of the disk), and so do the
+harness's own: its state files, the campaign manifest, even the solver log that would
+carry the solver's message. So the task
 
 - keeps a *reserve* in each run folder while it runs (``harness-reserve``: a file of
   ``RESERVE_BYTES`` real blocks, written at the start of every attempt), and deletes it
