@@ -358,8 +358,8 @@ def test_real_orphaned_ranks_are_stopped_by_the_next_harness_run(tmp_path: Path)
         print("harness run said:", said[0], flush=True)
         assert not any(job_lock._alive(p) for p in [*mpirun, *ranks])  # noqa: SLF001 - the module's own liveness test
         assert all(b.poll() is None for b in bystanders)  # only the job's own processes were stopped
-        log = (run_dir / "log.cfdDemFoam").read_text()
-        assert "// harness: lock: " in log and "stopped the orphaned solver job" in log
+        # `harness run` stopped them itself (LocalRunner.run takes each folder's lock
+        # first), so the line is in its stderr (above), not in the solver log
         starts = [s.restart_time for s in segments.parse_log(run_dir / "log.cfdDemFoam")]
         # resumed from a write of the orphaned job (the ranks may have written more before they were stopped)
         assert starts[-1] is not None and starts[-1] >= resume_from > 0, starts
