@@ -10,6 +10,9 @@ from pathlib import Path
 from typing import Any
 
 import jinja2
+from markupsafe import Markup, escape
+
+from report.nobreak import pieces
 
 TEMPLATES = Path(__file__).resolve().parent / "templates"
 LATEX_TIMEOUT_S = 300
@@ -28,21 +31,20 @@ TEX_SPECIAL = {"\\": r"\textbackslash{}", "&": r"\&", "%": r"\%", "$": r"\$", "#
 LATIN_OK = re.compile(r"[À-ÿ]")
 
 
-def tex_escape(value: Any) -> str:
+def _tex_chars(text: str, breaks: bool) -> str:
     out: list[str] = []
-    text = str(value)
     for i, ch in enumerate(text):
         if ch == "-" and text[i + 1:i + 2] == "-":  # an option such as --history, not an en dash
             out.append("-{}")
         elif ch in TEX_SPECIAL:
             out.append(TEX_SPECIAL[ch])
-            if ch == "_":
+            if ch == "_" and breaks:
                 out.append(r"\allowbreak{}")
         elif ch in TEX_UNICODE:
             out.append(TEX_UNICODE[ch])
         elif ord(ch) < 128:
             out.append(ch)
-            if ch in "/.,;:=":  # let long paths, hashes and lists break in narrow columns
+            if ch in "/.,;:=" and breaks:  # let long paths, hashes and lists break in narrow columns
                 out.append(r"\allowbreak{}")
         elif LATIN_OK.match(ch):
             out.append(ch)
@@ -52,11 +54,26 @@ def tex_escape(value: Any) -> str:
     return "".join(out)
 
 
+def tex_escape(value: Any) -> str:
+    """``value`` as LaTeX text; a number, run id, commit or date (with its unit) in an
+    ``\\mbox``, so that no line breaks inside it (report/nobreak.py)."""
+    return "".join(r"\mbox{" + _tex_chars(piece, False) + "}" if whole else _tex_chars(piece, True)
+                   for piece, whole in pieces(str(value)))
+
+
+def html_nobreak(value: Any) -> Markup:
+    """``value`` HTML-escaped, each number, run id, commit or date (with its unit) in a
+    ``<span class="nobr">`` (report/nobreak.py; the class is in report.css)."""
+    return Markup("".join(f'<span class="nobr">{escape(piece)}</span>' if whole else str(escape(piece))
+                          for piece, whole in pieces(str(value))))
+
+
 def render_html(context: dict[str, Any], out_dir: Path) -> Path:
     env = jinja2.Environment(
         loader=jinja2.FileSystemLoader(TEMPLATES), autoescape=True, undefined=jinja2.StrictUndefined,
         trim_blocks=False, lstrip_blocks=False,
     )
+    env.filters["nobr"] = html_nobreak
     html = env.get_template("report.html.j2").render(**context, css=(TEMPLATES / "report.css").read_text())
     path = out_dir / "index.html"
     path.write_text(html)

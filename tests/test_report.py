@@ -18,6 +18,7 @@ from report.build import build_report
 from report.campaign import CampaignError
 from report.paths import data_dir
 from fixtures.synthetic_campaign import write_campaign
+from fixtures.report_html import without_nobr
 
 # builds whole reports from synthetic campaigns: integration, not part of `make test-fast`
 pytestmark = pytest.mark.integration
@@ -203,7 +204,7 @@ def test_summary_says_this_campaigns_standing_per_case(tmp_path: Path, monkeypat
     compact = summary.split("<details")[0]
     rows = re.findall(r'<tr class="(?:evidence|never)">(.*?)</tr>', compact, re.S)
     assert len(rows) == 5  # one line per case
-    this_campaign = [re.findall(r"<td>(.*?)</td>", r, re.S)[-1] for r in rows]
+    this_campaign = [re.findall(r"<td>(.*?)</td>", without_nobr(r), re.S)[-1] for r in rows]
     if tier == "smoke":
         assert all(c == "smoke tier: pipeline check, not comparable with the experiment" for c in this_campaign)
     else:

@@ -14,6 +14,7 @@ from harness.postprocess import ensure_results
 from report.build import build_report
 from report.campaign import load_campaign
 from report.tables import prediction_rows
+from fixtures.report_html import without_nobr
 
 # builds a whole report (HTML only) from a synthetic campaign
 pytestmark = pytest.mark.integration
@@ -54,7 +55,7 @@ def test_prediction_rows_scale_by_the_load_and_flag_outside_25_percent(tmp_path:
 def test_performance_chapter_shows_predicted_vs_measured(tmp_path: Path) -> None:
     campaign = _priced_campaign(tmp_path)
     html = build_report(campaign, tmp_path / "out", pdf=False).html.read_text()
-    section = html.split('<section id="performance">')[1].split("</section>")[0]
+    section = without_nobr(html).split('<section id="performance">')[1].split("</section>")[0]
     assert "Cost model: predicted vs measured wall time" in section
     skewed = json.loads((campaign / "campaign.json").read_text())["runs"][0]  # predicted 1.5x too short
     case, run_id = skewed["case"], skewed["run_id"]

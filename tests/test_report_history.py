@@ -19,6 +19,7 @@ from harness.pipeline.driver import resolve, run_pipeline
 from harness.pipeline.history import Headline, NightEntry, RunEntry, append_entry
 from report.build import build_report
 from report.history import read_history
+from fixtures.report_html import without_nobr
 
 N_NIGHTS = 35
 FLAGGED = 31  # index of the flagged night (inside the last 30)
@@ -68,7 +69,7 @@ def _campaign(folder: Path) -> Path:
 
 
 def _regression(html: str) -> str:
-    return html.split('<section id="regression">')[1].split("</section>")[0]
+    return without_nobr(html).split('<section id="regression">')[1].split("</section>")[0]
 
 
 @pytest.fixture

@@ -14,6 +14,7 @@ import pytest
 from harness.postprocess import ensure_results
 from report.build import build_report
 from fixtures.synthetic_campaign import write_campaign
+from fixtures.report_html import without_nobr
 
 # builds whole reports from synthetic campaigns: integration, not part of `make test-fast`
 pytestmark = pytest.mark.integration
@@ -50,7 +51,7 @@ def broken(tmp_path_factory: pytest.TempPathFactory) -> tuple[Path, Path]:
 def test_summary_counts_problems_per_case_with_a_link(broken: tuple[Path, Path]) -> None:
     _, out = broken
     html = (out / "index.html").read_text()
-    summary = _section(html, "summary")
+    summary = without_nobr(_section(html, "summary"))
     block = summary.split('<div class="recorded-problems" id="summary-problems">')[1].split("</table>")[0]
     rows = re.findall(r"<tr class=\"warn\"><td>([a-z_]+)</td><td>(\d+)</td><td class=\"status\">(\d+)</td>"
                       r"<td><a href=\"#([^\"]+)\">", block)

@@ -22,6 +22,7 @@ from report.evidence import NO_DATA, load_evidence
 from report.figures import flat_within_ci
 from report.tables import parameter_groups
 from report.campaign import Spec
+from fixtures.report_html import without_nobr
 
 MAX_SMOKE_PAGES = 20
 
@@ -129,7 +130,7 @@ def test_chapters_open_with_their_evidence(built: tuple[Path, Path]) -> None:
     evidence = muller.split('id="case-muller-campaign"')[0]
     assert 'id="case-muller-evidence"' in evidence and "figures/evidence/muller_U0.6_void_fraction.png" in evidence
     assert (out / "figures" / "evidence" / "muller_U0.9_void_fraction.png").is_file()
-    assert f"commit {MULLER_COMMIT}" in evidence and evidence.count("<tr><td>U0.") == 4
+    assert f"commit {MULLER_COMMIT}" in evidence and without_nobr(evidence).count("<tr><td>U0.") == 4
     campaign_part = muller.split('id="case-muller-campaign"')[1]
     assert "smoke tier, a pipeline check, not comparable with the experiment" in campaign_part
     assert "RMS" not in campaign_part.split("<details")[0]
