@@ -4,7 +4,11 @@ say what is there.
 The registry is ``cases/<case>/data.yaml`` (data about the experiment, beside its
 spec): the upstream source (repository, pinned commit, base URL), and per data file
 the upstream path, the SHA-256 of the upstream file, the CSV header the harness adds
-and the SHA-256 of the CSV it writes. The download is done by pooch, which checks the
+and the SHA-256 of the CSV it writes. A file is either measured data (``kind:
+experiment``, the default) or another code's simulation of the same experiment
+(``kind: second_code``, with the ``code`` that made it): fetched and checked alike, but
+written under ``<case>/<code>/`` so that no experiment pattern (postproc/agreement.py)
+ever takes it for data. The download is done by pooch, which checks the
 upstream hash; every file of a case is downloaded and converted in a scratch folder
 first, and only when all of them match are the CSVs moved into the data directory, so
 a changed or corrupt file leaves nothing half-written there.
@@ -20,10 +24,10 @@ import os
 import tempfile
 from dataclasses import dataclass
 from pathlib import Path
-from typing import Annotated
+from typing import Annotated, Literal
 
 import yaml
-from pydantic import BaseModel, ConfigDict, Field, ValidationError
+from pydantic import BaseModel, ConfigDict, Field, ValidationError, model_validator
 
 from harness.spec.case_spec import REPO_ROOT, case_names, cases_dir_from_env
 
@@ -49,10 +53,24 @@ class Source(_Model):
 
 class DataFile(_Model):
     file: str  # written as <data dir>/<case>/<file>
-    columns: tuple[str, str]  # the header line the harness adds (abscissa, value)
+    # the header line the harness adds: abscissa, then one name per upstream column
+    columns: tuple[str, ...] = Field(min_length=2)
     upstream: str  # path relative to the source's base URL
     upstream_sha256: Sha256
     sha256: Sha256  # of the CSV as the harness writes it
+    kind: Literal["experiment", "second_code"] = "experiment"
+    code: str | None = None  # the code that computed a second_code file (its folder under <case>/)
+
+    @model_validator(mode="after")
+    def _second_code_has_its_folder(self) -> "DataFile":
+        if self.kind == "second_code":
+            if not self.code:
+                raise ValueError(f"{self.file}: a second_code file names its code")
+            if not self.file.startswith(f"{self.code}/"):
+                raise ValueError(f"{self.file}: a second_code file lives in {self.code}/, never beside the data")
+        elif self.code is not None or "/" in self.file:
+            raise ValueError(f"{self.file}: an experiment file sits in the case folder and names no code")
+        return self
 
 
 class Registry(_Model):
@@ -91,19 +109,21 @@ def upstream_url(source: Source, entry: DataFile, base_url: str | None = None) -
     return base.rstrip("/") + "/" + entry.upstream.lstrip("/")
 
 
-def two_column_csv(text: str, columns: tuple[str, str], where: str) -> str:
-    """An upstream two-column table (whitespace separated, no header) as the harness's CSV."""
+def two_column_csv(text: str, columns: tuple[str, ...], where: str) -> str:
+    """An upstream table (whitespace separated, no header; two columns x, value, or as many
+    as ``columns`` names) as the harness's CSV."""
     lines = [",".join(columns)]
     for k, raw in enumerate(text.splitlines(), start=1):
         fields = raw.split()
         if not fields:
             continue
-        if len(fields) != 2:
-            raise DataError(f"{where}: line {k} has {len(fields)} fields, expected 2 (x, value)")
+        if len(fields) != len(columns):
+            expected = "x, value" if len(columns) == 2 else ", ".join(columns)
+            raise DataError(f"{where}: line {k} has {len(fields)} fields, expected {len(columns)} ({expected})")
         try:
             [float(f) for f in fields]
         except ValueError:
-            raise DataError(f"{where}: line {k} is not two numbers: {raw.strip()!r}") from None
+            raise DataError(f"{where}: line {k} is not {len(columns)} numbers: {raw.strip()!r}") from None
         lines.append(",".join(fields))
     if len(lines) < 2:
         raise DataError(f"{where}: no data rows")

@@ -69,18 +69,23 @@ def _files(folder: Path) -> list[str]:
 
 def test_registry_hashes_are_sha256_of_the_csv_the_harness_writes() -> None:
     registry = load_registry("muller")
-    assert registry is not None and len(registry.files) == 7
+    assert registry is not None and len(registry.files) == 14  # 7 MRI profiles, 7 of sediFoam (a second code)
+    assert sum(e.kind == "experiment" for e in registry.files) == 7
     assert registry.source.commit in registry.source.base_url
     for case in ("link", "goldschmidt", "patil", "li_janssen"):
         assert load_registry(case) is None  # no public data known (validation-data README)
 
 
 def test_two_column_conversion() -> None:
+    # a second code's velocity table: x and three components, as many columns as named
+    assert two_column_csv("0.001 \t0.1 \t-0.2 \t0.0\n", ("x_m", "Ux", "Uy", "Uz"), "f") == "x_m,Ux,Uy,Uz\n0.001,0.1,-0.2,0.0\n"
+    with pytest.raises(DataError, match="line 1 has 2 fields, expected 4"):
+        two_column_csv("0.001 0.1\n", ("x_m", "Ux", "Uy", "Uz"), "f")
     assert two_column_csv("0.001\t0.4\n0.002 0.5\n\n", ("x_m", "void_fraction"), "f") == \
         "x_m,void_fraction\n0.001,0.4\n0.002,0.5\n"
     with pytest.raises(DataError, match="line 2 has 3 fields"):
         two_column_csv("1 2\n1 2 3\n", ("x_m", "v"), "f")
-    with pytest.raises(DataError, match="not two numbers"):
+    with pytest.raises(DataError, match="not 2 numbers"):
         two_column_csv("a b\n", ("x_m", "v"), "f")
 
 
@@ -90,7 +95,7 @@ def test_fetch_then_status(mirror: tuple[str, Path], tmp_path: Path) -> None:
     data = tmp_path / "data"
     proc = _harness("data", "fetch", "--base-url", base_url, data_dir=data)
     assert proc.returncode == 0, proc.stderr
-    assert "7 files in" in proc.stdout and proc.stdout.count("downloaded") == 7
+    assert "14 files in" in proc.stdout and proc.stdout.count("downloaded") == 14
     registry = load_registry("muller")
     assert registry is not None
     for entry in registry.files:
@@ -100,10 +105,11 @@ def test_fetch_then_status(mirror: tuple[str, Path], tmp_path: Path) -> None:
         given = UPSTREAM.parent / "muller" / entry.file  # type: ignore[union-attr]
         if given.is_file():  # byte for byte the CSVs the project was given
             assert written.read_bytes() == given.read_bytes()
-    assert sorted(p.name for p in (data / "muller").iterdir()) == sorted([e.file for e in registry.files] + ["provenance.json"])
+    written_files = sorted(str(p.relative_to(data / "muller")) for p in (data / "muller").rglob("*") if p.is_file())
+    assert written_files == sorted([e.file for e in registry.files] + ["provenance.json"])
     # a second fetch downloads nothing
     again = _harness("data", "fetch", "--base-url", base_url, data_dir=data)
-    assert again.returncode == 0 and again.stdout.count("already present") == 7
+    assert again.returncode == 0 and again.stdout.count("already present") == 14
     # status: per case, present and where from; a user's file and an edited file are named
     (data / "link").mkdir()
     (data / "link" / "B1_velocity_y15mm.csv").write_text("x_m,v\n0.01,0.1\n")

@@ -47,3 +47,64 @@ files:
     upstream: cases/auto-testing/test-cases/expMueller06/data/experimentData/concentration2.dat
     upstream_sha256: 6d51725205a8afdd58d93b1894f97d2f110e7655055a95a32d8c85ad64a87591
     sha256: c0ac6bf606d1e9aa135213e51e62e1844ae6120101ff7b38aef405f1b517da50
+  # A second code, not data: sediFoam's own CFD-DEM results of this bed (OpenFOAM + LAMMPS,
+  # time-averaged profiles, data/sets_bench/ beside the experimental files at the same
+  # commit; its auto-testing plots them as "previous simulation"). The report draws them
+  # as a second simulation, never as data (postproc/second_code.py compares both codes
+  # with the MRI on 4-40 mm). Columns as sediFoam's sampling writes them: alphaMean is the
+  # mean PARTICLE volume fraction (void fraction = 1 - value); UaMean the mean particle
+  # velocity Ux Uy Uz (y vertical). Sampling lines (system/sampleDict): x 1-43 mm at
+  # z = 5 mm; lineY1/Y2 at y = 16.4/31.2 mm, lineY3/4/5 at 15/25/35 mm (expMueller09).
+  # expMueller06's velocity lines are not registered: U0.6 has no MRI velocity, and the
+  # validation-data README puts its lineY3 at 19.9 mm, not the elevation of sampleDict.
+  # Hashes of the byte copies of the upstream files kept in the validation-data folder
+  # (upstream/sediFoam/, same paths), the same copies the experimental entries were taken from.
+  - file: sediFoam/U0.9_particle_fraction_y16.4mm.csv
+    kind: second_code
+    code: sediFoam
+    columns: [x_m, particle_volume_fraction]
+    upstream: cases/auto-testing/test-cases/expMueller09/data/sets_bench/lineY1_alphaMean.xy
+    upstream_sha256: ff5bf4ff282d05139ad5f91f949e8871e4a6724b1931927986f2790a02c0a982
+    sha256: 5af6cb120aff05583167e562a0724de326b2391f4e5fd4fa5172a99c8fc9dd7c
+  - file: sediFoam/U0.9_particle_fraction_y31.2mm.csv
+    kind: second_code
+    code: sediFoam
+    columns: [x_m, particle_volume_fraction]
+    upstream: cases/auto-testing/test-cases/expMueller09/data/sets_bench/lineY2_alphaMean.xy
+    upstream_sha256: 14e95c93b94b0f0bfbf5db916d4c76a31dea0e246b64da5b4ad226242f9833bf
+    sha256: a0cf5e7726023647de64ed691cfb733a2acffa46bd918c4d98d7d2f6c5ddf718
+  - file: sediFoam/U0.9_particle_velocity_y15mm.csv
+    kind: second_code
+    code: sediFoam
+    columns: [x_m, Ux_m_per_s, Uy_m_per_s, Uz_m_per_s]
+    upstream: cases/auto-testing/test-cases/expMueller09/data/sets_bench/lineY3_UaMean.xy
+    upstream_sha256: f39e167c25e0f55d5e22556d20a018bd01d02adebc2cb973840d52f48abcc69a
+    sha256: ce763e6f674c498bcec3637a391898d4c01e193cd23930f5342dfa2b9539f0ea
+  - file: sediFoam/U0.9_particle_velocity_y25mm.csv
+    kind: second_code
+    code: sediFoam
+    columns: [x_m, Ux_m_per_s, Uy_m_per_s, Uz_m_per_s]
+    upstream: cases/auto-testing/test-cases/expMueller09/data/sets_bench/lineY4_UaMean.xy
+    upstream_sha256: 651aa7425fdfcaf5aed96075a0b29b15d0246b4aae82162c0d6db44df2b18bb0
+    sha256: b19f386df47aaa0fb9acadf3072faa059f6d21a9b7d94444fca1771ccb87ac7f
+  - file: sediFoam/U0.9_particle_velocity_y35mm.csv
+    kind: second_code
+    code: sediFoam
+    columns: [x_m, Ux_m_per_s, Uy_m_per_s, Uz_m_per_s]
+    upstream: cases/auto-testing/test-cases/expMueller09/data/sets_bench/lineY5_UaMean.xy
+    upstream_sha256: eb263ca0df849b277edac5be72fd9f0bda54711a005ab8e0c6d481d16dce6413
+    sha256: 648d6f69aea6b84aac86a97b0d350f24dcbccfc82bdd8165ed1cafda38eba985
+  - file: sediFoam/U0.6_particle_fraction_y16.4mm.csv
+    kind: second_code
+    code: sediFoam
+    columns: [x_m, particle_volume_fraction]
+    upstream: cases/auto-testing/test-cases/expMueller06/data/sets_bench/lineY1_alphaMean.xy
+    upstream_sha256: ef4c5e4c00851b1486990a055fc1b746eaa04d316e93cac079a1fe80d551c328
+    sha256: e6bff1c2691c621d848dd45c8c3b93d0c16729070b6ff16d2d28942252ee9ef7
+  - file: sediFoam/U0.6_particle_fraction_y31.2mm.csv
+    kind: second_code
+    code: sediFoam
+    columns: [x_m, particle_volume_fraction]
+    upstream: cases/auto-testing/test-cases/expMueller06/data/sets_bench/lineY2_alphaMean.xy
+    upstream_sha256: 4c73611497766eaa2dafb9cf64d3585a4e9d063342de7694f8465cb6d599ab7f
+    sha256: 4b9de9b5039f39b52d5891fbe54da7f11ed68140e65e9912b33a3ccc0ad1ee5f
