@@ -6,7 +6,10 @@ contracts/RESULTS.md), the ``command`` file that says how, when and at which com
 they were made, the figures made from them (``<case>_*.png``), and per case a folder
 (``patil/``) with results of its own (``results.json`` beside its ``command``), a cost
 prediction (``cost_prediction.json``, the rows of ``harness cases --json``) and, once
-the run finished, the measured cost (``cost_measured.json``). The report reads these
+the run finished, the measured cost (``cost_measured.json``), and a second code's
+comparison with the same experiment (``second_code.json``, written by ``python -m
+postproc.second_code``: both codes' agreement figures on a common range, and the second
+code's profiles, which the report draws as a simulation, never as data). The report reads these
 files only; every figure it shows says which file it came from.
 """
 
@@ -25,6 +28,7 @@ from report.paths import REPO_ROOT, data_dir
 EVIDENCE_DIR = REPO_ROOT / "cases" / "baselines" / "validation"
 COST_PREDICTION = "cost_prediction.json"
 COST_MEASURED = "cost_measured.json"
+SECOND_CODE = "second_code.json"
 PHASES = ("dem", "gas", "coupling")
 NO_DATA = "no experimental data in the data directory"
 NEVER_RUN = "never run as the experiment"
@@ -186,6 +190,94 @@ class CostEvidence:
         return t
 
 
+@dataclass(frozen=True)
+class CodeComparison:
+    """One profile: this project and the second code against the same experimental points
+    on the common range (a row of second_code.json)."""
+
+    run_id: str
+    name: str
+    unit: str
+    experiment_file: str
+    n_points: int
+    this: dict[str, Any]  # rms_difference, mean_bias, fraction_inside_ci, n_points
+    second: dict[str, Any]  # the same, and code, label, file, x, value
+    rms_between_codes: float | None
+
+
+@dataclass
+class SecondCodeEvidence:
+    label: str  # "sediFoam (CFD-DEM, second code)"
+    range_m: tuple[float, float]
+    provenance: Provenance
+    rows: list[CodeComparison]
+    figures: list[EvidenceFigure] = field(default_factory=list)
+
+    @property
+    def range_text(self) -> str:
+        return f"{1e3 * self.range_m[0]:g}–{1e3 * self.range_m[1]:g} mm"
+
+    def table(self) -> Any:
+        """Per profile: the experimental points on the range, each code's RMS difference and
+        bias (and this project's share of points inside its CI; the second code gives no CI),
+        and the RMS difference of the codes from each other at those points."""
+        from report.tables import Table
+
+        code = self.label.split(" (")[0]
+        t = Table(["run", "profile", "points on the range", "this project: RMS diff.", "bias", "inside the CI",
+                   f"{code} (second code): RMS diff.", "bias", "the codes apart (RMS)"],
+                  caption=f"Both codes against the experiment on {self.range_text} (postproc/agreement.py's figures); "
+                          f"bias = code − experiment")
+        for r in self.rows:
+            unit = "" if r.unit in ("", "-") else f" {r.unit}"
+            t.add([r.run_id, r.name, str(r.n_points), _fixed(r.this.get("rms_difference")) + unit,
+                   _fixed(r.this.get("mean_bias"), True), _share(r.this.get("fraction_inside_ci")),
+                   _fixed(r.second.get("rms_difference")) + unit, _fixed(r.second.get("mean_bias"), True),
+                   _fixed(r.rms_between_codes) + unit])
+        return t
+
+
+def _fixed(v: Any, signed: bool = False) -> str:
+    """Three decimals, as the issue's and the README's tables give them."""
+    if not isinstance(v, (int, float)) or not math.isfinite(float(v)):
+        return "–"
+    return f"{float(v):+.3f}" if signed else f"{float(v):.3f}"
+
+
+def _share(v: Any) -> str:
+    return "– (no CI)" if not isinstance(v, (int, float)) else f"{100 * float(v):.0f} %"
+
+
+def _second_code(case: str, folder: Path, runs: list[dict[str, Any]], runs_provenance: Provenance,
+                 out_dir: Path) -> SecondCodeEvidence | None:
+    """``<evidence>/<case>/second_code.json`` with the committed profiles it compares, drawn
+    one figure per run; None when the case has none."""
+    data = _read(folder / SECOND_CODE)
+    if not isinstance(data, dict) or not data.get("comparisons"):
+        return None
+    from report.evidence_figures import code_comparison_figure  # matplotlib only when there is one
+
+    prov = read_provenance(folder / SECOND_CODE)
+    rows_json = [r for r in data["comparisons"] if isinstance(r, dict) and r.get("case", case) == case]
+    label = str(rows_json[0]["second_code"].get("label") or rows_json[0]["second_code"].get("code"))
+    lo, hi = (data.get("range_m") or rows_json[0].get("range_m"))
+    ev = SecondCodeEvidence(label, (float(lo), float(hi)), prov, [
+        CodeComparison(str(r.get("run_id")), str(r.get("name")), str(r.get("unit") or ""),
+                       str(r.get("experiment_file")), int(r.get("n_points_in_range") or 0), r.get("this_code") or {},
+                       r.get("second_code") or {}, r.get("rms_between_codes")) for r in rows_json])
+    by_run = {str(r.get("run_id")): r for r in runs}
+    for run_id in dict.fromkeys(str(r.get("run_id")) for r in rows_json):
+        run = by_run.get(run_id)
+        if run is None:
+            continue
+        panels = [(q, r) for r in rows_json if str(r.get("run_id")) == run_id
+                  if (q := _quantity(run, str(r.get("name")))) is not None]
+        if panels:
+            file, caption, _ = code_comparison_figure(case, run_id, panels, runs_provenance, prov, out_dir)
+            ev.figures.append(EvidenceFigure(file, caption))
+    return ev
+
+
 @dataclass
 class CaseEvidence:
     case: str
@@ -195,6 +287,7 @@ class CaseEvidence:
     figures: list[EvidenceFigure]
     prediction: Prediction | None = None
     cost: CostEvidence | None = None
+    second_code: SecondCodeEvidence | None = None
 
     @property
     def compared(self) -> bool:
@@ -349,5 +442,11 @@ def load_evidence(cases: list[str], out_dir: Path, root: Path | None = None) -> 
             ev.prediction = _prediction(case, case_runs, prov, out_dir)
         if (root / case).is_dir():
             ev.cost = _cost(case, root / case)
+            if agreements:
+                ev.second_code = _second_code(case, root / case, case_runs, prov, out_dir)  # type: ignore[arg-type]
+                if ev.second_code is not None and ev.second_code.figures:
+                    # the drawn figures hold the same committed profiles and points as the
+                    # committed PNGs, and the second code: show them instead
+                    ev.figures = ev.second_code.figures
         out[case] = ev
     return out

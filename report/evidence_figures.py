@@ -1,4 +1,4 @@
-"""Figures of the committed evidence that the report draws itself (a blind prediction)."""
+"""Figures of the committed evidence that the report draws itself (a blind prediction; a second code beside this project and the experiment)."""
 
 from __future__ import annotations
 
@@ -11,7 +11,7 @@ matplotlib.use("Agg")
 import matplotlib.pyplot as plt  # noqa: E402
 import numpy as np  # noqa: E402
 
-from report.figures import EXP_STYLE, _array, _save  # noqa: E402
+from report.figures import EXP_STYLE, SIM_COLOUR, _array, _save  # noqa: E402
 
 
 def prediction_figure(case: str, curves: list[tuple[str, dict[str, Any] | None, dict[str, Any] | None]],
@@ -54,3 +54,60 @@ def prediction_figure(case: str, curves: list[tuple[str, dict[str, Any] | None, 
     return [(rel, f"Prediction: mean particle temperature (batch means, shaded 95 % CI) and outlet gas "
                                 f"temperature (dashed) of the committed runs {', '.join(r for r, _, _ in drawn)}, "
                                 f"from {provenance.file}, {provenance.label}; {what}.")]
+
+
+# A second code is a simulation: a line of its own style, never the experiment's markers.
+SECOND_CODE_STYLE: dict[str, Any] = {"color": "#b35806", "ls": "-.", "lw": 1.6, "zorder": 2}
+RANGE_STYLE: dict[str, Any] = {"color": "0.45", "ls": ":", "lw": 0.9}
+
+
+def code_comparison_figure(case: str, run_id: str, panels: list[tuple[dict[str, Any], dict[str, Any]]],
+                           provenance: Any, second_provenance: Any, out_dir: Path) -> tuple[str, str, list[Any]]:
+    """One figure per run: per profile (a panel) this project's committed mean with its 95 %
+    band, the experimental points, and the second code's profile as a dash-dot line, with
+    the common range of the comparison marked. ``panels``: (results.json quantity, its row
+    of second_code.json). Returns (file relative to the report folder, caption, the axes:
+    the tests read the drawn lines' labels and styles). ``provenance``: of the committed
+    runs; ``second_provenance``: of the second code's comparison file."""
+    n = len(panels)
+    cols = min(n, 3)
+    rows = (n + cols - 1) // cols
+    fig, axes = plt.subplots(rows, cols, figsize=(3.3 * cols, 2.7 * rows + 0.5), squeeze=False)
+    label = panels[0][1]["second_code"]["label"]
+    lo, hi = panels[0][1]["range_m"]
+    for ax, (q, row) in zip(axes.flat, panels):
+        x, mean, ci = 1e3 * _array(q.get("x")), _array(q.get("mean")), _array(q.get("ci95"))
+        ax.plot(x, mean, color=SIM_COLOUR, lw=1.4, label="this project (CFD-DEM), mean")
+        if ci.size == mean.size and np.isfinite(ci).any():
+            ax.fill_between(x, mean - ci, mean + ci, color=SIM_COLOUR, alpha=0.22, lw=0,
+                            label="this project: 95 % CI")
+        second = row["second_code"]
+        ax.plot(1e3 * _array(second["x"]), _array(second["value"]), label=label, **SECOND_CODE_STYLE)
+        exp = q.get("experiment") or {}
+        ax.plot(1e3 * _array(exp.get("x")), _array(exp.get("value")), label="experiment (MRI)", **EXP_STYLE)
+        for edge in (lo, hi):
+            ax.axvline(1e3 * edge, **RANGE_STYLE)
+        unit = q.get("unit")
+        ax.set_title(f"{str(q.get('quantity')).replace('_', ' ')}, y = {1e3 * float(q.get('elevation') or 0):g} mm",
+                     fontsize=8.5)
+        ax.set_xlabel("x [mm]", fontsize=8)
+        ax.set_ylabel(f"[{unit}]" if unit and unit != "-" else "", fontsize=8)
+        ax.tick_params(labelsize=7)
+        ax.grid(alpha=0.3)
+    for ax in list(axes.flat)[n:]:
+        ax.axis("off")
+    handles, labels = axes.flat[0].get_legend_handles_labels()
+    handles.append(plt.Line2D([], [], **RANGE_STYLE))
+    labels.append(f"common range {1e3 * lo:g}–{1e3 * hi:g} mm")
+    fig.legend(handles, labels, loc="lower center", ncol=3, fontsize=7.5, frameon=False)
+    fig.suptitle(f"{case} {run_id}: this project and a second code against the experiment", fontsize=10)
+    fig.tight_layout(rect=(0, 0.1 if rows == 1 else 0.06, 1, 0.95))
+    drawn_axes = list(axes.flat)[:n]
+    rel = _save(fig, out_dir, f"evidence_{case}_{run_id}_second_code")
+    caption = (f"{case} {run_id}: the committed validation profiles of this project (line, shaded 95 % CI; "
+               f"{provenance.file}, {provenance.label}), the profiles of a second simulation, {label} (dash-dot "
+               f"line: another code's results, not data; {', '.join(sorted({r['second_code']['file'] for _, r in panels}))} "
+               f"via {second_provenance.file}, {second_provenance.label}), "
+               f"and the experimental points (circles). Dotted: the common range {1e3 * lo:g}–{1e3 * hi:g} mm of "
+               f"the agreement figures.")
+    return rel, caption, drawn_axes
