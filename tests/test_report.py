@@ -175,7 +175,7 @@ def test_pdf_pages_render(built: tuple[Path, Path, subprocess.CompletedProcess[s
 
 
 def _summary(html: str) -> str:
-    return html.split('<section id="summary">')[1].split("</section>")[0]
+    return without_nobr(html).split('<section id="summary">')[1].split("</section>")[0]
 
 
 def _comparable_campaign(root: Path, tier: str) -> Path:

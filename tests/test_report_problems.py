@@ -23,7 +23,7 @@ MISSING = "monitors/voidfraction_y16.5.csv"
 
 
 def _section(html: str, section_id: str) -> str:
-    return html.split(f'<section id="{section_id}"')[1].split("</section>")[0]
+    return without_nobr(html).split(f'<section id="{section_id}"')[1].split("</section>")[0]
 
 
 def _squeezed(text: str) -> str:

@@ -34,7 +34,7 @@ def _section(html: str, section_id: str) -> str:
 def _text(fragment: str) -> str:
     import html as _html
 
-    return " ".join(_html.unescape(re.sub(r"<[^>]+>", " ", fragment)).split())
+    return " ".join(_html.unescape(re.sub(r"<[^>]+>", " ", without_nobr(fragment))).split())
 
 
 @pytest.fixture(scope="module")
