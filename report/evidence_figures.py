@@ -82,7 +82,11 @@ def code_comparison_figure(case: str, run_id: str, panels: list[tuple[dict[str, 
             ax.fill_between(x, mean - ci, mean + ci, color=SIM_COLOUR, alpha=0.22, lw=0,
                             label="this project: 95 % CI")
         second = row["second_code"]
-        ax.plot(1e3 * _array(second["x"]), _array(second["value"]), label=label, **SECOND_CODE_STYLE)
+        # on the common range only: outside it the second code's sampled profile falls
+        # towards the wall value of its sampling, not the bed's (validation-data README)
+        sx, sv = _array(second["x"]), _array(second["value"])
+        on = (sx >= lo - 1e-9) & (sx <= hi + 1e-9)
+        ax.plot(1e3 * sx[on], sv[on], label=label, **SECOND_CODE_STYLE)
         exp = q.get("experiment") or {}
         ax.plot(1e3 * _array(exp.get("x")), _array(exp.get("value")), label="experiment (MRI)", **EXP_STYLE)
         for edge in (lo, hi):
@@ -106,8 +110,19 @@ def code_comparison_figure(case: str, run_id: str, panels: list[tuple[dict[str, 
     rel = _save(fig, out_dir, f"evidence_{case}_{run_id}_second_code")
     caption = (f"{case} {run_id}: the committed validation profiles of this project (line, shaded 95 % CI; "
                f"{provenance.file}, {provenance.label}), the profiles of a second simulation, {label} (dash-dot "
-               f"line: another code's results, not data; {', '.join(sorted({r['second_code']['file'] for _, r in panels}))} "
-               f"via {second_provenance.file}, {second_provenance.label}), "
+               f"line, drawn on the common range only: another code's results, not data; "
+               f"{_files_glob(sorted({r['second_code']['file'] for _, r in panels}))} via {second_provenance.file}, "
+               f"{second_provenance.label}), "
                f"and the experimental points (circles). Dotted: the common range {1e3 * lo:g}–{1e3 * hi:g} mm of "
                f"the agreement figures.")
     return rel, caption, drawn_axes
+
+
+def _files_glob(files: list[str]) -> str:
+    """``muller/sediFoam/U0.9_*.csv`` for files of one folder and run, else the list."""
+    import os.path
+
+    prefix = os.path.commonprefix(files)
+    if len(files) > 1 and "/" in prefix and prefix.endswith("_"):
+        return f"{prefix}*.csv ({len(files)} files)"
+    return ", ".join(files)

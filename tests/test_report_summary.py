@@ -28,7 +28,7 @@ MAX_SMOKE_PAGES = 20
 
 
 def _section(html: str, section_id: str) -> str:
-    return html.split(f'<section id="{section_id}"')[1].split("</section>")[0]
+    return without_nobr(html).split(f'<section id="{section_id}"')[1].split("</section>")[0]
 
 
 def _text(fragment: str) -> str:
