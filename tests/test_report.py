@@ -18,6 +18,7 @@ from harness.postprocess import ensure_results
 from report.build import build_report
 from report.campaign import CampaignError
 from fixtures.synthetic_campaign import write_campaign
+from fixtures.report_html import without_nobr
 
 # builds whole reports from synthetic campaigns: integration, not part of `make test-fast`
 pytestmark = pytest.mark.integration
@@ -176,7 +177,7 @@ def test_pdf_pages_render(built: tuple[Path, Path, subprocess.CompletedProcess[s
 
 
 def _summary(html: str) -> str:
-    return html.split('<section id="summary">')[1].split("</section>")[0]
+    return without_nobr(html).split('<section id="summary">')[1].split("</section>")[0]
 
 
 def _comparable_campaign(root: Path, tier: str) -> Path:
@@ -205,7 +206,7 @@ def test_summary_says_this_campaigns_standing_per_case(tmp_path: Path, monkeypat
     compact = summary.split("<details")[0]
     rows = re.findall(r'<tr class="(?:evidence|never)">(.*?)</tr>', compact, re.S)
     assert len(rows) == 5  # one line per case
-    this_campaign = [re.findall(r"<td>(.*?)</td>", r, re.S)[-1] for r in rows]
+    this_campaign = [re.findall(r"<td>(.*?)</td>", without_nobr(r), re.S)[-1] for r in rows]
     if tier == "smoke":
         assert all(c == "smoke tier: pipeline check, not comparable with the experiment" for c in this_campaign)
     else:
