@@ -73,6 +73,8 @@ def _finite_list(values: Any) -> list[float]:
 
 
 PIPELINE_CHECK = "pipeline check: not comparable with the experiment"
+# page 1's short form; its lead sentence says what it means (not comparable with the experiment)
+PIPELINE_CHECK_ONLY = "pipeline check only"
 
 
 def run_comparable(run: Run) -> bool:
@@ -733,7 +735,7 @@ def campaign_agreement(campaign: Campaign, case: str) -> str:
         return "no runs"
     tier = str((runs[0].results or {}).get("tier") or campaign.tier)
     if not any(run_comparable(r) for r in runs):
-        return f"{tier} tier: pipeline check, not comparable with the experiment"
+        return f"{tier} tier: {PIPELINE_CHECK_ONLY}"
     spec = campaign.specs.get(case)
     parts = []
     for run in runs:

@@ -12,6 +12,7 @@ from __future__ import annotations
 import dataclasses
 import json
 import os
+import re
 import signal
 import socket
 import subprocess
@@ -125,8 +126,11 @@ def _solver_folder(campaign: Path) -> Path:
     return folder
 
 
-END_TIME = 0.003  # 4 attempts signalled, the 5th runs to the end (a 2-rank step of this bed
-# took 10-25 s of wall on the loaded 2-core development machine)
+# The signalled attempts run a folder whose end is far away (100 writes), so that no
+# attempt can reach it before its signal on any machine; before the last resume the
+# test moves the end to two writes past the latest one, as a user shortens a run.
+END_TIME = 0.1
+WRITES_AFTER_THE_LAST_KILL = 2
 RANKS = "cfdDemFoam"
 
 
@@ -168,6 +172,28 @@ def _wait_for_a_new_write(run_dir: Path, timeout: float = 600) -> None:
     while latest_written_time(run_dir) <= start:
         assert time.monotonic() < deadline, "no new write"
         time.sleep(0.2)
+
+
+def _end_two_writes_later(run_dir: Path) -> float:
+    """Set controlDict's endTime to two writes past the latest complete write.
+
+    Call only with no live rank that could write (the resumed run reads the value)."""
+    import test_restart_solver as rs
+
+    end = round(latest_written_time(run_dir) + WRITES_AFTER_THE_LAST_KILL * rs.WRITE_INTERVAL, 9)
+    control = run_dir / "system" / "controlDict"
+    text, n = re.subn(r"^(endTime\s+)[^;]+;", rf"\g<1>{end!r};", control.read_text(), flags=re.M)
+    assert n == 1, control
+    control.write_text(text)
+    return end
+
+
+def _stop_ranks(run_dir: Path) -> list[int]:
+    """SIGSTOP the live ranks of the folder's job (they are left for `harness run` to stop)."""
+    ranks = [p for p, n in _names(job_lock.job_processes(run_dir)).items() if n == RANKS]
+    for pid in ranks:
+        os.kill(pid, signal.SIGSTOP)
+    return ranks
 
 
 def _seconds_until_gone(run_dir: Path, limit: float = 30) -> float:
@@ -254,7 +280,8 @@ def test_real_solver_one_job_one_owner(tmp_path: Path) -> None:
     # stopped by the next `harness run` (the fast test above covers that path).
     MEASURED["orphan ranks 1 s after SIGKILL of task+mpirun"] = len(orphans)
     MEASURED["orphans gone by themselves after s"] = 1.0 + _seconds_until_gone(run_dir, limit=15)
-    orphans = [p for p, n in _names(job_lock.job_processes(run_dir)).items() if n == RANKS]
+    orphans = _stop_ranks(run_dir)  # none, unless they outlived 15 s: then frozen so that they write no more
+    end_time = _end_two_writes_later(run_dir)
     print("measured so far:", MEASURED, "orphan ranks left:", orphans, flush=True)
     resumed = subprocess.run(harness_run, cwd=REPO_ROOT, capture_output=True, text=True, timeout=900)
     assert resumed.returncode == 0, resumed.stdout + resumed.stderr
@@ -266,10 +293,10 @@ def test_real_solver_one_job_one_owner(tmp_path: Path) -> None:
     assert load_run_state(run_dir).state == "finished"
     assert job_lock.job_processes(run_dir) == []
     print("measured:", MEASURED)
-    _check_the_whole_cost(run_dir)
+    _check_the_whole_cost(run_dir, end_time)
 
 
-def _check_the_whole_cost(run_dir: Path) -> None:
+def _check_the_whole_cost(run_dir: Path, end_time: float) -> None:
     """The same real kill-and-resume: cpu_time.json and timing.json add up all 5
     segments, each from the source it left (issue 22, "The whole cost of a run")."""
     from harness.execution import segments
@@ -296,7 +323,7 @@ def _check_the_whole_cost(run_dir: Path) -> None:
         seg = log_segments.get(a)
         if seg is not None:
             kept += seg.times[:by[a]["gas_steps_kept"]]
-    assert kept == sorted(set(kept)) and kept[-1] == pytest.approx(END_TIME), kept
+    assert kept == sorted(set(kept)) and kept[-1] == pytest.approx(end_time), kept
     assert timing["n_gas_steps_kept"] == len(kept) <= timing["n_gas_steps"]
     MEASURED["segments wall s"] = [by[a]["wall_s"] for a in sorted(by)]  # type: ignore[assignment]
     print("whole cost:", {"wall_time_s": timing["wall_time_s"], "last segment": timing["last_segment"]["wall_time_s"],
@@ -347,6 +374,9 @@ def test_real_orphaned_ranks_are_stopped_by_the_next_harness_run(tmp_path: Path)
         time.sleep(5.0)  # longer than the 1-2 s orphaned ranks took to stop by themselves
         alive = set(job_lock.job_processes(run_dir))
         assert set(mpirun + ranks) <= alive, (job, alive)  # real orphans, still alive
+        _stop_ranks(run_dir)  # frozen (still alive, still marked) so that the end can be moved
+        end_time = _end_two_writes_later(run_dir)
+        resume_from = max(resume_from, latest_written_time(run_dir))
         MEASURED["orphans alive 5 s after SIGKILL of the task, mpirun stopped"] = len(alive)
         resumed = subprocess.run([sys.executable, "-m", "harness", "run", "--campaign", str(campaign),
                                   "--no-calibration", "--no-progress"],
@@ -363,6 +393,7 @@ def test_real_orphaned_ranks_are_stopped_by_the_next_harness_run(tmp_path: Path)
         # resumed from a write of the orphaned job (the ranks may have written more before they were stopped)
         assert starts[-1] is not None and starts[-1] >= resume_from > 0, starts
         assert load_run_state(run_dir).state == "finished"
+        assert latest_written_time(run_dir) == pytest.approx(end_time)
         assert job_lock.job_processes(run_dir) == []
     finally:
         for pid in job:  # only what this test recorded, should an assertion have stopped it early

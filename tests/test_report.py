@@ -208,7 +208,7 @@ def test_summary_says_this_campaigns_standing_per_case(tmp_path: Path, monkeypat
     assert len(rows) == 5  # one line per case
     this_campaign = [re.findall(r"<td>(.*?)</td>", without_nobr(r), re.S)[-1] for r in rows]
     if tier == "smoke":
-        assert all(c == "smoke tier: pipeline check, not comparable with the experiment" for c in this_campaign)
+        assert all(c == "smoke tier: pipeline check only" for c in this_campaign)
     else:
         muller = this_campaign[0]
         assert muller.count("RMS") == 2 and "inside the CI" in muller  # U0.6, U0.9 at 16.5 mm have data

@@ -80,7 +80,7 @@ def test_page_one_html_answers_the_two_questions(built: tuple[Path, Path]) -> No
     assert "validation tier, U0.6, U0.9" in muller and "void fraction: RMS difference 0.032–0.084" in muller
     assert "5–14 % of points inside the 95 % CI" in muller
     assert f"commit {MULLER_COMMIT}, 2026-12-16" in muller  # the latest date of the command file
-    assert "smoke tier: pipeline check, not comparable with the experiment" in muller
+    assert "smoke tier: pipeline check only" in muller
     for case in ("Link", "Goldschmidt", "Li-Janssen"):
         assert "never run as the experiment" in next(v for k, v in rows.items() if k.startswith(case)), case
     patil = next(v for k, v in rows.items() if k.startswith("Patil"))
