@@ -157,7 +157,7 @@ run {n_steps}
 """
 
 
-def _zero_crossings(t: np.ndarray, gap: np.ndarray) -> tuple[float, float]:
+def contact_interval(t: np.ndarray, gap: np.ndarray) -> tuple[float, float]:
     """First and last times where the gap (negative = overlap) crosses zero."""
     inside = np.flatnonzero(gap < 0.0)
     if inside.size == 0:
@@ -177,7 +177,7 @@ def measure(case: CollisionCase, impact: Impact, workdir: Path) -> CollisionMeas
     data = np.loadtxt(workdir / "collision.txt")
     t = data[:, 0] * case.dt
     gap, u1, u2, w1, w2, nx, ny, fx, fy = (data[:, k] for k in range(1, 10))
-    t_start, t_end = _zero_crossings(t, gap)
+    t_start, t_end = contact_interval(t, gap)
     approach = u2[0] - u1[0]
     separation = u2[-1] - u1[-1]
     spins = [abs(w1[-1])] if impact.wall else [abs(w1[-1]), abs(w2[-1])]

@@ -10,6 +10,7 @@ from collections.abc import Callable
 from dataclasses import dataclass
 from pathlib import Path
 
+from harness.verification.case_contacts import check_case_contacts
 from harness.verification.collision import check_collisions, check_oblique_impacts
 from harness.verification.result import CheckResult
 
@@ -44,6 +45,8 @@ def all_checks() -> list[Check]:
         Check("collision", "binary collisions (LIGGGHTS alone): restitution and contact duration", False, check_collisions),
         Check("oblique_collision", "oblique impacts (LIGGGHTS alone): Coulomb impulse and spin, v_t/v_n = 1, 2, 5",
               False, check_oblique_impacts),
+        Check("case_contacts", "every case's generated in.liggghts, every spec pair (LIGGGHTS alone): restitution, "
+              "sliding (Coulomb) and sticking friction", False, check_case_contacts),
         *_solver_checks(),
     ]
 
