@@ -13,10 +13,16 @@ no heat transfer, a wrong spec value, half the friction). For each one this scri
    of the suite that should catch it;
 3. restores the file.
 
-A mutation is *caught* when pytest reports failed tests (exit status 1). A build
-failure or a pytest error (exit status >= 2) is *broken*, not caught. The script
-exits 0 only when every mutation is caught, and writes a table (Markdown) and
-``mutation-check.json`` into the scratch folder.
+A mutation is *caught* only when a named test failed on an assertion; the table
+gives the test and the assertion's message (tests/mutation_outcome.py reads pytest's
+junit report). A fixture error, a timeout, a crash (any other exception, or pytest
+ending without a complete report) is reported as such and is not a catch; a build
+failure is *broken*. Tests marked ``wall_time`` (they judge a measured wall time)
+are deselected from every run, so that no catch rests on how busy the machine was.
+The script exits 0 only when every mutation is caught, and writes a table
+(Markdown) and ``mutation-check.json`` into the scratch folder; a full run (no
+``--only``) also writes the table, with the commit and date, to
+tests/MUTATION_CHECK.md in this checkout, to be committed.
 
 The scratch copy runs with this checkout's ``.venv`` Python and ``PYTHONPATH`` set
 to the copy, so the copy's own ``harness``/``postproc``/``report`` packages and its
@@ -28,6 +34,7 @@ Usage:  .venv/bin/python tests/mutation_check.py [--only NAME ...] [--scratch DI
 from __future__ import annotations
 
 import argparse
+import datetime
 import json
 import os
 import shutil
@@ -38,7 +45,12 @@ import time
 from dataclasses import dataclass, field
 from pathlib import Path
 
+from mutation_outcome import MutationOutcome, classify
+
 REPO_ROOT = Path(__file__).resolve().parent.parent
+RECORD = REPO_ROOT / "tests" / "MUTATION_CHECK.md"
+# Tests that judge a measured wall time: never the ones that catch a mutation.
+DESELECT = ("-m", "not wall_time")
 
 
 @dataclass(frozen=True)
@@ -113,7 +125,24 @@ MUTATIONS: tuple[Mutation, ...] = (
         "friction_halved",
         "tangential (Coulomb) friction coefficient halved in the one writer of the LIGGGHTS contact lines",
         (Edit("harness/spec/contact_lines.py", "{_matrix(friction)}", "{_matrix(0.5 * friction)}"),),
-        ("tests/test_verification.py", "-k", "oblique"),
+        ("tests/test_verification.py", "-k", "oblique or case_contacts"),
+        rebuild=False,
+    ),
+    Mutation(
+        "sticking_damping_x0.05",
+        "tangential dashpot gamma_t 20 times too weak: sliding friction unchanged, the slip of a sticking contact no longer stopped",
+        (Edit("harness/spec/contact_lines.py", "    return TANGENTIAL_MASS_FRACTION / dem_timestep",
+              "    return 0.05 * TANGENTIAL_MASS_FRACTION / dem_timestep"),),
+        ("tests/test_verification.py", "-k", "case_contacts"),
+        rebuild=False,
+    ),
+    Mutation(
+        "damping_of_the_reference_pair",
+        "every pair's normal damping eta_n from the reference pair's m_eff (wrong for Goldschmidt's large type)",
+        (Edit("harness/spec/particle_physics.py",
+              "eta[i, j] = normal_damping(m_eff, k_n, float(restitution[i, j]))",
+              "eta[i, j] = normal_damping(reduced_mass(masses[0], masses[0]), k_n, float(restitution[i, j]))"),),
+        ("tests/test_verification.py", "-k", "case_contacts"),
         rebuild=False,
     ),
 )
@@ -165,9 +194,38 @@ def _apply(copy: Path, edit: Edit) -> str:
     return text
 
 
-def _pytest(copy: Path, env: dict[str, str], args: tuple[str, ...], log: Path) -> int:
-    cmd = [sys.executable, "-m", "pytest", "-x", "-q", "-p", "no:cacheprovider", *args]
-    return _run(cmd, copy, env, log)
+def pytest_command(args: tuple[str, ...], junit: Path) -> list[str]:
+    """The pytest call of one mutation (or of its baseline): stop at the first
+    failure, a junit report to classify it, wall-time tests deselected."""
+    return [sys.executable, "-m", "pytest", "-x", "-q", "-p", "no:cacheprovider", *DESELECT,
+            f"--junitxml={junit}", *args]
+
+
+def _pytest(copy: Path, env: dict[str, str], args: tuple[str, ...], log: Path) -> MutationOutcome:
+    junit = log.with_suffix(".junit.xml")
+    junit.unlink(missing_ok=True)
+    status = _run(pytest_command(args, junit), copy, env, log)
+    return classify(status, junit.read_text() if junit.is_file() else None)
+
+
+def _commit() -> str:
+    head = subprocess.run(["git", "rev-parse", "HEAD"], cwd=REPO_ROOT, capture_output=True, text=True,
+                          check=True).stdout.strip()
+    dirty = subprocess.run(["git", "status", "--porcelain", "--untracked-files=no"], cwd=REPO_ROOT,
+                           capture_output=True, text=True, check=True).stdout.strip()
+    return head + (" (with uncommitted changes)" if dirty else "")
+
+
+def markdown_table(rows: list[dict[str, object]]) -> list[str]:
+    """One row per mutation: its verdict and the caught assertion (or why not)."""
+    def cell(text: object) -> str:
+        return str(text).replace("|", "\\|").replace("\n", " ")
+
+    table = ["| mutation | what | tests run | verdict | assertion message (or why not caught) | s |",
+             "|---|---|---|---|---|---|"]
+    table += [f"| {r['mutation']} | {cell(r['what'])} | `{cell(r['tests'])}` | {r['verdict']} | {cell(r['detail'])} "
+              f"| {r['seconds']} |" for r in rows]
+    return table
 
 
 def main(argv: list[str] | None = None) -> int:
@@ -200,9 +258,10 @@ def main(argv: list[str] | None = None) -> int:
     selection: list[str] = []
     for m in mutations:
         print(f"  baseline: {' '.join(m.tests)}", flush=True)
-        if _pytest(copy, env, m.tests, log) != 0:
-            print(f"mutation-check: the unmutated copy fails {' '.join(m.tests)}: fix the suite first",
-                  file=sys.stderr)
+        baseline = _pytest(copy, env, m.tests, scratch / f"{m.name}.baseline.log")
+        if baseline.verdict != "NOT CAUGHT":
+            print(f"mutation-check: the unmutated copy fails {' '.join(m.tests)} ({baseline.verdict}: "
+                  f"{baseline.detail}): fix the suite first", file=sys.stderr)
             return 2
         selection.append(" ".join(m.tests))
 
@@ -211,31 +270,35 @@ def main(argv: list[str] | None = None) -> int:
         start = time.monotonic()
         originals = [(e, _apply(copy, e)) for e in m.edits]
         if m.rebuild and _run(["coupling/Allwmake"], copy, env, log) != 0:
-            outcome, status = "broken (does not build)", None
+            verdict, detail = "broken", "does not build (see the log)"
         else:
             test_log = scratch / f"{m.name}.pytest.log"
             test_log.unlink(missing_ok=True)
-            status = _pytest(copy, env, m.tests, test_log)
-            failed = [line.split(" - ")[0].removeprefix("FAILED ").strip()
-                      for line in test_log.read_text().splitlines() if line.startswith("FAILED ")]
-            outcome = {0: "NOT CAUGHT", 1: "caught by " + ", ".join(failed)}.get(
-                status, f"broken (pytest status {status})")
+            outcome = _pytest(copy, env, m.tests, test_log)
+            verdict, detail = outcome.verdict, outcome.detail
             with log.open("a") as out:
                 out.write(test_log.read_text())
         for e, text in reversed(originals):
             (copy / e.path).write_text(text)
-        rows.append({"mutation": m.name, "what": m.what, "tests": " ".join(m.tests), "outcome": outcome,
-                     "pytest_status": status, "seconds": round(time.monotonic() - start, 1)})
-        print(f"  {m.name}: {outcome} ({rows[-1]['seconds']} s)", flush=True)
+        rows.append({"mutation": m.name, "what": m.what, "tests": " ".join(m.tests), "verdict": verdict,
+                     "detail": detail, "seconds": round(time.monotonic() - start, 1)})
+        print(f"  {m.name}: {verdict}: {detail} ({rows[-1]['seconds']} s)", flush=True)
     if any(m.rebuild for m in mutations):
         _run(["coupling/Allwmake"], copy, env, log)  # leave the copy as it was
 
-    table = ["| mutation | what | tests run | outcome | s |", "|---|---|---|---|---|"]
-    table += [f"| {r['mutation']} | {r['what']} | `{r['tests']}` | {r['outcome']} | {r['seconds']} |" for r in rows]
+    table = markdown_table(rows)
     (scratch / "mutation-check.md").write_text("\n".join(table) + "\n")
     (scratch / "mutation-check.json").write_text(json.dumps(rows, indent=2) + "\n")
     print("\n".join(table))
-    all_caught = all(str(r["outcome"]).startswith("caught") for r in rows)
+    all_caught = all(r["verdict"] == "caught" for r in rows)
+    if not args.only:
+        # the record of the last full run (commit it): table, commit, date
+        RECORD.write_text(
+            "# Last full mutation check (`make mutation-check`)\n\n"
+            f"- commit: {_commit()}\n- date (UTC): {datetime.datetime.now(datetime.timezone.utc):%Y-%m-%d %H:%M}\n"
+            f"- result: {'every mutation caught' if all_caught else 'NOT every mutation caught'}\n\n"
+            + "\n".join(table) + "\n")
+        print(f"mutation-check: wrote {RECORD}")
     if not args.keep and all_caught and args.scratch is None:
         shutil.rmtree(scratch, ignore_errors=True)
     print(f"mutation-check: {'every mutation caught' if all_caught else 'NOT every mutation caught'}")

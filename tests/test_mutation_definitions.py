@@ -38,6 +38,10 @@ def test_mutation_text_matches_the_tree(mutation) -> None:
 
 def test_mutations_cover_the_issue_list() -> None:
     """The seven defects the suite must catch (drag, gas momentum sign, pressure
-    gradient force, deposition, heat transfer, a spec value, friction)."""
-    names = {m.name for m in _mutations()}
-    assert len(names) == 7
+    gradient force, deposition, heat transfer, a spec value, friction), and the
+    contact defects of issue 21 (sticking friction, a pair's damping)."""
+    names = [m.name for m in _mutations()]
+    assert len(set(names)) == len(names)
+    assert {"drag_K_x0.9", "KslUp_sign", "no_pressure_gradient_force", "centre_cell_deposition",
+            "heat_transfer_off", "muller_restitution_0.90", "friction_halved",
+            "sticking_damping_x0.05", "damping_of_the_reference_pair"} <= set(names)

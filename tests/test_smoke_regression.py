@@ -46,12 +46,22 @@ def _compare(campaign: Path, baseline: Path) -> tuple[int, dict]:
 
 @pytest.mark.timeout(900)
 def test_unchanged_tree_matches_the_smoke_baseline(muller_smoke: Path) -> None:
-    status, comparison = _compare(muller_smoke, BASELINE)
-    failed = [f"{q['run_id']}/{q['name']}: {q['reasons']}" for q in comparison["quantities"] if q["verdict"] != "pass"]
-    slow = [p for p in comparison["performance"] if p["verdict"] == "fail"]
-    assert status == 0, f"flagged: {failed} {slow}"
+    """The physics quantities only: this is the test that catches a physics change
+    (the mutation check's restitution mutation), so it must not also depend on how
+    busy the machine was (the wall times are the next test's)."""
+    _, comparison = _compare(muller_smoke, BASELINE)
     assert comparison["quantities"], "nothing was compared"
     assert {q["run_id"] for q in comparison["quantities"]} == {"U0.6", "U0.9"}
+    failed = [f"{q['run_id']}/{q['name']}: {q['reasons']}" for q in comparison["quantities"] if q["verdict"] != "pass"]
+    assert not failed, f"flagged against the smoke baseline: {failed}"
+
+
+@pytest.mark.wall_time
+@pytest.mark.timeout(900)
+def test_wall_times_are_compared_through_the_calibration(muller_smoke: Path) -> None:
+    status, comparison = _compare(muller_smoke, BASELINE)
+    slow = [p for p in comparison["performance"] if p["verdict"] == "fail"]
+    assert status == 0, f"compare failed: {slow}"
     # Wall times only through the machine calibration: the campaign carries one,
     # and a baseline without one (as the committed one until it is remade) is
     # "not compared", never compared raw against another machine's seconds.
