@@ -39,9 +39,13 @@ def test_mutation_text_matches_the_tree(mutation) -> None:
 def test_mutations_cover_the_issue_list() -> None:
     """The seven defects the suite must catch (drag, gas momentum sign, pressure
     gradient force, deposition, heat transfer, a spec value, friction), and the
-    contact defects of issue 21 (sticking friction, a pair's damping)."""
+    defects of the paths issue 21 found unchecked (sticking friction, a pair's damping,
+    the adsorbed-mass basis, the heat of adsorption, heat transfer of moving particles,
+    the local gas density in the drag, the void-fraction floor)."""
     names = [m.name for m in _mutations()]
     assert len(set(names)) == len(names)
     assert {"drag_K_x0.9", "KslUp_sign", "no_pressure_gradient_force", "centre_cell_deposition",
             "heat_transfer_off", "muller_restitution_0.90", "friction_halved",
-            "sticking_damping_x0.05", "damping_of_the_reference_pair"} <= set(names)
+            "sticking_damping_x0.05", "damping_of_the_reference_pair", "adsorbed_mass_wet_basis",
+            "heat_of_adsorption_dropped", "heat_transfer_at_gas_speed", "drag_at_reference_density",
+            "no_void_fraction_floor"} <= set(names)

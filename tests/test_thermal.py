@@ -90,7 +90,8 @@ def test_energy_conservation(tmp_path: Path) -> None:
 @needs_solver
 def test_adsorption_kinetics_and_mass(tmp_path: Path) -> None:
     results = thermal.check_adsorption(tmp_path)
-    assert [r.name for r in results] == [thermal.KINETICS, thermal.MASS]
+    assert [r.name for r in results] == [thermal.KINETICS, thermal.MASS, thermal.MASS_BASIS,
+                                         thermal.ADSORPTION_ENERGY]
     for r in results:
         assert r.passed, f"{r.name}: {r.detail}"
 
@@ -124,3 +125,35 @@ def test_smoke_run_writes_mean_temperature(tmp_path: Path, case: str, run_id: st
         # before the CO2 feed: beads at 297 K cool in 289 K gas, no loading yet
         assert t[-1] < t[0]
         assert math.isclose(log["mean_loading"].iloc[-1], 0.0, abs_tol=1e-12)
+
+
+def _adsorption_log(q: list[float], particle_mass: list[float], feed: list[float], hp: list[float],
+                    hg: list[float]) -> pd.DataFrame:
+    return pd.DataFrame({"time": np.arange(len(q)) * 0.01, "mean_loading": q, "particle_mass": particle_mass,
+                         "gas_feed_mass": feed, "particle_enthalpy": hp, "gas_enthalpy": hg})
+
+
+def test_adsorbed_mass_is_on_the_dry_basis() -> None:
+    dry = 1e-3  # kg of adsorbent
+    # q 0 -> 0.1: dry basis gains 1e-4 kg; a wet basis (m_p (1 + q) dq) gains more
+    good = thermal.adsorbed_mass_verdict(_adsorption_log([0.0, 0.1], [dry, dry + 1e-4], [1, 1], [0, 0], [0, 0]), dry)
+    assert good.passed and good.value == pytest.approx(0.0, abs=1e-12)
+    wet = thermal.adsorbed_mass_verdict(_adsorption_log([0.0, 0.1], [dry, dry + 1.05e-4], [1, 1], [0, 0], [0, 0]), dry)
+    assert not wet.passed and wet.value == pytest.approx(0.05)
+    none = thermal.adsorbed_mass_verdict(_adsorption_log([0.0, 0.0], [dry, dry], [1, 1], [0, 0], [0, 0]), dry)
+    assert not none.passed and "no loading" in none.detail
+
+
+def test_adsorption_energy_balance_counts_the_heat_of_adsorption() -> None:
+    dh = -6.82e5  # J/kg, exothermic
+    adsorbed = np.array([0.0, 1e-6, 2e-6])
+    feed = list(1e-3 - adsorbed)
+    # the heat released, -dH M_ads, shared between beads and gas: conserved
+    released = -dh * adsorbed
+    ok = thermal.adsorption_energy_verdict(_adsorption_log([0, 0.1, 0.2], [0, 0, 0], feed, list(10 + 0.7 * released),
+                                                           list(5 + 0.3 * released)), dh)
+    assert ok.passed and ok.value == pytest.approx(0.0, abs=1e-12)
+    # a solver that drops the heat of adsorption: H_p + H_g flat, off by all of it
+    dropped = thermal.adsorption_energy_verdict(_adsorption_log([0, 0.1, 0.2], [0, 0, 0], feed, [10, 10, 10],
+                                                                [5, 5, 5]), dh)
+    assert not dropped.passed and dropped.value == pytest.approx(1.0)

@@ -133,3 +133,24 @@ def test_verification_run_folders_are_readable(module: str, tmp_path: Path) -> N
     assert int(n) == len(case.positions)
     if case.frozen:
         assert float(ymax) == pytest.approx(float(np.max(case.positions[:, 1])), rel=1e-9)  # particles.data has 10 digits
+
+
+def test_heating_reference_follows_gunn_at_the_slip() -> None:
+    """The falling bead's heating rate h pi d^2 / (m c_p), h = Nu k / d, from Gunn at
+    Re = eps rho w d / mu: hand evaluation at eps 1, where Nu = 2 (1 + 0.7 Re^0.2
+    Pr^1/3) + 0.13 Re^0.7 Pr^1/3."""
+    import math
+
+    from harness.verification import settling
+
+    s = settling.ideal_gas_setup()
+    w, rho, mu = 0.2, 0.38, 1.8e-5
+    re = rho * w * settling.DIAMETER / mu
+    pr3 = (s.cp_gas * mu / s.kappa) ** (1 / 3)
+    nu = 2 * (1 + 0.7 * re**0.2 * pr3) + 0.13 * re**0.7 * pr3
+    mass = settling.DENSITY * math.pi / 6 * settling.DIAMETER**3
+    rate = nu * s.kappa / settling.DIAMETER * math.pi * settling.DIAMETER**2 / (mass * s.cp_particle)
+    got, got_nu = settling.heating_rate_reference(w, 1.0, rho, mu)
+    assert got_nu == pytest.approx(nu, rel=1e-12) and got == pytest.approx(rate, rel=1e-12)
+    # a bead at rest is heated more slowly (Nu 2 at Re 0)
+    assert settling.heating_rate_reference(0.0, 1.0, rho, mu)[1] == pytest.approx(2.0)

@@ -25,18 +25,24 @@ class Check:
 
 def _solver_checks() -> list[Check]:
     # Imported lazily so that DEM-only checks work while the solver modules grow.
-    from harness.verification import conservation, decomposition, fluidized_bed, packed_bed, settling, thermal
+    from harness.verification import (conservation, decomposition, fluidized_bed, packed_bed, settling, thermal,
+                                      void_fraction_floor)
 
     return [
         Check("settling", "single particle terminal velocity vs Gidaspow (Wen-Yu) balance", True, settling.check_settling),
         Check("packed_bed", "frozen random bed: pressure gradient vs Ergun at 3 velocities", True, packed_bed.check_packed_bed),
         Check("fluidized_bed", "fluidized bed: mean pressure drop vs (weight - buoyancy)/area", True, fluidized_bed.check_fluidized_bed),
         Check("conservation", "volume deposition and momentum exchange from conservation.csv", True, conservation.check_conservation),
+        Check("void_fraction_floor", "overfilled frozen cell: gas continuity with eps_gas = max(eps, 0.36)", True,
+              void_fraction_floor.check_void_fraction_floor),
         Check("decomposition", "1 vs 2 MPI ranks: particle count, mean bed height", True, decomposition.check_decomposition),
         # Ideal-gas solver (cfdDemRhoFoam): issue "Thermal and reacting coupling".
         Check("thermal_lumped_cooling", "hot particles in plug flow vs Gunn exponential", True, thermal.check_lumped_cooling),
         Check("thermal_energy", "closed adiabatic box: particle + gas enthalpy", True, thermal.check_energy_conservation),
-        Check("adsorption", "q(t) vs solve_ivp; CO2 gas/particle mass balance", True, thermal.check_adsorption),
+        Check("adsorption", "q(t) vs solve_ivp; CO2 gas/particle mass balance; dry-mass basis; energy with the "
+              "heat of adsorption", True, thermal.check_adsorption),
+        Check("settling_ideal_gas", "cfdDemRhoFoam, N2 at 900 K: terminal slip at the ideal-gas density; heating "
+              "of the falling bead vs Gunn at its slip", True, settling.check_settling_ideal_gas),
     ]
 
 

@@ -41,11 +41,15 @@ LUMPED = "thermal_lumped_cooling"
 ENERGY = "thermal_energy_conservation"
 KINETICS = "adsorption_kinetics"
 MASS = "adsorption_mass_balance"
+MASS_BASIS = "adsorption_dry_mass_basis"
+ADSORPTION_ENERGY = "adsorption_energy_balance"
 LUMPED_TOL = 0.01
 ENERGY_TOL = 1e-6
 MIN_EXCHANGED = 0.05  # of the particles' initial enthalpy excess over the gas
 KINETICS_TOL = 0.01
 MASS_TOL = 1e-8
+MASS_BASIS_TOL = 1e-6  # relative; the sums differ by rounding only
+ADSORPTION_ENERGY_TOL = 0.01  # of the heat of adsorption released
 
 
 # --- closures (pure functions, coupling/README.md "Thermal and reacting coupling") ---
@@ -356,6 +360,46 @@ def check_adsorption(workdir: Path) -> list[CheckResult]:
         err = abs(gas_lost - gained) / gained
         results.append(compare(MASS, err, 0.0, MASS_TOL, "-", tolerance_kind="absolute",
                                detail=f"closed box: gas CO2 lost {gas_lost:.6g} kg, particles gained {gained:.6g} kg"))
+        results.append(adsorbed_mass_verdict(log, len(case.positions) * ZEOLITE.mass))
+        results.append(adsorption_energy_verdict(log, FAST_LAW.heat_of_adsorption))
     except (SolverFailed, SolverMissing) as err_:
-        results.append(not_run(MASS, 0.0, MASS_TOL, "-", str(err_), "absolute"))
+        results += [not_run(MASS, 0.0, MASS_TOL, "-", str(err_), "absolute"),
+                    not_run(MASS_BASIS, 0.0, MASS_BASIS_TOL, "-", str(err_), "absolute"),
+                    not_run(ADSORPTION_ENERGY, 0.0, ADSORPTION_ENERGY_TOL, "-", str(err_), "absolute")]
     return results
+
+
+def adsorbed_mass_verdict(log: pd.DataFrame, dry_mass: float) -> CheckResult:
+    """The loading q is kg CO2 per kg of dry adsorbent (report eq. 7), so beads of dry
+    mass m_s that go from mean loading q(0) to q(t) gain m_s (q(t) - q(0)) whatever
+    their loading: the particles' mass gain against the dry mass of the check's beads
+    (rho_s V from its own particle type, not the solver's masses) times the change of
+    the solver's mean loading. A wet basis (m_p instead of m_p/(1+q)) gains more."""
+    gained = float(log["particle_mass"].iloc[-1] - log["particle_mass"].iloc[0])
+    dq = float(log["mean_loading"].iloc[-1] - log["mean_loading"].iloc[0])
+    expected = dry_mass * dq
+    result = compare(MASS_BASIS, gained / expected - 1.0 if expected > 0 else math.nan, 0.0, MASS_BASIS_TOL, "-",
+                     tolerance_kind="absolute",
+                     detail=f"closed box: particles gained {gained:.6g} kg vs dry mass {dry_mass:.6g} kg x mean "
+                            f"loading change {dq:.5g} = {expected:.6g} kg")
+    if not dq > 0.01:
+        result = result.model_copy(update={"passed": False,
+                                           "detail": f"no loading: q changed by {dq:.3g} only; " + result.detail})
+    return result
+
+
+def adsorption_energy_verdict(log: pd.DataFrame, heat_of_adsorption: float) -> CheckResult:
+    """Closed adiabatic box with adsorption: the adsorbed CO2 leaves the gas with the gas's
+    enthalpy h_g and enters the bead with h_g - dH_ads (dH_ads < 0, exothermic), so
+    H_p + H_g + dH_ads (M_ads(t) - M_ads(0)) is conserved (first law; M_ads from the
+    gas's CO2 inventory, dH_ads the input of the check, report eq. 10). Its drift is
+    measured against the heat released, -dH_ads M_ads: a solver that drops or doubles
+    the heat of adsorption misses by 100 %."""
+    adsorbed = (log["gas_feed_mass"].iloc[0] - log["gas_feed_mass"]).to_numpy()
+    total = (log["particle_enthalpy"] + log["gas_enthalpy"]).to_numpy() + heat_of_adsorption * adsorbed
+    released = -heat_of_adsorption * float(adsorbed[-1])
+    drift = float(np.max(np.abs(total - total[0]))) / released if released > 0 else math.nan
+    return compare(ADSORPTION_ENERGY, drift, 0.0, ADSORPTION_ENERGY_TOL, "-", tolerance_kind="absolute",
+                   detail=f"max over {len(log)} steps of |H_p + H_g + dH_ads M_ads - (same at t=0)| / heat released "
+                          f"{released:.4g} J (dH_ads {heat_of_adsorption:g} J/kg, M_ads {adsorbed[-1]:.4g} kg from the "
+                          f"gas CO2 inventory); H_p + H_g rose by {float(total[-1] - total[0] + released):.4g} J")
