@@ -222,6 +222,30 @@ def test_measured_bed_state_prices_the_pairs_and_the_gas_step() -> None:
     assert slow == gas_steps(r.end_time, min(r.max_delta_t, 32 * r.contact.dem_timestep), dt)
 
 
+def test_a_shallower_beds_velocity_factor_is_scaled_to_the_deeper_bed() -> None:
+    """Issue 20: the full Patil bed (57,876 particles) stepped at a velocity factor of 5.74,
+    its 3,276-particle nightly bed at 2.04; a bed state of another bed is carried over
+    with the bubble-speed depth exponent 0.4 (Darton et al. 1977), not used as it is."""
+    from harness.cost.model import BUBBLE_SPEED_DEPTH_EXPONENT, scaled_velocity_factor
+    from harness.spec.derived import estimated_cfd_steps
+    from harness.run_folder.generate import tier_runs
+
+    assert BUBBLE_SPEED_DEPTH_EXPONENT == 0.4
+    assert scaled_velocity_factor(2.04, 3276, 3276) == 2.04  # the same bed: as measured
+    assert scaled_velocity_factor(2.04, None, 57876) == 2.04  # count unknown: as measured
+    assert scaled_velocity_factor(2.04, 3276, 57876) == pytest.approx(2.04 * (57876 / 3276) ** 0.4)
+    assert scaled_velocity_factor(2.0, 1000, 10_000) == pytest.approx(2.0 * 10 ** 0.4)
+    assert scaled_velocity_factor(2.0, 10_000, 1000) == pytest.approx(2.0 / 10 ** 0.4)  # and back
+
+    (full,) = [r for _, r in tier_runs("validation", "patil") if r.run_id == "M75_U1.20"]
+    same = _state(2.0, full.end_time, factor=2.04)
+    same = same.model_copy(update={"n_particles": full.n_particles})
+    reduced = same.model_copy(update={"n_particles": 3276})
+    steps_same, steps_reduced = estimated_cfd_steps(full, TRUE, same), estimated_cfd_steps(full, TRUE, reduced)
+    # Courant-limited through the run: steps go with the factor
+    assert steps_reduced / steps_same == pytest.approx((57876 / 3276) ** 0.4, rel=0.01)
+
+
 def test_velocity_factor_inverts_the_gas_steps() -> None:
     from harness.cost.model import velocity_factor
 

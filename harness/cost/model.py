@@ -65,6 +65,23 @@ FALLBACK_TEXT = ("no cost calibration: fallback planning figures 6e-7 core-s per
                  "coupling), 2e-6 core-s per cell-step (gas), no start-up (run `harness calibrate`)")
 
 
+# The largest gas speed grows with the bed's depth: a bed state measured on a shallower
+# bed of the same case (a reduced tier's, fewer particles over the same cross-section)
+# has a lower velocity factor than the full bed. Scaled by the bubble rise speed,
+# u_b = 0.711 sqrt(g D_b) (Davidson & Harrison 1963) with D_b ~ h^0.8 (Darton et al.
+# 1977), i.e. (N_run / N_measured)^0.4 at the same cross-section. The exponent is the
+# literature's, not fitted to a run here (README "Cost model", "Out of sample").
+BUBBLE_SPEED_DEPTH_EXPONENT = 0.4
+
+
+def scaled_velocity_factor(factor: float, n_measured: int | None, n_run: int) -> float:
+    """A bed state's velocity factor carried to a bed of n_run particles (same case and
+    cross-section); unchanged for the same bed or when the measured count is unknown."""
+    if not n_measured or n_measured == n_run:
+        return factor
+    return factor * (n_run / n_measured) ** BUBBLE_SPEED_DEPTH_EXPONENT
+
+
 # A bed state prices any longer run (its bed has developed and stays developed: a nightly
 # bed of 0.75-4.5 s prices the 22-62 s release runs) and runs down to this many times
 # shorter, not a 0.05 s smoke run whose bed has not yet moved.

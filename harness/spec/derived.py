@@ -15,7 +15,7 @@ import numpy as np
 
 from contracts.monitor_types import BOX_ROW_MONITORS
 from harness.cost.model import (FALLBACK, BedState, CostCoefficients, Work, courant_limit, gas_steps,
-                                predicted_core_s)
+                                predicted_core_s, scaled_velocity_factor)
 from harness.spec.case_spec import TIERS, CaseSpec, LatticeBed, RandomBed, SpecError, Tier, is_close
 from harness.spec.particle_physics import lattice_axis, normal_stiffness, pair_damping, particle_mass, reduced_mass, sphere_volume
 
@@ -459,8 +459,12 @@ def estimated_cfd_steps(r: ResolvedRun, c: CostCoefficients = FALLBACK, bed: Bed
     the largest gas speed: a velocity factor x the inlet's superficial speed reached by
     the end of the run, or the jet) or maxDeltaT, whichever is smaller
     (harness.cost.model.gas_steps). The factor is the bed's own when a measured bed
-    state has one, else the calibration's."""
-    factor = bed.courant_velocity_factor if bed is not None and bed.courant_velocity_factor else c.courant_velocity_factor
+    state has one (scaled to this bed's depth when it was measured on another bed:
+    harness.cost.model.scaled_velocity_factor), else the calibration's."""
+    if bed is not None and bed.courant_velocity_factor:
+        factor = scaled_velocity_factor(bed.courant_velocity_factor, bed.n_particles, r.n_particles)
+    else:
+        factor = c.courant_velocity_factor
     u = max(velocity_reached(r.inlet_schedule, r.end_time) * factor, jet_speed(r))
     dt = min(r.max_delta_t, courant_limit(MAX_COURANT, r.min_cell_size, u))
     return int(gas_steps(r.end_time, first_delta_t(r), dt))
