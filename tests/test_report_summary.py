@@ -192,7 +192,16 @@ def test_the_committed_evidence_reads(tmp_path: Path) -> None:
     assert ev["muller"].provenance.date == "2026-12-16" and len(ev["muller"].figures) == 2
     assert "void fraction: RMS difference" in ev["muller"].summary
     assert ev["patil"].cost is not None and ev["patil"].cost.rows[0].predicted["dem"] == pytest.approx(24435.6)
-    assert ev["patil"].cost.provenance.commit == "fabe2a4"
+    assert ev["patil"].cost.provenance.commit == "17f1312"  # the commit that holds the prediction (made at fabe2a4)
+    # the finished M75_U1.20 run (issue 20): a prediction with its band, no data, a closed energy balance
+    pred = ev["patil"].prediction
+    assert pred is not None and not pred.has_data and [r["run_id"] for r in pred.runs] == ["M75_U1.20"]
+    balance = pred.runs[0]["energy_balance"]
+    assert abs(balance["residual_relative"]) < 1e-5 and balance["heat_given_by_particles"] > 0
+    assert (tmp_path / "out" / pred.figures[0].file).is_file() and pred.figures[0].caption.startswith("Prediction:")
+    measured = ev["patil"].cost.rows[0].measured
+    assert measured is not None and measured["segments"] == 3 and measured["gas_steps"]["kept"] == 39155
+    assert measured["core_s"] == pytest.approx(sum(measured["core_s_by_phase"].values()), abs=3)
 
 
 def test_a_flat_profile_is_one_line() -> None:
