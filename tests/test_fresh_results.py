@@ -8,6 +8,7 @@ from __future__ import annotations
 
 import json
 import os
+import re
 import subprocess
 import sys
 from pathlib import Path
@@ -108,8 +109,10 @@ def test_compare_and_the_report_say_partial_and_made_by_commit(died_halfway: Pat
     assert report.returncode == 0, report.stderr
     html = " ".join((out / "index.html").read_text().split())
     summary = html.split('<section id="summary">')[1].split("</section>")[0]
-    assert ('id="verdict-runs">Runs: FAIL, 14 of 15 runs finished; not finished: muller/U0.9 (failed)</p>'
-            in summary)
+    # (the banner goes on with the monitor-file line when no run recorded a problem)
+    runs_banner = re.search(r'id="verdict-runs">(.*?)</p>', summary)
+    assert runs_banner and runs_banner.group(1).startswith(
+        "Runs: FAIL, 14 of 15 runs finished; not finished: muller/U0.9 (failed)"), summary[:3000]
     assert (f'id="verdict-results">Results: FAIL, stale: campaign made by commit 0123456789 (this tree is '
             f"{this_tree}); its runs were not rerun for this tree | partial: muller/U0.9: state failed, exit status "
             "137; monitors end at t = 0.5 s, before the end time 1 s (1 of 4 averaging batches)</p>") in summary
