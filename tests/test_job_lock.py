@@ -155,12 +155,16 @@ def _start_task(run_dir: Path) -> subprocess.Popen[bytes]:
                             stdout=subprocess.PIPE, stderr=subprocess.PIPE)
 
 
-def _wait_for_ranks(run_dir: Path, timeout: float = 300) -> dict[int, str]:
+def _wait_for_ranks(run_dir: Path, timeout: float = 300, task: subprocess.Popen[bytes] | None = None) -> dict[int, str]:
     deadline = time.monotonic() + timeout
     while time.monotonic() < deadline:
         names = _names(job_lock.job_processes(run_dir))
         if list(names.values()).count(RANKS) == 2:
             return names
+        if task is not None and task.poll() is not None:  # the task ended before its ranks started: say why
+            out, err = task.communicate()
+            raise AssertionError(f"the task exited {task.returncode} before 2 ranks started: "
+                                 f"{err.decode(errors='replace')[-2000:]} {out.decode(errors='replace')[-1000:]}")
         time.sleep(0.2)
     raise AssertionError(f"2 ranks never started: {names}")
 
@@ -220,7 +224,7 @@ def test_real_solver_one_job_one_owner(tmp_path: Path) -> None:
     # 1. a second task and a second `harness run` on a live folder refuse it in one line
     first = _start_task(run_dir)
     try:
-        job = _wait_for_ranks(run_dir)
+        job = _wait_for_ranks(run_dir, task=first)
         second = subprocess.run(_task(run_dir), cwd=REPO_ROOT, capture_output=True, text=True, timeout=60)
         assert second.returncode == job_lock.BUSY_EXIT, second.stderr
         line = second.stderr.strip()
@@ -243,7 +247,7 @@ def test_real_solver_one_job_one_owner(tmp_path: Path) -> None:
     # 3. SIGINT (Ctrl-C) the same
     first = _start_task(run_dir)
     try:
-        _wait_for_ranks(run_dir)
+        _wait_for_ranks(run_dir, task=first)
         os.kill(first.pid, signal.SIGINT)
         MEASURED["SIGINT"] = _seconds_until_gone(run_dir)
         first.wait(30)
@@ -254,7 +258,7 @@ def test_real_solver_one_job_one_owner(tmp_path: Path) -> None:
     # 4. SIGKILL of the task (the OOM killer, kill -9 of the harness): the job stops by itself
     first = _start_task(run_dir)
     try:
-        _wait_for_ranks(run_dir)
+        _wait_for_ranks(run_dir, task=first)
         _wait_for_a_new_write(run_dir)
         os.kill(first.pid, signal.SIGKILL)
         MEASURED["SIGKILL task, job stops by itself"] = _seconds_until_gone(run_dir)
@@ -266,7 +270,7 @@ def test_real_solver_one_job_one_owner(tmp_path: Path) -> None:
     #    `harness run` stops them before it resumes the folder, and says so
     first = _start_task(run_dir)
     try:
-        _wait_for_ranks(run_dir)
+        _wait_for_ranks(run_dir, task=first)
         _wait_for_a_new_write(run_dir)
         job = _names(job_lock.job_processes(run_dir))
         for pid in [first.pid, *(p for p, n in job.items() if n != RANKS)]:
@@ -309,7 +313,8 @@ def _check_the_whole_cost(run_dir: Path, end_time: float) -> None:
     assert [by[a]["cpu_source"] for a in (1, 2)] == ["harness", "harness"]
     for a in (3, 4):  # killed with their task: from the log
         assert by[a]["wall_source"] == "log" and by[a]["cpu_source"].startswith("log"), by[a]
-        assert by[a]["wall_s"] > 0 and by[a]["cpu_s"] > 0 and by[a]["gas_steps"] > 0, by[a]
+        # the log's ClockTime is whole seconds: a segment killed within its first second reads 0
+        assert by[a]["wall_s"] >= 0 and by[a]["cpu_s"] > 0 and by[a]["gas_steps"] > 0, by[a]
     assert by[5]["wall_source"] == "timing.json" and by[5]["cpu_source"] == "harness"
     total = sum(s["wall_s"] for s in ledger["segments"])
     assert ledger["wall_s"] == pytest.approx(total, abs=1e-3)
@@ -361,7 +366,7 @@ def test_real_orphaned_ranks_are_stopped_by_the_next_harness_run(tmp_path: Path)
     first = _start_task(run_dir)
     job: dict[int, str] = {}
     try:
-        _wait_for_ranks(run_dir)
+        _wait_for_ranks(run_dir, task=first)
         _wait_for_a_new_write(run_dir)
         resume_from = latest_written_time(run_dir)
         job = _names(job_lock.job_processes(run_dir))
