@@ -126,10 +126,12 @@ def _solver_folder(campaign: Path) -> Path:
     return folder
 
 
-# The signalled attempts run a folder whose end is far away (100 writes), so that no
-# attempt can reach it before its signal on any machine; before the last resume the
-# test moves the end to two writes past the latest one, as a user shortens a run.
-END_TIME = 0.1
+# The signalled attempts run a folder whose end is far away (40,000 gas steps), so that
+# no attempt can reach it before its signal on any machine (on the quiet 2-core machine
+# this bed steps about every 10 ms: an end of 0.1 s was reached within the 1 s a SIGINT
+# takes to stop the job); before the last resume the test moves the end to two writes
+# past the latest one, as a user shortens a run.
+END_TIME = 10.0
 WRITES_AFTER_THE_LAST_KILL = 2
 RANKS = "cfdDemFoam"
 
