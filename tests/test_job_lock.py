@@ -151,9 +151,15 @@ def _task(run_dir: Path) -> list[str]:
             "--campaign", str(run_dir.parent.parent)]
 
 
+def _ignore_sigint() -> None:
+    signal.signal(signal.SIGINT, signal.SIG_IGN)
+
+
 def _start_task(run_dir: Path) -> subprocess.Popen[bytes]:
+    """The task as a runner started in the background (`&`, nohup, CI) starts it: with
+    SIGINT ignored, which it inherits; a SIGINT must stop it all the same."""
     return subprocess.Popen(_task(run_dir),
-                            cwd=REPO_ROOT, start_new_session=True,
+                            cwd=REPO_ROOT, start_new_session=True, preexec_fn=_ignore_sigint,  # noqa: PLW1509
                             stdout=subprocess.PIPE, stderr=subprocess.PIPE)
 
 

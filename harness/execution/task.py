@@ -267,6 +267,10 @@ class RunExecutor:
         self._account(finished=False)
         t0, cpu0, epoch0 = time.monotonic(), _children_cpu_s(), time.time()
         previous = {s: signal.signal(s, _raise_interrupted) for s in (signal.SIGTERM, signal.SIGHUP)}
+        # Ctrl-C / SIGINT stops the run even when the task inherited SIGINT ignored (a
+        # runner started in the background with `&`, as CI and nohup jobs are: Python
+        # then installs no KeyboardInterrupt handler, and the job would run on)
+        previous[signal.SIGINT] = signal.signal(signal.SIGINT, signal.default_int_handler)
         try:
             env = self._environment()
             ok = (self.state.prepared or self._prepare(env)) and self._solve(env)
