@@ -20,6 +20,7 @@ from dataclasses import replace
 from pathlib import Path
 
 import numpy as np
+import pandas as pd
 
 from harness.verification import references as ref
 from harness.verification.liggghts import ContactSpec, ParticleType
@@ -55,6 +56,21 @@ def build_case() -> tuple[VerificationCase, float]:
     return case, eps_cell
 
 
+def _fall_at_the_end(folder: Path, case: VerificationCase) -> tuple[pd.DataFrame, float, float]:
+    """The particle monitor, and the gas's vertical velocity and void fraction in the
+    bead's cell at END_TIME (the cell its monitored height is in)."""
+    velocity = read_monitor(folder, "particle")
+    height = read_monitor(folder, "height")
+    last_v, last_y = velocity.iloc[-1], height.iloc[-1]
+    if abs(last_v["time"] - END_TIME) > 1e-9 or abs(last_y["time"] - END_TIME) > 1e-9:
+        raise SolverFailed(f"monitors do not end at {END_TIME} s")
+    b = case.box
+    cell = block_cell_index(1, int(last_y["ymean_1"] // (b.ly / b.ny)), 1, b.nx, b.ny)
+    time_dir = folder / f"{END_TIME:g}"
+    return (velocity, float(read_internal_field(time_dir / "U")[cell, 1]),
+            float(read_internal_field(time_dir / "voidfraction")[cell]))
+
+
 def check_settling(workdir: Path) -> list[CheckResult]:
     case, eps_cell = build_case()
     w_ref_nominal = ref.terminal_velocity(eps_cell, DIAMETER, DENSITY, case.rho_gas, case.mu_gas)
@@ -63,17 +79,8 @@ def check_settling(workdir: Path) -> list[CheckResult]:
         run_case(folder, label="settling")
     except SolverMissing as err:
         return [not_run(NAME, w_ref_nominal, TOL, "m/s", str(err))]
-    velocity = read_monitor(folder, "particle")
-    height = read_monitor(folder, "height")
-    last_v, last_y = velocity.iloc[-1], height.iloc[-1]
-    if abs(last_v["time"] - END_TIME) > 1e-9 or abs(last_y["time"] - END_TIME) > 1e-9:
-        raise SolverFailed(f"monitors do not end at {END_TIME} s")
-    b = case.box
-    dx = b.ly / b.ny
-    cell = block_cell_index(1, int(last_y["ymean_1"] // dx), 1, b.nx, b.ny)
-    time_dir = folder / f"{END_TIME:g}"
-    u_gas = float(read_internal_field(time_dir / "U")[cell, 1])
-    eps_solver = float(read_internal_field(time_dir / "voidfraction")[cell])
+    velocity, u_gas, eps_solver = _fall_at_the_end(folder, case)
+    last_v = velocity.iloc[-1]
     w_ref = ref.terminal_velocity(eps_solver, DIAMETER, DENSITY, case.rho_gas, case.mu_gas)
     slip = float(u_gas - last_v["uy_0"])
     late = velocity[velocity["time"] >= AVERAGE_FROM]["uy_0"]
@@ -145,17 +152,8 @@ def check_settling_ideal_gas(workdir: Path) -> list[CheckResult]:
         run_case(folder, label="settling (ideal gas)")
     except SolverMissing as err:
         return [not_run(IDEAL_GAS, w_nominal, TOL, "m/s", str(err))]
-    velocity = read_monitor(folder, "particle")
-    height = read_monitor(folder, "height")
-    last_v, last_y = velocity.iloc[-1], height.iloc[-1]
-    if abs(last_v["time"] - END_TIME) > 1e-9 or abs(last_y["time"] - END_TIME) > 1e-9:
-        raise SolverFailed(f"monitors do not end at {END_TIME} s")
-    b = case.box
-    dx = b.ly / b.ny
-    cell = block_cell_index(1, int(last_y["ymean_1"] // dx), 1, b.nx, b.ny)
-    time_dir = folder / f"{END_TIME:g}"
-    u_gas = float(read_internal_field(time_dir / "U")[cell, 1])
-    eps_solver = float(read_internal_field(time_dir / "voidfraction")[cell])
+    velocity, u_gas, eps_solver = _fall_at_the_end(folder, case)
+    last_v = velocity.iloc[-1]
     w_ref = ref.terminal_velocity(eps_solver, DIAMETER, DENSITY, rho_ideal, case.mu_gas)
     w_reference_density = ref.terminal_velocity(eps_solver, DIAMETER, DENSITY, WRITTEN_REFERENCE_DENSITY, case.mu_gas)
     slip = float(u_gas - last_v["uy_0"])
