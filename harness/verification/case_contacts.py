@@ -45,7 +45,7 @@ from harness.run_folder.liggghts_input import liggghts_script
 from harness.spec.case_spec import case_names, cases_dir_from_env
 from harness.spec.seeding import Bed
 from harness.verification.collision import contact_interval
-from harness.verification.liggghts import run_liggghts
+from harness.verification.liggghts import GRANULAR_PREAMBLE, run_liggghts
 from harness.verification.result import CheckResult, compare
 
 RESTITUTION_TOL = 0.01  # relative, as the binary-collision check
@@ -181,13 +181,7 @@ def _script(c: GeneratedContacts, pair: Pair, v_t: float, duration: float) -> tu
     contact = "\n".join(c.lines)
     return f"""# {pair.label}: contact lines of the generated in.liggghts ({TIER} tier), v_n {vn:g} m/s, v_t {v_t:g} m/s
 # written by harness.verification.case_contacts
-atom_style granular
-atom_modify map array
-boundary f f f
-newton off
-communicate single vel yes
-units si
-region domain block {region} units box
+{GRANULAR_PREAMBLE}region domain block {region} units box
 create_box {c.n_types + 1} domain
 neighbor {0.2 * d_max:.10g} bin
 neigh_modify delay 0

@@ -28,7 +28,8 @@ import numpy as np
 from harness.spec.case_spec import cases_dir_from_env, spec_path
 from harness.spec.loader import load_spec
 from harness.verification import references as ref
-from harness.verification.liggghts import ContactSpec, ParticleType, material_block, run_liggghts, wall_fix
+from harness.verification.liggghts import (GRANULAR_PREAMBLE, ContactSpec, ParticleType, material_block, run_liggghts,
+                                          wall_fix)
 from harness.verification.result import CheckResult, compare
 
 RESTITUTION_TOL = 0.01
@@ -133,13 +134,7 @@ def _script(case: CollisionCase, impact: Impact) -> str:
     kind = "particle-wall" if impact.wall else "particle-particle"
     return f"""# Binary collision check ({case.label}, {kind}, v_n {vn:g} m/s, v_t {vt:g} m/s):
 # written by harness.verification.collision
-atom_style granular
-atom_modify map array
-boundary f f f
-newton off
-communicate single vel yes
-units si
-region domain block {lo:.10g} {4.0 * d:.10g} {-box:.10g} {box:.10g} {-4.0 * d:.10g} {4.0 * d:.10g} units box
+{GRANULAR_PREAMBLE}region domain block {lo:.10g} {4.0 * d:.10g} {-box:.10g} {box:.10g} {-4.0 * d:.10g} {4.0 * d:.10g} units box
 create_box 2 domain
 neighbor {0.2 * d:.10g} bin
 neigh_modify delay 0

@@ -54,6 +54,18 @@ class ContactSpec:
         )
 
 
+# The opening of the binary-contact scripts (collision.py, case_contacts.py): granular
+# atoms in a closed box, SI units (granular pair styles need newton off and ghost velocities).
+GRANULAR_PREAMBLE = """\
+atom_style granular
+atom_modify map array
+boundary f f f
+newton off
+communicate single vel yes
+units si
+"""
+
+
 def wall_fix(fix_id: str, wall_type: int, primitive: str) -> str:
     """A granular wall plane (harness.spec.contact_lines.wall_fix)."""
     return contact_lines.wall_fix(fix_id, wall_type, primitive)
