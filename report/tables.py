@@ -522,6 +522,10 @@ def power_table(comparison: dict[str, Any]) -> Table | None:
     rows = comparison.get("headline_mdd")
     if rows is None:
         return None
+    # a table of "none (smoke tier: compared by tolerance, no test)" rows says nothing the
+    # method sentence does not (2 PDF pages of the real smoke report): left out
+    if not any(h.get("mdd") is not None or h.get("verdict") in ("refused", "fail") for h in rows):
+        return None
     table = Table(["case", "run", "headline quantity", "MDD (80 % power, median)", "range over points",
                    "points tested", "verdict"],
                   caption="Minimum detectable difference of the headline quantities: a change smaller "

@@ -265,6 +265,14 @@ def test_report_shows_the_mdd_beside_the_verdict(tmp_path: Path) -> None:
     assert any("refused" in n for n in regression_notes(comparison))
     old = {k: v for k, v in comparison.items() if k not in ("statistical_test", "headline_mdd", "notes")}
     assert power_table(old) is None and "CI no longer overlaps" in regression_method_text(old)
+    # nothing tested (the smoke tier compares by tolerance): no table of "none" rows
+    untested = {**comparison, "headline_mdd": [{**h, "mdd": None, "verdict": "none", "n_tested": 0,
+                                                "why_none": "smoke tier: compared by tolerance, no test"}
+                                               for h in comparison["headline_mdd"]]}
+    assert power_table(untested) is None
+    refused_only = {**untested, "headline_mdd": [*untested["headline_mdd"][:-1],
+                                                 {**untested["headline_mdd"][-1], "verdict": "refused"}]}
+    assert power_table(refused_only) is not None  # a refusal is news
     templates = REPO_ROOT / "report" / "templates"
     for name in ("report.html.j2", "report.tex.j2"):
         source = (templates / name).read_text()
