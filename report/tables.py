@@ -222,6 +222,9 @@ def _flatten(prefix: str, value: Any, out: list[tuple[str, str]]) -> None:
         else:
             for i, sub in enumerate(value):
                 label = sub.get("name") or sub.get("id") if isinstance(sub, dict) else None
+                if isinstance(label, str) and isinstance(sub, dict):
+                    # the label is the entry's name: not repeated as its first key
+                    sub = {k: v for k, v in sub.items() if not (k in ("name", "id") and v == label)}
                 _flatten(f"{prefix}[{label if isinstance(label, str) else i}]", sub, out)
     else:
         out.append((prefix, _short(value) if not isinstance(value, (int, float, bool)) else fmt(value, 6)))
@@ -261,6 +264,8 @@ def _short_warnings(warnings: list[str]) -> list[str]:
     counts: dict[str, int] = {}
     for w in warnings:
         key = re.sub(r"\s*\([^)]*\)", "", str(w).split(":")[0]).strip()
+        # the kind of warning, not its figures: "only 3 batches" and "only 1 batches" are one kind
+        key = re.sub(r"\d+(\.\d+)?", "N", re.sub(r"\[[^\]]*\]", "[…]", key))
         counts[key] = counts.get(key, 0) + 1
     return [k if n == 1 else f"{k} (×{n})" for k, n in counts.items()]
 
@@ -313,32 +318,37 @@ def verification_table(checks: list[dict[str, Any]]) -> Table:
     return table
 
 
+# The solver's phases in timing.json (contracts/RUN_FOLDER.md), in the order a reader
+# compares them: the split says where the run's time went, not every key of the file.
+TIMING_PHASES: tuple[tuple[str, str], ...] = (("dem_s", "DEM"), ("gas_s", "gas"), ("coupling_s", "coupling"), ("io_s", "I/O"))
+
+
 def _timing_split(timing: dict[str, Any] | None) -> str:
+    """'DEM 2.4 s, gas 4.1 s, coupling 1.5 s, I/O 0.1 s; 403 gas steps (2 segments)'."""
     if not timing:
         return "no timing.json"
-    parts = []
-    for key, value in timing.items():
-        if isinstance(value, (int, float)) and not isinstance(value, bool):
-            parts.append(f"{key.removesuffix('_s')} {fmt_seconds(float(value)) if key.endswith('_s') or 'time' in key else fmt(value)}")
-        elif isinstance(value, list) and value and all(isinstance(v, (int, float)) for v in value):
-            parts.append(f"{key} {', '.join(fmt(v) for v in value)}")
-        elif isinstance(value, dict):
-            inner = [f"{k} {fmt(v)}" for k, v in value.items() if isinstance(v, (int, float))]
-            if inner:
-                parts.append(f"{key}: {', '.join(inner)}")
-    return "; ".join(parts) or "timing.json holds no numbers"
+    phases = [f"{label} {fmt_seconds(float(timing[key]))}" for key, label in TIMING_PHASES
+              if isinstance(timing.get(key), (int, float)) and not isinstance(timing.get(key), bool)]
+    steps = timing.get("n_gas_steps_kept", timing.get("n_gas_steps"))
+    segments = timing.get("segments")
+    tail = [f"{steps:,} gas steps" if isinstance(steps, int) else ""]
+    if isinstance(segments, list) and len(segments) > 1:
+        tail.append(f"({len(segments)} segments)")
+    text = ", ".join(phases)
+    rest = " ".join(t for t in tail if t)
+    return "; ".join(t for t in (text, rest) if t) or "timing.json holds no phase times"
 
 
 def performance_table(campaign: Campaign) -> Table:
     perf = {(p.get("case"), p.get("run_id")): p for p in (campaign.comparison or {}).get("performance", [])}
-    table = Table(["case", "run", "ranks", "wall time", "estimated", "baseline", "ratio", "timing split (timing.json)"])
+    table = Table(["case", "run", "ranks", "wall time", "baseline", "ratio", "where the time went (timing.json)"])
     for case in campaign.cases():
         for run in campaign.runs_of(case):
             p = perf.get((case, run.run_id), {})
             ratio = p.get("ratio")
             table.add(
                 [case, run.run_id, fmt(run.manifest.np if run.manifest else None), fmt_seconds(run.wall_time_s),
-                 fmt_seconds(run.manifest.estimated_cost_s if run.manifest else None), fmt_seconds(p.get("baseline_wall_time_s")),
+                 fmt_seconds(p.get("baseline_wall_time_s")),
                  str(p.get("verdict") or DASH) if ratio is None else f"×{ratio:.2f}", _timing_split(run.timing)],
                 str(p.get("verdict")) if p.get("verdict") in ("pass", "fail") else "",
             )
@@ -474,11 +484,19 @@ def provenance_table(campaign: Campaign) -> Table:
 
 
 def spec_hash_table(campaign: Campaign) -> Table:
-    table = Table(["case", "run", "spec file", "spec hash", "solver"])
+    """One row per case, spec file, hash and solver, naming its runs: the runs of a case
+    normally share one spec, so one hash per case (a run made from another spec stands out
+    as its own row)."""
+    table = Table(["case", "runs", "spec file", "spec hash", "solver"])
+    rows: dict[tuple[str, str, str, str], list[str]] = {}
     for case in campaign.cases():
         for run in campaign.runs_of(case):
             h = (run.manifest.spec_hash if run.manifest else None) or (run.results or {}).get("spec_hash")
-            table.add([case, run.run_id, str((run.manifest.spec_file if run.manifest else None) or DASH), fmt(h), fmt(run.manifest.solver if run.manifest else None)])
+            key = (case, str((run.manifest.spec_file if run.manifest else None) or DASH), fmt(h),
+                   fmt(run.manifest.solver if run.manifest else None))
+            rows.setdefault(key, []).append(run.run_id)
+    for (case, spec_file, spec_hash, solver), run_ids in rows.items():
+        table.add([case, ", ".join(run_ids), spec_file, spec_hash, solver])
     return table
 
 
