@@ -124,8 +124,32 @@ def test_goldschmidt_time_origin_is_the_end_of_settling(specs: dict[str, CaseSpe
     smoke = runs_of_tier(spec, "smoke")
     assert {r.time_origin for r in smoke} == {0.0}
     assert all(any("raw time" in note for note in r.reductions) for r in smoke)
-    assert {r.time_origin for r in runs_of_tier(specs["li_janssen"], "smoke")} == {4.0}
+    assert {r.time_origin for r in runs_of_tier(specs["li_janssen"], "release")} == {4.0}
     assert {r.time_origin for r in runs_of_tier(specs["muller"], "release")} == {0.0}
+
+
+def test_schedule_scale_runs_the_schedule_faster(specs: dict[str, CaseSpec]) -> None:
+    """Issue 21: the smoke tier (50 ms) runs Muller's inlet ramp 50 x and Li-Janssen's CO2
+    feed 100 x faster (reduce.schedule_scale), so their runs differ inside it; the
+    writers get the scaled feed and initial state, and the other tiers keep the spec's."""
+    from harness.run_folder.generate import _thermal_options
+
+    muller = {r.run_id: r for r in runs_of_tier(specs["muller"], "smoke")}
+    assert muller["U0.6"].inlet_schedule == [(0.0, 0.4), (pytest.approx(0.02), 0.6)]
+    assert muller["U0.9"].inlet_schedule == [(0.0, 0.4), (pytest.approx(0.02), 0.6), (pytest.approx(0.04), 0.9)]
+    assert all(any("schedule x 0.02" in n for n in r.reductions) for r in muller.values())
+    assert {r.time_origin for r in muller.values()} == {0.0}
+    for tier, scale in (("smoke", 0.01), ("nightly", 1.0), ("release", 1.0)):
+        for r in runs_of_tier(specs["li_janssen"], tier):
+            assert r.schedule_scale == scale and r.time_origin == pytest.approx(4.0 * scale)
+            thermal = _thermal_options(r)
+            assert thermal is not None and thermal.species_dictionary is not None
+            assert thermal.species_dictionary["initialStateTime"] == pytest.approx(4.0 * scale)
+            co2 = next(f for f in thermal.species_fields if f.name == "CO2")
+            assert co2.inlet_ramp is not None
+            (t_a, y_a), (t0, y0), (t1, y1) = co2.inlet_ramp
+            assert (t_a, y_a, y0) == (0.0, 0.0, 0.0) and y1 == pytest.approx(r.inlet_co2_mass_fraction)
+            assert (t0, t1) == (pytest.approx(3.75 * scale), pytest.approx(4.25 * scale))
 
 
 def test_link_jet_velocities_preserve_flux(specs: dict[str, CaseSpec]) -> None:

@@ -96,13 +96,13 @@ tiers:
     averaging: {method: curve, discard: 0 s, batch_length: 0.9 s, n_batches: 5}
     write_interval: 0.5 s
     reduce: {bed_height: 9 mm}
-  smoke:     # three lattice layers (6 mm bed), 50 ms, before the CO2 feed
+  smoke:     # three lattice layers (6 mm bed), 50 ms, the CO2 feed at 37.5-42.5 ms
     comparable_with_experiment: false
     end_time: 0.05 s
     averaging: {method: curve, discard: 0.02 s, batch_length: 0.01 s, n_batches: 3}
     sample_interval: 0.002 s
     write_interval: 0.025 s
-    reduce: {bed_height: 6 mm}
+    reduce: {bed_height: 6 mm, schedule_scale: 0.01}
 
 notes:
   - "Tangential contact: Coulomb sliding friction F_t = -mu |F_n| t (report ch. 2, history term neglected), LIGGGHTS tangential no_history with gammat = (2/7)/dt_DEM (coupling/README.md, Contacts). tangential_stiffness_ratio and tangential_damping_ratio are the report's k_t/k_n and eta_t/eta_n, kept for the record: this law does not use them and they are not written to in.liggghts."
@@ -110,7 +110,8 @@ notes:
   - "Initial bed: the report's 10508 particles (41.51 g; report about 41.5 g; experiment 40 g) on the sites of eight per 4 mm report cell (2 mm lattice, the report's x and z offsets) where the sphere lies inside the bed, up to 92 mm (40 x 46 x 6 = 11040 sites, 43.6 g), filled layer by layer from the bottom: 43 full layers of 240, then 188 spread evenly over the 44th, so the lattice reaches about 88 mm instead of 92 mm (the report does not say which sites its model left empty)."
   - "Inlet CO2 mass fractions are computed from the mole fractions with W_N2 = 0.028013 and W_CO2 = 0.04401 kg/mol (0.282, 0.5116, 0.7021)."
   - "Gas initial temperature is not stated; the inlet temperature 289.15 K is assumed. The end time is not stated; 30 s after the 4 s initial state is assumed for release."
-  - "Nightly runs 4.5 s so that the CO2 feed (3.75-4.25 s) is inside it; smoke (50 ms) ends before the feed and checks the thermal pipeline only."
+  - "Nightly runs 4.5 s so that the CO2 feed (3.75-4.25 s) is inside it."
+  - "Smoke tier: the feed schedule runs 100 x faster (reduce.schedule_scale 0.01: the CO2 ramp over 37.5-42.5 ms, the initial state, the curve's time zero, at 40 ms), so that the temperature curve has points and the three Y_CO2 differ inside the 50 ms run (on the spec's schedule the curve was empty and the runs identical, issue 21). A pipeline check of the feed and adsorption path, not its physics."
   - "Smoke tier: a 6 mm bed (3 full lattice layers, 720 particles), 50 ms, 500 Hz sampling."
   - "Nightly tier: a 9 mm bed (4 full lattice layers, 960 particles), 4.5 s (past the end of the CO2 ramp at 4.25 s), so that the whole nightly tier fits 2 hours on 2 cores."
   - "Validation tier: the release protocol itself (exact bed, 10508 particles, all three feeds, from the 4 s initial state ten 3 s batches, 34 s), because it already fits: by the cost model of harness/derived.py (C_DEM_S_PER_PARTICLE_STEP = 6e-7 core-s per particle and DEM step, not calibrated) 19.1 core-h per run, 57.4 core-h for the three runs, 3.6 h on one 16-core node at ideal scaling."

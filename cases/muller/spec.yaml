@@ -81,13 +81,13 @@ tiers:
     averaging: {discard: 0.25 s, batch_length: 0.5 s, n_batches: 5}
     write_interval: 0.25 s
     reduce: {Lz: 2.75 mm}
-  smoke:     # pipeline check only: a 2.75 mm thin slice, 50 ms
+  smoke:     # pipeline check only: a 2.75 mm thin slice, 50 ms, the ramp in 40 ms
     comparable_with_experiment: false
     end_time: 0.05 s
     averaging: {discard: 0.02 s, batch_length: 0.01 s, n_batches: 3}
     sample_interval: 0.002 s
     write_interval: 0.025 s
-    reduce: {Lz: 2.75 mm}
+    reduce: {Lz: 2.75 mm, schedule_scale: 0.02}
 
 notes:
   - "Tangential contact: Coulomb sliding friction F_t = -mu |F_n| t (report ch. 2, history term neglected), LIGGGHTS tangential no_history with gammat = (2/7)/dt_DEM (coupling/README.md, Contacts). tangential_stiffness_ratio and tangential_damping_ratio are the report's k_t/k_n and eta_t/eta_n, kept for the record: this law does not use them and they are not written to in.liggghts."
@@ -95,7 +95,8 @@ notes:
   - "Initial bed: the report's 9144 particles (experiment: 9240) on the sites of one particle per cell of its cubic 1.375 mm mesh (with its 0.5 mm offset in z) where the sphere lies inside the bed, up to 49 dx = 67.375 mm (32 x 6 x 49 = 9408 sites), filled layer by layer from the bottom: 47 full layers of 192, then 120 spread evenly over the 48th (20 in each row of 32), so the lattice reaches 47.5 dx instead of 49 dx. The report does not say which sites its model left empty (9144 is not a whole number of layers or rows); the count sets the bed weight, and the loose lattice (solids fraction 0.35) collapses in the first tenths of a second anyway."
   - "Monitor boxes follow the report's rule (2dx x 2dx, full depth, mesh-edge elevations), not the experiment's MRI voxels."
   - "k_n is computed from tau_coll = 1e-4 s and e = 0.95 with the reduced mass m/2 of a particle pair (report eq. 2): about 447 N/m against the printed 440 N/m."
-  - "Nightly and smoke tiers do not reach the U = 0.9 m/s plateau of the ramp (it starts at 2 s): they check the pipeline and regressions, not the physics."
+  - "The nightly tier does not reach the U = 0.9 m/s plateau of the ramp (it starts at 2 s): it checks the pipeline and regressions, not the physics."
+  - "Smoke tier: the inlet ramp runs 50 x faster (reduce.schedule_scale 0.02: 0.4 -> 0.6 m/s over 0-20 ms, -> 0.9 m/s at 40 ms), so that U0.6 and U0.9 differ inside the 50 ms run (on the spec's ramp both are still near 0.4 m/s and their results were identical, issue 21). A pipeline check of the ramp, not its physics."
   - "Smoke tier: the bed is a 2.75 mm thin slice (Lz 10 -> 2.75 mm, one lattice layer in depth, every site of the reduced bed: 1568 particles), 50 ms long, monitors sampled at 500 Hz so that each of the 3 batches holds samples."
   - "Nightly tier: the smoke tier's 2.75 mm thin slice (1568 particles) for 2.75 s, a twentieth of release, so that the whole nightly tier fits 2 hours on 2 cores."
   - "Validation tier: the release model (exact 44 x 176 x 10 mm bed, 32 x 128 x 8 mesh, 9144 particles, both inlet velocities, 100 Hz) with the averaging shortened in length only: 3 s start-up (1 s past the last ramp point at 2 s), then ten 0.5 s batches, 8 s. Sizing, from the cost model of harness/derived.py (C_DEM_S_PER_PARTICLE_STEP = 6e-7 core-s per particle and DEM step, the bench planning figure, not a calibration): 4.1 core-h for U0.6 and 4.2 for U0.9, 8.3 core-h for the tier, 4.1 h on this machine's 2 cores at ideal scaling, so it still fits a 10-12 h night at 40 % parallel efficiency."

@@ -206,7 +206,7 @@ def _thermal_options(r: ResolvedRun) -> ThermalOptions | None:
         species_dictionary = dict(
             names=list(sp.molar_masses), molarMasses=dict(sp.molar_masses),
             carrier=sp.carrier, feed=sp.feed, diffusivity=sp.diffusivity,
-            initialStateTime=sp.initial_state_time,
+            initialStateTime=sp.initial_state_time * r.schedule_scale,
             adsorption=dict(model=a.model, k0=a.pre_exponential, Ea=a.activation_energy, n=a.order,
                             qeCoefficient=a.equilibrium_coefficient, qeExponent=a.equilibrium_exponent,
                             heatOfAdsorption=a.heat_of_adsorption_per_mass),
@@ -231,7 +231,8 @@ def _thermal_options(r: ResolvedRun) -> ThermalOptions | None:
         ramp = None
         if sp is not None and r.inlet_co2_mass_fraction is not None:
             x = r.inlet_co2_mass_fraction if is_feed else 1.0 - r.inlet_co2_mass_fraction
-            t0, t1 = sp.feed_ramp_start, sp.feed_ramp_start + sp.feed_ramp_duration
+            t0 = sp.feed_ramp_start * r.schedule_scale
+            t1 = t0 + sp.feed_ramp_duration * r.schedule_scale
             ramp = ((0.0, initial), (t0, initial), (t1, x))
         fields.append(SpeciesField(name, initial, ramp))
     return ThermalOptions(

@@ -373,6 +373,11 @@ class Reduction(_Model):
     # different bed mass, e.g. Patil 75 g / 125 g, which an absolute height would erase)
     bed_height_scale: Annotated[float, Field(gt=0.0, le=1.0)] | None = None
     static_height: PositiveLength | None = None  # random beds
+    # Multiply every scheduled time of the run (the inlet and jet ramps; the species feed
+    # ramp and the initial-state time) by this factor: a tier far shorter than the
+    # schedule (smoke, 50 ms) then passes through it, so runs that differ only after a
+    # ramp (Muller U0.6/U0.9, Li-Janssen's CO2 feeds) differ inside the tier at all.
+    schedule_scale: Annotated[float, Field(gt=0.0, le=1.0)] | None = None
 
     @model_validator(mode="after")
     def _one_bed_height_rule(self) -> Reduction:

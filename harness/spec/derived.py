@@ -156,6 +156,9 @@ class ResolvedRun:
     estimated_cost_s: float
     reductions: list[str]
     time_origin: float  # simulated time of the reported t = 0 (run.json time_origin)
+    # the tier's reduce.schedule_scale (1: the spec's schedule): the species feed's
+    # times are scaled by the writers (harness/run_folder/generate.py)
+    schedule_scale: float = 1.0
     # (run id, condition id) of the case's run whose measured bed state prices this one:
     # None, its own; a study variant (harness/study/plan.py), its base run's
     priced_as_run: tuple[str, str] | None = None
@@ -267,12 +270,13 @@ def cell_box_problem(boxes: list[tuple[tuple[float, float, float], tuple[float, 
     return None
 
 
-def time_origin(spec: CaseSpec, end_time: float) -> float:
+def time_origin(spec: CaseSpec, end_time: float, schedule_scale: float = 1.0) -> float:
     """Simulated time of the reported t = 0: Li-Janssen's initial state (report ch. 7,
-    t = 4 s), Goldschmidt's end of settling (ch. 5, "the first 2 s ... disregarded");
-    a run that ends before the settling ends keeps the raw time (origin 0)."""
+    t = 4 s, times the tier's schedule_scale), Goldschmidt's end of settling (ch. 5, "the
+    first 2 s ... disregarded"); a run that ends before the settling ends keeps the raw
+    time (origin 0)."""
     if spec.gas.species is not None:
-        return spec.gas.species.initial_state_time
+        return spec.gas.species.initial_state_time * schedule_scale
     bed = spec.initial_bed
     if isinstance(bed, RandomBed) and bed.settling_time < end_time:
         return bed.settling_time
@@ -327,6 +331,10 @@ def resolve_run(spec: CaseSpec, tier_name: str, run_index: int, seed_index: int 
         blocked = (jet_box[1] - jet_box[0]) * (jet_box[3] - jet_box[2]) if jet_box else 0.0
         u_in = active_area_velocity(cond.U_bg, g.Lx, g.Lz, blocked)
     inlet_schedule = _schedule(list(inlet.ramp), u_in, "inlet.ramp")
+    scale = red.schedule_scale if red is not None and red.schedule_scale is not None else 1.0
+    if scale != 1.0:
+        inlet_schedule = [(t * scale, u) for t, u in inlet_schedule]
+        notes.append(f"schedule x {scale:g}: the inlet ramp and species feed times scaled")
     jet_schedule = None
     conditions: dict[str, float] = {k: v for k, v in cond.model_dump().items() if v is not None}
     if inlet.jet is not None:
@@ -430,7 +438,7 @@ def resolve_run(spec: CaseSpec, tier_name: str, run_index: int, seed_index: int 
         type_counts=type_counts, bed=bed, bed_height=bed_height, seed=seed, monitors=monitors,
         tier_spec=tier, end_time=tier.end_time, max_delta_t=max_dt, contact=contact,
         inlet_co2_mass_fraction=co2, estimated_cost_s=0.0, reductions=notes,
-        time_origin=time_origin(spec, tier.end_time),
+        time_origin=time_origin(spec, tier.end_time, scale), schedule_scale=scale,
     )
     return with_cost(resolved)
 
