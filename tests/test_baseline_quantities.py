@@ -31,20 +31,10 @@ from harness.toolchain_env import REPO_ROOT
 BASELINES = sorted((REPO_ROOT / "cases" / "baselines").glob("*/results.json"))
 
 KNOWN: dict[str, str] = {
-    # Li-Janssen's time origin is 4 s (report ch. 7) and the smoke run ends at 50 ms.
-    "smoke: empty curve li_janssen/Y0.2 mean_particle_temperature": "time origin 4 s, run 50 ms",
-    "smoke: empty curve li_janssen/Y0.4 mean_particle_temperature": "time origin 4 s, run 50 ms",
-    "smoke: empty curve li_janssen/Y0.6 mean_particle_temperature": "time origin 4 s, run 50 ms",
-    # The three Y_CO2 differ only after the CO2 feed (3.75-4.25 s): identical at 50 ms.
-    "smoke: identical runs li_janssen/Y0.2 li_janssen/Y0.4": "CO2 feed starts at 3.75 s",
-    "smoke: identical runs li_janssen/Y0.2 li_janssen/Y0.6": "CO2 feed starts at 3.75 s",
-    "smoke: identical runs li_janssen/Y0.4 li_janssen/Y0.6": "CO2 feed starts at 3.75 s",
-    # Both still on the 0.4 -> 0.6 m/s ramp (1 s) at 50 ms.
-    "smoke: identical runs muller/U0.6 muller/U0.9": "both on the inlet ramp at 50 ms",
-    # smoke values -0.011 .. 0.0004 (spread 0.011) against 0.03 absolute.
-    "smoke: tolerance above range segregation_index": "0.03 against a spread of 0.011",
-    # smoke void fractions 0.809 .. 0.818 (spread 0.0093) against 0.01 absolute.
-    "smoke: tolerance above range void_fraction": "0.01 against a spread of 0.0093",
+    # (empty: the smoke baseline of 98916db breaks none; issue 21 fixed the nine of 02fd801:
+    # Li-Janssen's empty curves and identical runs, Muller's identical runs, by
+    # reduce.schedule_scale; the void-fraction and segregation tolerances, lowered to
+    # 0.005 and 0.002 below the smoke spreads 0.0102 and 0.0113)
 }
 
 
@@ -115,5 +105,5 @@ def test_each_kind_of_violation_is_detected() -> None:
         "nightly: empty curve c/a T"]
     assert violations({"runs": [run("a", [300.0, 301.0], 0.1), run("b", [300.0, 301.0], 0.1)]}, "nightly") == [
         "nightly: identical runs c/a c/b"]
-    assert violations({"runs": [run("a", [300.0, 301.0], 0.10), run("b", [300.0, 302.0], 0.11)]}, "smoke") == [
+    assert violations({"runs": [run("a", [300.0, 301.0], 0.100), run("b", [300.0, 302.0], 0.101)]}, "smoke") == [
         "smoke: tolerance above range segregation_index"]

@@ -206,14 +206,14 @@ def _profile(mean: list[float], ci: list[float] | None) -> dict[str, Any]:
 
 def test_deterministic_smoke_tolerance_catches_shift_inside_wide_ci() -> None:
     # Smoke tier: CIs from 3-4 batches are wide; a shift of 0.03 in void fraction
-    # overlaps them but exceeds the documented 0.01 tolerance.
+    # overlaps them but exceeds the documented 0.005 tolerance.
     base = _profile([0.50, 0.60], [0.1, 0.1])
     moved = _profile([0.53, 0.60], [0.1, 0.1])
     assert compare_quantity(moved, base, deterministic_tier=True)["verdict"] == "fail"
     assert compare_quantity(moved, base, deterministic_tier=False)["verdict"] == "pass"
-    within = _profile([0.505, 0.60], [0.1, 0.1])
+    within = _profile([0.503, 0.60], [0.1, 0.1])
     assert compare_quantity(within, base, deterministic_tier=True)["verdict"] == "pass"
-    assert tolerance_for("void_fraction").allowed(0.5) == pytest.approx(0.01)
+    assert tolerance_for("void_fraction").allowed(0.5) == pytest.approx(0.005)
 
 
 def test_both_sides_empty_point_is_not_a_regression() -> None:

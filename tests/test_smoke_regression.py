@@ -79,7 +79,7 @@ def test_edited_baseline_quantity_is_flagged(muller_smoke: Path, tmp_path: Path)
     edited = next(q for q in run["quantities"] if q["quantity"] == "void_fraction")
     means = edited["mean"]
     i = next(k for k, v in enumerate(means) if v is not None)
-    means[i] = means[i] + 0.2  # far beyond the 0.01 smoke tolerance and any CI
+    means[i] = means[i] + 0.2  # far beyond the 0.005 smoke tolerance and any CI
     (tmp_path / "results.json").write_text(json.dumps(baseline))
 
     status, comparison = _compare(muller_smoke, tmp_path / "results.json")

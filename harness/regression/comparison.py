@@ -110,14 +110,21 @@ class Tolerance:
 # Per quantity kind, in the quantity's unit. Chosen a few times above what a
 # rebuilt binary or a different MPI reduction order moves a smoke-tier mean
 # (round-off grows through the chaotic particle dynamics over the short run), and
-# well below the effect of a changed model (a drag law or contact change shifts
-# these by several times the tolerance).
+# below the spread of the quantity over the smoke runs, so that a changed model can
+# show (tests/test_baseline_quantities.py). The yardstick, measured on the smoke tier
+# at 98916db, 1 rank against 2 ranks (another decomposition, a larger change than a
+# reduction order), max |difference| per kind: void fraction 0.0018, particle velocity
+# 0.018 m/s, particle temperature 0.014 K, outlet gas temperature 2e-5 K, segregation
+# index 4e-7, mean height 8e-8 m;
+# the smoke spreads: void fraction 0.0102, segregation index 0.0113.
 TOLERANCES: dict[str, Tolerance] = {
-    "void_fraction": Tolerance(0.01, 0.0, "gas volume fraction, absolute 0.01"),
+    "void_fraction": Tolerance(0.005, 0.0, "gas volume fraction, absolute 0.005"),
     "particle_vertical_velocity_std": Tolerance(0.02, 0.05, "m/s: 0.02 absolute or 5 %"),
     "particle_vertical_velocity": Tolerance(0.02, 0.05, "m/s: 0.02 absolute or 5 %"),
-    "particle_temperature": Tolerance(0.2, 0.0, "K: 0.2 absolute"),
-    "segregation_index": Tolerance(0.03, 0.0, "dimensionless: 0.03 absolute"),
+    "particle_temperature": Tolerance(0.05, 0.0, "K: 0.05 absolute"),
+    # (outlet gas 1 vs 2 ranks: 2e-5 K; the default 2 % was 6 K, above the smoke spread 3.5 K)
+    "gas_outlet_temperature": Tolerance(0.05, 0.0, "K: 0.05 absolute"),
+    "segregation_index": Tolerance(0.002, 0.0, "dimensionless: 0.002 absolute"),
     "particle_mean_height": Tolerance(0.5e-3, 0.01, "m: 0.5 mm or 1 %"),
 }
 DEFAULT_TOLERANCE = Tolerance(0.0, 0.02, "any other quantity: 2 % of the baseline value")
