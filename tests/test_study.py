@@ -258,7 +258,9 @@ def test_generated_folders_differ_from_the_base_exactly_in_the_overrides(smoke_s
     expected_json = {
         "friction0.3": set(),
         "restitution0.85": {"normal_stiffness"},
-        "mesh16x64x4": {"n_cells", "estimated_cost_s", "estimated_wall_s"},  # smoke: the gas step is maxDeltaT's
+        # smoke: at 0.9 m/s (the ramp in 40 ms) the Courant limit of the base mesh binds, so
+        # the coarser mesh takes fewer gas steps
+        "mesh16x64x4": {"n_cells", "estimated_cost_s", "estimated_wall_s", "estimated_steps.gas"},
         "drag_beetstra": set(),
         "averaging_x2": {"end_time", "averaging.batch_length", "estimated_cost_s", "estimated_wall_s",
                          "estimated_steps.dem", "estimated_steps.gas"},

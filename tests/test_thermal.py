@@ -4,7 +4,6 @@ and the Patil / Li-Janssen smoke runs through the generated run folders."""
 from __future__ import annotations
 
 import json
-import math
 import subprocess
 from pathlib import Path
 
@@ -118,9 +117,18 @@ def test_smoke_run_writes_mean_temperature(tmp_path: Path, case: str, run_id: st
         assert t_gas[-1] > t_gas[0]
         assert 293.0 < t.min() and t.max() <= 363.15 + 1e-6
     else:
-        # before the CO2 feed: beads at 297 K cool in 289 K gas, no loading yet
-        assert t[-1] < t[0]
-        assert math.isclose(log["mean_loading"].iloc[-1], 0.0, abs_tol=1e-12)
+        # the smoke tier's schedule (reduce.schedule_scale 0.01): the CO2 feed ramps in
+        # over 37.5-42.5 ms. Before it the beads at 297 K cool in 289 K gas with no
+        # loading; after it CO2 is adsorbed and its heat (-30 kJ/mol, eq. 9) warms them.
+        feed_start = 3.75 * 0.01
+        before = (mean_t["time"] < feed_start - 1e-9).to_numpy()
+        assert before.sum() >= 5 and (~before).sum() >= 3
+        assert t[before][-1] < t[0]
+        loading = log["mean_loading"].to_numpy()
+        log_before = (log["time"] < feed_start - 1e-9).to_numpy()
+        assert np.allclose(loading[log_before], 0.0, atol=1e-12)
+        assert loading[-1] > 1e-6
+        assert t[-1] > t[before][-1]
 
 
 def _adsorption_log(q: list[float], particle_mass: list[float], feed: list[float], hp: list[float],
