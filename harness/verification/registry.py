@@ -25,12 +25,14 @@ class Check:
 
 def _solver_checks() -> list[Check]:
     # Imported lazily so that DEM-only checks work while the solver modules grow.
-    from harness.verification import (conservation, decomposition, fluidized_bed, packed_bed, settling, thermal,
-                                      void_fraction_floor)
+    from harness.verification import (conservation, decomposition, fluidized_bed, packed_bed, packed_bed_blended,
+                                      settling, thermal, void_fraction_floor)
 
     return [
         Check("settling", "single particle terminal velocity vs Gidaspow (Wen-Yu) balance", True, settling.check_settling),
         Check("packed_bed", "frozen random bed: pressure gradient vs Ergun at 3 velocities", True, packed_bed.check_packed_bed),
+        Check("packed_bed_blended", "frozen lattice bed in 3 zones at eps 0.79, 0.80, 0.81: pressure gradient vs "
+              "the blended Gidaspow law (GidaspowBlended) at 2 velocities", True, packed_bed_blended.check_packed_bed_blended),
         Check("fluidized_bed", "fluidized bed: mean pressure drop vs (weight - buoyancy)/area", True, fluidized_bed.check_fluidized_bed),
         Check("conservation", "volume deposition and momentum exchange from conservation.csv", True, conservation.check_conservation),
         Check("void_fraction_floor", "overfilled frozen cell: gas continuity with eps_gas = max(eps, 0.36)", True,
