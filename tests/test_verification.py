@@ -97,7 +97,8 @@ def test_oblique_reference_refuses_a_sticking_impact() -> None:
         reference_tangential_change(muller, sticking)
 
 
-@pytest.mark.parametrize("module", ["settling", "fluidized_bed", "conservation", "decomposition", "packed_bed"])
+@pytest.mark.parametrize("module", ["settling", "fluidized_bed", "conservation", "decomposition", "packed_bed",
+                                    "packed_bed_blended"])
 def test_verification_run_folders_are_readable(module: str, tmp_path: Path) -> None:
     """Without the solver: the written mesh passes blockMesh + checkMesh and the
     in.liggghts + particles.data run in LIGGGHTS alone with every particle kept
@@ -135,6 +136,46 @@ def test_verification_run_folders_are_readable(module: str, tmp_path: Path) -> N
     assert int(n) == len(case.positions)
     if case.frozen:
         assert float(ymax) == pytest.approx(float(np.max(case.positions[:, 1])), rel=1e-9)  # particles.data has 10 digits
+
+
+def test_blended_drag_design_tells_the_blend_from_either_branch() -> None:
+    """The zones of packed_bed_blended are where the blend is neither branch: at every
+    zone and velocity the sharp law (GidaspowSharp) is more than 2.5 tolerances from the
+    blended reference, and at eps 0.80 both Ergun and Wen-Yu are more than 10; the
+    lattice diameters give the design eps (eps = 1 - 8 (pi/6) (d/dx)^3)."""
+    import math
+
+    from harness.verification import packed_bed_blended as blended
+    from harness.verification import references as ref
+
+    rho, mu = 1.2, 1.8e-5
+    for eps in blended.ZONE_EPS:
+        d = blended.lattice_diameter(eps)
+        assert 1 - 8 * math.pi / 6 * (d / blended.CELL) ** 3 == pytest.approx(eps, abs=1e-12)
+        for u in blended.VELOCITIES:
+            reference = blended.blended_pressure_gradient(u, eps, d, rho, mu)
+            assert reference == pytest.approx(  # Ergun's form: the branch check 3 reads
+                ref.ergun_pressure_gradient(u, eps, d, rho, mu), rel=0.03 if eps < 0.8 else 0.3)
+            sharp = ref.gidaspow_beta(eps, u / eps, d, rho, mu, blended=False) * u / eps**2
+            assert abs(sharp / reference - 1) > 2.5 * blended.TOL
+            if eps == 0.80:
+                for beta in (ref.ergun_beta, ref.wen_yu_beta):
+                    assert abs(beta(eps, u / eps, d, rho, mu) * u / eps**2 / reference - 1) > 10 * blended.TOL
+
+
+@pytest.mark.timeout(600)
+def test_blended_drag_check_fails_on_the_sharp_law(tmp_path: Path) -> None:
+    """packed_bed_blended is not blind to the law: the same bed run with GidaspowSharp
+    fails every result (measured: +1.4/+2.7 % at eps 0.79, -6.2/-13 % at 0.80,
+    -1.4/-3.3 % at 0.81, U 0.3/0.6 m/s)."""
+    from harness.verification.packed_bed_blended import check_packed_bed_blended
+
+    if reason := _solver_missing_reason():
+        pytest.fail(f"coupled solver not built: {reason}: {HOW}", pytrace=False)
+    results = check_packed_bed_blended(tmp_path, drag_model="GidaspowSharp")
+    assert len(results) == 6
+    passed = [f"{r.name}: {r.value} vs {r.reference}" for r in results if r.passed]
+    assert not passed, "\n".join(passed)
 
 
 def test_heating_reference_follows_gunn_at_the_slip() -> None:
