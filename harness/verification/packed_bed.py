@@ -61,7 +61,7 @@ def build_case() -> VerificationCase:
         monitors={"bed_voidage": {"type": "gasVolumeFraction", "interval": 0.005,
                                   "boxes": [((0.0, Y_LOW, 0.0), (box.lx, Y_HIGH, box.lz))]}},
         function_objects=probes_block("pressureProbes", "p", points),
-        drag_model="GidaspowSharp",  # Ergun exactly below eps = 0.8 (the blend: 0.14-0.22 % less here)
+        drag_model="GidaspowSharp",  # Ergun exactly below eps = 0.8 (the blend: 0.18-0.37 % less here)
     )
 
 

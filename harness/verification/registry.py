@@ -30,7 +30,7 @@ def _solver_checks() -> list[Check]:
 
     return [
         Check("settling", "single particle terminal velocity vs Gidaspow (Wen-Yu) balance", True, settling.check_settling),
-        Check("packed_bed", "frozen random bed: pressure gradient vs Ergun at 3 velocities", True, packed_bed.check_packed_bed),
+        Check("packed_bed", "frozen lattice bed (eps 0.732): pressure gradient vs Ergun at 3 velocities", True, packed_bed.check_packed_bed),
         Check("packed_bed_blended", "frozen lattice bed in 3 zones at eps 0.79, 0.80, 0.81: pressure gradient vs "
               "the blended Gidaspow law (GidaspowBlended) at 2 velocities", True, packed_bed_blended.check_packed_bed_blended),
         Check("fluidized_bed", "fluidized bed: mean pressure drop vs (weight - buoyancy)/area", True, fluidized_bed.check_fluidized_bed),
