@@ -331,12 +331,13 @@ def _timing_split(timing: dict[str, Any] | None) -> str:
               if isinstance(timing.get(key), (int, float)) and not isinstance(timing.get(key), bool)]
     steps = timing.get("n_gas_steps_kept", timing.get("n_gas_steps"))
     segments = timing.get("segments")
-    tail = [f"{steps:,} gas steps" if isinstance(steps, int) else ""]
+    count = [f"{steps:,} gas steps"] if isinstance(steps, int) else []
     if isinstance(segments, list) and len(segments) > 1:
-        tail.append(f"({len(segments)} segments)")
-    text = ", ".join(phases)
-    rest = " ".join(t for t in tail if t)
-    return "; ".join(t for t in (text, rest) if t) or "timing.json holds no phase times"
+        count.append(f"({len(segments)} segments)")
+    parts = [", ".join(phases)] if phases else []
+    if count:
+        parts.append(" ".join(count))
+    return "; ".join(parts) or "timing.json holds no phase times"
 
 
 def performance_table(campaign: Campaign) -> Table:
