@@ -142,6 +142,9 @@ def test_schedule_scale_runs_the_schedule_faster(specs: dict[str, CaseSpec]) -> 
     for tier, scale in (("smoke", 0.01), ("nightly", 1.0), ("release", 1.0)):
         for r in runs_of_tier(specs["li_janssen"], tier):
             assert r.schedule_scale == scale and r.time_origin == pytest.approx(4.0 * scale)
+            assert r.species_schedule is not None
+            assert (r.species_schedule.feed_ramp_start, r.species_schedule.feed_ramp_end) == (
+                pytest.approx(3.75 * scale), pytest.approx(4.25 * scale))
             thermal = _thermal_options(r)
             assert thermal is not None and thermal.species_dictionary is not None
             assert thermal.species_dictionary["initialStateTime"] == pytest.approx(4.0 * scale)
@@ -150,6 +153,15 @@ def test_schedule_scale_runs_the_schedule_faster(specs: dict[str, CaseSpec]) -> 
             (t_a, y_a), (t0, y0), (t1, y1) = co2.inlet_ramp
             assert (t_a, y_a, y0) == (0.0, 0.0, 0.0) and y1 == pytest.approx(r.inlet_co2_mass_fraction)
             assert (t0, t1) == (pytest.approx(3.75 * scale), pytest.approx(4.25 * scale))
+
+
+def test_species_schedule_only_where_there_are_species(specs: dict[str, CaseSpec]) -> None:
+    """Only Li-Janssen feeds a species; every other case's runs carry no feed schedule,
+    whatever the tier's schedule_scale (Muller's smoke tier scales its inlet ramp only)."""
+    for case, spec in specs.items():
+        for tier in ("smoke", "nightly", "release"):
+            for r in runs_of_tier(spec, tier):
+                assert (r.species_schedule is not None) == (case == "li_janssen"), (case, tier, r.run_id)
 
 
 def test_link_jet_velocities_preserve_flux(specs: dict[str, CaseSpec]) -> None:

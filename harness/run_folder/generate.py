@@ -202,11 +202,12 @@ def _thermal_options(r: ResolvedRun) -> ThermalOptions | None:
     )
     species_dictionary = None
     if sp is not None and r.inlet_co2_mass_fraction is not None:
+        assert r.species_schedule is not None
         a = sp.adsorption
         species_dictionary = dict(
             names=list(sp.molar_masses), molarMasses=dict(sp.molar_masses),
             carrier=sp.carrier, feed=sp.feed, diffusivity=sp.diffusivity,
-            initialStateTime=sp.initial_state_time * r.schedule_scale,
+            initialStateTime=r.species_schedule.initial_state_time,
             adsorption=dict(model=a.model, k0=a.pre_exponential, Ea=a.activation_energy, n=a.order,
                             qeCoefficient=a.equilibrium_coefficient, qeExponent=a.equilibrium_exponent,
                             heatOfAdsorption=a.heat_of_adsorption_per_mass),
@@ -223,17 +224,16 @@ def _thermal_options(r: ResolvedRun) -> ThermalOptions | None:
             assert isinstance(cp, float), f"species {name} has no heat capacity"
             gas_species.append((name, w, cp))
     # mass fractions: carrier 1 initially; the feed ramps linearly at the inlet from 0
-    # to its mass fraction over feed_ramp_start .. + feed_ramp_duration
+    # to its mass fraction over the run's feed_ramp_start .. feed_ramp_end
     fields = []
     for name, _, _ in gas_species:
         is_feed = sp is not None and name == sp.feed
         initial = 0.0 if is_feed else 1.0
         ramp = None
-        if sp is not None and r.inlet_co2_mass_fraction is not None:
+        if r.species_schedule is not None and r.inlet_co2_mass_fraction is not None:
             x = r.inlet_co2_mass_fraction if is_feed else 1.0 - r.inlet_co2_mass_fraction
-            t0 = sp.feed_ramp_start * r.schedule_scale
-            t1 = t0 + sp.feed_ramp_duration * r.schedule_scale
-            ramp = ((0.0, initial), (t0, initial), (t1, x))
+            feed = r.species_schedule
+            ramp = ((0.0, initial), (feed.feed_ramp_start, initial), (feed.feed_ramp_end, x))
         fields.append(SpeciesField(name, initial, ramp))
     return ThermalOptions(
         transport=transport, gas_species=tuple(gas_species), outlet_pressure=th.outlet_pressure,

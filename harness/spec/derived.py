@@ -128,6 +128,17 @@ class BoxMonitor:
 
 
 @dataclass(frozen=True)
+class SpeciesSchedule:
+    """The species feed on the run's time axis (the spec's times times the tier's
+    reduce.schedule_scale): the feed's inlet mass fraction ramps linearly from 0 over
+    feed_ramp_start .. feed_ramp_end (Li-Janssen, report ch. 7), and the initial state,
+    the reported t = 0, is at initial_state_time."""
+    feed_ramp_start: float
+    feed_ramp_end: float
+    initial_state_time: float
+
+
+@dataclass(frozen=True)
 class ResolvedRun:
     case: str
     run_id: str
@@ -156,9 +167,10 @@ class ResolvedRun:
     estimated_cost_s: float
     reductions: list[str]
     time_origin: float  # simulated time of the reported t = 0 (run.json time_origin)
-    # the tier's reduce.schedule_scale (1: the spec's schedule): the species feed's
-    # times are scaled by the writers (harness/run_folder/generate.py)
+    # the tier's reduce.schedule_scale (1: the spec's schedule), already applied to
+    # inlet_schedule and species_schedule
     schedule_scale: float = 1.0
+    species_schedule: SpeciesSchedule | None = None  # None: the case has no species
     # (run id, condition id) of the case's run whose measured bed state prices this one:
     # None, its own; a study variant (harness/study/plan.py), its base run's
     priced_as_run: tuple[str, str] | None = None
@@ -270,13 +282,23 @@ def cell_box_problem(boxes: list[tuple[tuple[float, float, float], tuple[float, 
     return None
 
 
-def time_origin(spec: CaseSpec, end_time: float, schedule_scale: float = 1.0) -> float:
+def species_schedule(spec: CaseSpec, schedule_scale: float) -> SpeciesSchedule | None:
+    """The species feed's times on the run's time axis (None: the case has no species)."""
+    sp = spec.gas.species
+    if sp is None:
+        return None
+    start = sp.feed_ramp_start * schedule_scale
+    return SpeciesSchedule(feed_ramp_start=start, feed_ramp_end=start + sp.feed_ramp_duration * schedule_scale,
+                           initial_state_time=sp.initial_state_time * schedule_scale)
+
+
+def time_origin(spec: CaseSpec, end_time: float, species: SpeciesSchedule | None) -> float:
     """Simulated time of the reported t = 0: Li-Janssen's initial state (report ch. 7,
-    t = 4 s, times the tier's schedule_scale), Goldschmidt's end of settling (ch. 5, "the
-    first 2 s ... disregarded"); a run that ends before the settling ends keeps the raw
-    time (origin 0)."""
-    if spec.gas.species is not None:
-        return spec.gas.species.initial_state_time * schedule_scale
+    t = 4 s, on the run's time axis), Goldschmidt's end of settling (ch. 5, "the first
+    2 s ... disregarded"); a run that ends before the settling ends keeps the raw time
+    (origin 0)."""
+    if species is not None:
+        return species.initial_state_time
     bed = spec.initial_bed
     if isinstance(bed, RandomBed) and bed.settling_time < end_time:
         return bed.settling_time
@@ -431,6 +453,7 @@ def resolve_run(spec: CaseSpec, tier_name: str, run_index: int, seed_index: int 
         conditions["X_CO2_inlet"] = co2
 
     run_id = run.id if seed is None else f"{run.id}_seed{seed}"
+    species = species_schedule(spec, scale)
     resolved = ResolvedRun(
         case=spec.case, run_id=run_id, tier=tier_name, spec=spec, conditions=conditions,
         Lx=Lx, Ly=Ly, Lz=Lz, x_segments=x_segments, y_cells=cells[1], z_segments=z_segments,
@@ -438,7 +461,7 @@ def resolve_run(spec: CaseSpec, tier_name: str, run_index: int, seed_index: int 
         type_counts=type_counts, bed=bed, bed_height=bed_height, seed=seed, monitors=monitors,
         tier_spec=tier, end_time=tier.end_time, max_delta_t=max_dt, contact=contact,
         inlet_co2_mass_fraction=co2, estimated_cost_s=0.0, reductions=notes,
-        time_origin=time_origin(spec, tier.end_time, scale), schedule_scale=scale,
+        time_origin=time_origin(spec, tier.end_time, species), schedule_scale=scale, species_schedule=species,
     )
     return with_cost(resolved)
 
