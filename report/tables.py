@@ -346,14 +346,25 @@ def performance_table(campaign: Campaign) -> Table:
     for case in campaign.cases():
         for run in campaign.runs_of(case):
             p = perf.get((case, run.run_id), {})
-            ratio = p.get("ratio")
             table.add(
                 [case, run.run_id, fmt(run.manifest.np if run.manifest else None), fmt_seconds(run.wall_time_s),
-                 fmt_seconds(p.get("baseline_wall_time_s")),
-                 str(p.get("verdict") or DASH) if ratio is None else f"×{ratio:.2f}", _timing_split(run.timing)],
+                 fmt_seconds(p.get("baseline_wall_time_s")), _ratio_text(p), _timing_split(run.timing)],
                 str(p.get("verdict")) if p.get("verdict") in ("pass", "fail") else "",
             )
+    for p in perf.values():
+        if p.get("pooled_row"):
+            table.add([str(p.get("case")), str(p.get("run_id")), DASH, fmt_seconds(p.get("wall_time_s")),
+                       fmt_seconds(p.get("baseline_wall_time_s")), _ratio_text(p),
+                       "summed calibrated wall times of the runs marked pooled"], str(p.get("verdict")))
     return table
+
+
+def _ratio_text(p: dict[str, Any]) -> str:
+    ratio = p.get("ratio")
+    if ratio is None:
+        return str(p.get("verdict") or DASH)
+    return f"×{ratio:.2f} pooled" if p.get("verdict") == "pooled" else f"×{ratio:.2f}"
+
 
 
 # A run whose measured wall time differs from the cost model's prediction by more than
@@ -646,6 +657,7 @@ class RegressionSummary:
     n_runs: int
     n_runs_within: int
     flagged: Table  # flagged quantities and runs only
+    n_runs_pooled: int = 0  # short runs judged together in one pooled verdict (regression/comparison.py)
 
     @property
     def sentence(self) -> str:
@@ -653,7 +665,9 @@ class RegressionSummary:
         if self.n_not_compared:
             text += f" ({self.n_not_compared} not compared: not in the baseline, not measured, or refused)"
         if self.n_runs:
-            text += f"; {self.n_runs_within} of {self.n_runs} run wall times within the limit"
+            text += f"; {self.n_runs_within} of {self.n_runs} wall-time verdicts within the limit"
+            if self.n_runs_pooled:
+                text += f" ({self.n_runs_pooled} short runs judged as one)"
         return text
 
 
@@ -682,7 +696,8 @@ def regression_summary(comparison: dict[str, Any], case_order: list[str],
         passed=bool(comparison.get("passed")), n_quantities=len(compared),
         n_within=sum(q.get("verdict") == "pass" for q in compared),
         n_not_compared=len(quantities) - len(compared), n_runs=len(runs),
-        n_runs_within=sum(p.get("verdict") == "pass" for p in runs), flagged=table)
+        n_runs_within=sum(p.get("verdict") == "pass" for p in runs), flagged=table,
+        n_runs_pooled=sum(p.get("verdict") == "pooled" for p in performance))
 
 
 @dataclass(frozen=True)

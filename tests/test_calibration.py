@@ -86,6 +86,9 @@ def test_campaign_on_a_loaded_machine_passes_through_the_calibration(
     measured = f"calibration loaded/baseline {calibration_ratio:.2f}; (wall, baseline wall, calibrated ratio) {walls}"
     print(measured)
     assert calibration_ratio > 1.0, f"the hog did not slow the calibration down: {measured}"
-    assert {p["verdict"] for p in comparison["performance"]} == {"pass"}, measured
-    assert all(1 / PERFORMANCE_FACTOR <= p["ratio"] <= PERFORMANCE_FACTOR for p in comparison["performance"]), measured
+    # the Müller smoke runs (a few seconds each) are judged together: the pooled row
+    # (harness/regression/comparison.py, MIN_TIMED_WALL_S) is the verdict that counts
+    judged = [p for p in comparison["performance"] if p["verdict"] != "pooled"]
+    assert judged and {p["verdict"] for p in judged} == {"pass"}, measured
+    assert all(1 / PERFORMANCE_FACTOR <= p["ratio"] <= PERFORMANCE_FACTOR for p in judged), measured
     assert proc.returncode == 0, proc.stdout[-3000:]

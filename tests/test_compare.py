@@ -146,20 +146,63 @@ def _one_run(wall: float, calibration: float | None, host: str = "h") -> dict[st
 @pytest.mark.parametrize(
     ("wall", "calibration", "verdict"),
     [
-        (8.0, 2.0, "pass"),  # a machine 2x slower: both wall and calibration doubled
-        (8.0, 1.0, "fail"),  # same machine speed, solver 2x slower
-        (4.0, 1.0, "pass"),  # unchanged
-        (7.2, 1.0, "fail"),  # 1.8x: beyond the factor 1.75
-        (6.4, 1.0, "pass"),  # 1.6x: within
+        (80.0, 2.0, "pass"),  # a machine 2x slower: both wall and calibration doubled
+        (80.0, 1.0, "fail"),  # same machine speed, solver 2x slower
+        (40.0, 1.0, "pass"),  # unchanged
+        (72.0, 1.0, "fail"),  # 1.8x: beyond the factor 1.75
+        (64.0, 1.0, "pass"),  # 1.6x: within
     ],
 )
 def test_calibrated_wall_time_verdicts(wall: float, calibration: float, verdict: str) -> None:
-    baseline = _one_run(4.0, 1.0, host="baseline-host")
+    baseline = _one_run(40.0, 1.0, host="baseline-host")
     result = compare_results(_one_run(wall, calibration, host="slow-host"), baseline)
     (perf,) = result["performance"]
     assert perf["verdict"] == verdict
-    assert perf["ratio"] == pytest.approx((wall / calibration) / 4.0)
+    assert perf["ratio"] == pytest.approx((wall / calibration) / 40.0)
     assert result["passed"] is (verdict == "pass")
+
+
+def _runs(walls: dict[str, float], calibration: float = 1.0) -> dict[str, Any]:
+    return {"tier": "smoke", "calibration": {"hosts": {"h": {"calibration_s": calibration, "workload": "w"}}},
+            "runs": [{"case": "c", "run_id": r, "host": "h", "wall_time_s": w, "quantities": []} for r, w in walls.items()]}
+
+
+# The committed smoke baseline's Li-Janssen runs (one bed, one step count: 2.28-3.33 s)
+# and a Patil run; comparison.py's docstring has why runs under 10 s are pooled.
+SHORT_BASELINE = {"Y0.2": 3.204, "Y0.4": 3.331, "Y0.6": 2.278, "M75": 21.8}
+
+
+def test_short_runs_are_judged_together() -> None:
+    # the unchanged tree's Y0.6 at 3.64 s: x1.60 alone (x1.77 with that night's
+    # calibration), x1.15 in the pool, which passes
+    result = compare_results(_runs({"Y0.2": 3.4, "Y0.4": 3.2, "Y0.6": 3.64, "M75": 22.0}), _runs(SHORT_BASELINE))
+    perf = {p["run_id"]: p for p in result["performance"]}
+    assert [perf[r]["verdict"] for r in ("Y0.2", "Y0.4", "Y0.6", "M75")] == ["pooled", "pooled", "pooled", "pass"]
+    assert perf["Y0.6"]["ratio"] == pytest.approx(3.64 / 2.278)
+    assert "both < 10 s" in perf["Y0.6"]["reason"]
+    pooled = perf["3 run(s) under 10 s"]
+    assert pooled["pooled_row"] and pooled["runs"] == ["c/Y0.2", "c/Y0.4", "c/Y0.6"]
+    assert pooled["ratio"] == pytest.approx((3.4 + 3.2 + 3.64) / (3.204 + 3.331 + 2.278))
+    assert pooled["verdict"] == "pass" and result["passed"] is True
+
+
+def test_pooled_short_runs_twice_as_slow_fail() -> None:
+    slow = {r: 2 * w for r, w in SHORT_BASELINE.items() if r != "M75"} | {"M75": 21.8}
+    result = compare_results(_runs(slow, calibration=1.0), _runs(SHORT_BASELINE))
+    perf = {p["run_id"]: p for p in result["performance"]}
+    assert perf["3 run(s) under 10 s"]["verdict"] == "fail"
+    assert perf["3 run(s) under 10 s"]["ratio"] == pytest.approx(2.0)
+    assert result["passed"] is False and result["n_failed"] == 1
+    # the same runs on a machine twice as slow (calibration doubled) pass
+    assert compare_results(_runs({r: 2 * w for r, w in SHORT_BASELINE.items()}, calibration=2.0),
+                           _runs(SHORT_BASELINE))["passed"] is True
+
+
+def test_a_short_run_that_became_long_is_judged_alone() -> None:
+    result = compare_results(_runs({"Y0.2": 3.2, "Y0.4": 3.3, "Y0.6": 12.0, "M75": 21.8}), _runs(SHORT_BASELINE))
+    perf = {p["run_id"]: p for p in result["performance"]}
+    assert perf["Y0.6"]["verdict"] == "fail" and perf["Y0.6"]["ratio"] == pytest.approx(12.0 / 2.278)
+    assert perf["2 run(s) under 10 s"]["verdict"] == "pass"
 
 
 def test_performance_not_compared_without_calibration_on_either_side() -> None:
@@ -177,9 +220,9 @@ def test_performance_not_compared_without_calibration_on_either_side() -> None:
 
 
 def test_other_calibration_workload_is_not_compared() -> None:
-    current = _one_run(8.0, 1.0)
+    current = _one_run(80.0, 1.0)
     current["calibration"]["hosts"]["h"]["workload"] = "w2"
-    (perf,) = compare_results(current, _one_run(4.0, 1.0))["performance"]
+    (perf,) = compare_results(current, _one_run(40.0, 1.0))["performance"]
     assert perf["verdict"] == "not compared" and "workloads differ" in perf["reason"]
 
 

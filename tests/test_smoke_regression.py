@@ -69,7 +69,10 @@ def test_wall_times_are_compared_through_the_calibration(muller_smoke: Path) -> 
     assert results["calibration"]["hosts"], "the campaign timed no calibration"
     baseline = json.loads(BASELINE.read_text())
     expected = "pass" if (baseline.get("calibration") or {}).get("hosts") else "not compared"
-    assert {p["verdict"] for p in comparison["performance"]} == {expected}, comparison["performance"]
+    # Müller's smoke runs take a few seconds: judged together in the pooled row
+    # (harness/regression/comparison.py, MIN_TIMED_WALL_S), each marked "pooled"
+    verdicts = {p["verdict"] for p in comparison["performance"] if p["verdict"] != "pooled"}
+    assert verdicts == {expected}, comparison["performance"]
 
 
 @pytest.mark.timeout(900)

@@ -68,6 +68,18 @@ solver that became twice as slow. It is deliberately looser than a same-machine
 limit (e.g. 1.2x): a tight limit on a shared machine only teaches people to
 ignore the verdict.
 
+Why short runs are pooled (``MIN_TIMED_WALL_S = 10``): a run of a few seconds is
+mostly start-up (mpirun, reading the mesh, the first LIGGGHTS neighbour build), and
+its wall time moves by half between identical workloads. The committed smoke
+baseline's three Li-Janssen runs (same bed, same steps) took 2.28, 3.20 and 3.33 s,
+and an unchanged tree's Y0.6 later took 3.64 s: calibrated x1.77, over the limit.
+Its Patil runs (20-24 s, 9 % apart for the same bed) time their work. So a run that
+took under 10 s on both sides is not judged alone (verdict ``pooled``, its ratio shown);
+all such runs of the campaign are judged together in one ``pooled`` row, the ratio of
+their summed calibrated wall times, by the same factor. A solver twice as slow
+doubles the sum and fails it; one slow start-up among many does not; a short run that
+became 10 s or longer is judged alone.
+
 Everything here is a pure function of the two results dicts (and the spec-derived
 ``ComparisonContext``), so it is tested on synthetic campaigns without running anything.
 """
@@ -93,6 +105,8 @@ from harness.regression.batch_test import (
 )
 
 PERFORMANCE_FACTOR = 1.75  # calibrated wall time / baseline's; why 1.75: module docstring
+MIN_TIMED_WALL_S = 10.0  # a run shorter on both sides is judged in the pooled row; why: module docstring
+POOLED_CASE = "(pooled)"  # the case name of the pooled row of short runs
 
 
 @dataclass(frozen=True)
@@ -362,6 +376,41 @@ def compare_performance(
     return out
 
 
+def pool_short_runs(performance: list[dict[str, Any]], min_wall_s: float = MIN_TIMED_WALL_S) -> list[dict[str, Any]]:
+    """The runs' performance rows with every judged run that took under ``min_wall_s``
+    in the campaign and in the baseline marked ``pooled``, and one more row judging them
+    together: the ratio
+    of their summed calibrated wall times, sum(wall / calibration) over the sum for the
+    baseline, against ``PERFORMANCE_FACTOR``. No short run, no extra row."""
+    short = [p for p in performance
+             if p["verdict"] in ("pass", "fail") and max(p["wall_time_s"], p["baseline_wall_time_s"]) < min_wall_s]
+    if not short:
+        return performance
+    ids = {id(p) for p in short}
+    rows = [{**p, "verdict": "pooled",
+             "reason": f"{p['wall_time_s']:.3g} s, baseline {p['baseline_wall_time_s']:.3g} s, both < {min_wall_s:g} s: "
+                       f"start-up dominates one run; judged with the other short runs in the {POOLED_CASE} row"}
+            if id(p) in ids else p for p in performance]
+    calibrated = sum(p["wall_time_s"] / p["calibration_s"] for p in short)
+    calibrated_b = sum(p["baseline_wall_time_s"] / p["baseline_calibration_s"] for p in short)
+    ratio = calibrated / calibrated_b
+    rows.append({
+        "case": POOLED_CASE,
+        "run_id": f"{len(short)} run(s) under {min_wall_s:g} s",
+        "runs": [f"{p['case']}/{p['run_id']}" for p in short],
+        "wall_time_s": sum(p["wall_time_s"] for p in short),
+        "baseline_wall_time_s": sum(p["baseline_wall_time_s"] for p in short),
+        "calibration_s": None,
+        "baseline_calibration_s": None,
+        "ratio": ratio,
+        "limit": PERFORMANCE_FACTOR,
+        "reason": "summed calibrated wall times of the short runs",
+        "pooled_row": True,
+        "verdict": "fail" if ratio > PERFORMANCE_FACTOR else "pass",
+    })
+    return rows
+
+
 def _performance(current: dict[str, Any], run_now: dict[str, Any] | None,
                  baseline: dict[str, Any], base_run: dict[str, Any]) -> dict[str, Any]:
     cal, workload, why = run_calibration(current, run_now)
@@ -471,6 +520,8 @@ def compare_results(current: dict[str, Any], baseline: dict[str, Any],
             planned.append((key, now_q, base_q, tests, method, note))
         performance.append(_performance(current, run_now, baseline, base_run))
 
+    performance = pool_short_runs(performance)
+
     # Holm over the campaign's family of tested points; the MDD at its per-point level.
     family = [t for *_, t, _, _ in planned if t is not None]
     family_size, per_point_alpha = apply_family(family)
@@ -534,6 +585,7 @@ def compare_results(current: dict[str, Any], baseline: dict[str, Any],
         "headline_mdd": _headline_mdd(quantities, context, per_point_alpha if family_size else None, deterministic_tier),
         "performance_limit": PERFORMANCE_FACTOR,
         "performance_basis": "wall time / the host's calibration (harness/cost/machine_calibration.py)",
+        "performance_min_wall_s": MIN_TIMED_WALL_S,
         "n_performance_not_compared": sum(p["verdict"] == "not compared" for p in performance),
         "tolerances": {k: {"absolute": t.absolute, "relative": t.relative, "why": t.why} for k, t in TOLERANCES.items()}
         | {"default": {"absolute": DEFAULT_TOLERANCE.absolute, "relative": DEFAULT_TOLERANCE.relative, "why": DEFAULT_TOLERANCE.why}},
