@@ -152,16 +152,12 @@ def test_a_full_disk_fails_in_one_line_and_resumes_to_the_same_samples(
     worst = 0.0
     for name, expected in ref_monitors.items():  # after it: the resumed run's samples
         got = monitors[name]
-        if got["time"].tolist() != pytest.approx(expected["time"].tolist(), abs=1e-12):
-            shift = float(np.max(np.abs(got["time"].to_numpy() - expected["time"].to_numpy())))
-            shutil.rmtree(disk / "campaign")
-            # Measured 2026-12-25: the resumed run samples at other gas step times than the
-            # uninterrupted one (up to 1.1e-4 s apart after 25 ms, about one adjustable gas
-            # step), so its samples are not the reference's. A property of resuming this
-            # adjustable-step run, not of the full disk (the kept write is the reference's,
-            # byte for byte, checked above); kept visible here until it is fixed.
-            pytest.xfail(f"{name}: resumed sample times differ from the uninterrupted run's by up to "
-                         f"{shift:.3g} s (the gas steps after a restart are not the uninterrupted run's)")
+        # the same sample times: the resumed run takes the uninterrupted run's gas
+        # steps (it starts from the free-running step of <time>/uniform/gasStepControl;
+        # from uniform/time's deltaT, the step shortened to land on the write, the
+        # samples were up to 1.1e-4 s apart, measured 2026-12-25 at 0170329)
+        np.testing.assert_allclose(got["time"].to_numpy(), expected["time"].to_numpy(), rtol=0, atol=1e-12,
+                                   err_msg=f"{name}: resumed sample times")
         a, b = got.to_numpy(float), expected.to_numpy(float)
         np.testing.assert_allclose(a, b, rtol=RESUME_RTOL, atol=RESUME_ATOL, err_msg=name)
         scale = np.maximum(np.abs(b), RESUME_ATOL)

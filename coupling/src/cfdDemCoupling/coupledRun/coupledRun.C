@@ -171,7 +171,7 @@ Foam::cfdDem::coupledRun::coupledRun
     monitorCtx_{mesh, eps_, dem_, caseDir_},
     monitors_(dict_.subOrEmptyDict("monitors"), monitorCtx_),
     particleWriter_(caseDir_/"dem"),
-    stepControl_(demTimeStep_, runTime.deltaTValue()),
+    stepControl_(demTimeStep_, startFreeDeltaT(runTime)),
     nDem_(0),
     nGasSteps_(0),
     dumpIndex_
@@ -284,7 +284,7 @@ void Foam::cfdDem::coupledRun::write()
     if (runTime_.writeTime())
     {
         // Restart first, then gas, then the marker (coupledWrite.H)
-        writeCoupledTime(runTime_, dem_);
+        writeCoupledTime(runTime_, dem_, stepControl_.freeDeltaT());
         Info<< "Wrote LIGGGHTS restart and gas fields at "
             << runTime_.timeName() << endl;
     }

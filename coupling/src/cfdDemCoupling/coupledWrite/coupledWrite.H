@@ -9,7 +9,11 @@ Description
          <file>.tmp and renamed (liggghtsBridge::writeRestart), so the final
          name only ever holds a complete file;
       2. the gas time folder (runTime.write(); processorN/<timeName> in
-         parallel);
+         parallel), with <time folder>/uniform/gasStepControl: the
+         free-running gas step (gasStepControl) at full precision, which a
+         resumed run starts from, so that it takes the uninterrupted run's
+         gas steps (uniform/time holds the last step taken, shortened to land
+         on this write time);
       3. on every rank, <time folder>/uniform/writeComplete, last.
 
     A kill at any point leaves either no new time, or a restart without a
@@ -38,8 +42,17 @@ fileName restartFile(const word& timeName);
 //- Name of the marker written last into <time>/uniform/
 extern const word writeCompleteMarker;
 
-//- Write the restart, then the gas fields, then the completion marker
-void writeCoupledTime(Time& runTime, liggghtsBridge& dem);
+//- Name of the file in <time>/uniform/ with the free-running gas step
+extern const word gasStepFile;
+
+//- Write the restart, then the gas fields and the free-running gas step,
+//  then the completion marker
+void writeCoupledTime(Time& runTime, liggghtsBridge& dem, scalar freeDeltaT);
+
+//- The free-running gas step to start from: that of the start time's
+//  uniform/gasStepControl, else (a fresh start, or a time written before the
+//  file existed) the start time's deltaT
+scalar startFreeDeltaT(const Time& runTime);
 
 } // End namespace cfdDem
 } // End namespace Foam
