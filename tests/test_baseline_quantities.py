@@ -25,7 +25,7 @@ from typing import Any
 import numpy as np
 import pytest
 
-from harness.regression.comparison import tolerance_for
+from harness.regression.comparison import TOLERANCES, tolerance_for
 from harness.toolchain_env import REPO_ROOT
 
 BASELINES = sorted((REPO_ROOT / "cases" / "baselines").glob("*/results.json"))
@@ -107,3 +107,20 @@ def test_each_kind_of_violation_is_detected() -> None:
         "nightly: identical runs c/a c/b"]
     assert violations({"runs": [run("a", [300.0, 301.0], 0.100), run("b", [300.0, 302.0], 0.101)]}, "smoke") == [
         "smoke: tolerance above range segregation_index"]
+
+
+ALL_BASELINES = sorted((REPO_ROOT / "cases" / "baselines").rglob("results.json"))
+
+
+@pytest.mark.parametrize("baseline", ALL_BASELINES, ids=[str(p.parent.relative_to(REPO_ROOT / "cases" / "baselines"))
+                                                        for p in ALL_BASELINES])
+def test_every_baseline_quantity_has_its_own_tolerance(baseline: Path) -> None:
+    """The default (2 % of the baseline value) fits no kind in particular: a velocity of
+    0.19 m/s would get 0.004 m/s, below the 0.018 m/s a change of decomposition moves
+    it (harness/regression/comparison.py, TOLERANCES); the visit-weighted velocity had it
+    until 2026-12-25. Each quantity kind a committed baseline holds has its own entry."""
+    results = json.loads(baseline.read_text())
+    kinds = {str(q.get("quantity")) for run in results.get("runs", []) + list(results.get("replicate_groups") or [])
+             for q in run.get("quantities", [])}
+    assert kinds, f"{baseline} holds no quantity"
+    assert not sorted(k for k in kinds if k not in TOLERANCES), f"kinds on the default tolerance in {baseline}"

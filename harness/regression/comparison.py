@@ -129,12 +129,15 @@ class Tolerance:
 # at 98916db, 1 rank against 2 ranks (another decomposition, a larger change than a
 # reduction order), max |difference| per kind: void fraction 0.0018, particle velocity
 # 0.018 m/s, particle temperature 0.014 K, outlet gas temperature 2e-5 K, segregation
-# index 4e-7, mean height 8e-8 m;
+# index 4e-7, mean height 8e-8 m; remeasured at 595c809 (Müller and Link smoke): void
+# fraction 0.0018, particle velocity, its std and its visit-weighted mean 0.018 m/s each;
 # the smoke spreads: void fraction 0.0102, segregation index 0.0113.
 TOLERANCES: dict[str, Tolerance] = {
     "void_fraction": Tolerance(0.005, 0.0, "gas volume fraction, absolute 0.005"),
     "particle_vertical_velocity_std": Tolerance(0.02, 0.05, "m/s: 0.02 absolute or 5 %"),
     "particle_vertical_velocity": Tolerance(0.02, 0.05, "m/s: 0.02 absolute or 5 %"),
+    # (the default 2 % was 0.004 m/s at the median, below its own 1-vs-2-rank shift 0.018)
+    "particle_vertical_velocity_visit_weighted": Tolerance(0.02, 0.05, "m/s: 0.02 absolute or 5 %"),
     "particle_temperature": Tolerance(0.05, 0.0, "K: 0.05 absolute"),
     # (outlet gas 1 vs 2 ranks: 2e-5 K; the default 2 % was 6 K, above the smoke spread 3.5 K)
     "gas_outlet_temperature": Tolerance(0.05, 0.0, "K: 0.05 absolute"),
