@@ -13,7 +13,7 @@ SCHEDULER   ?= local
 export OPENFOAM_SRC
 
 .PHONY: setup setup-system setup-openfoam setup-python setup-coupling \
-        test test-fast report nightly release bench clean mutation-check install-nightly
+        test test-fast report nightly release bench clean mutation-check nightly-power install-nightly
 
 ## setup: everything a fresh Debian 12 machine needs (run as root); idempotent
 setup: setup-system setup-openfoam setup-python setup-coupling
@@ -70,6 +70,14 @@ clean:
 mutation-check:
 	@[ -x $(VENV)/bin/python ] || { echo "make mutation-check: run 'make setup' first" >&2; exit 1; }
 	$(VENV)/bin/python tests/mutation_check.py $(MUTATION_ARGS)
+
+## nightly-power: the nightly regression's measured power (issue 21): make nightly on an
+## unchanged tree twice and with each of four physics changes, one after another, each a
+## commit of its own in a scratch worktree at POWER_SCRATCH (outside the work tree; hours)
+POWER_SCRATCH ?= ../nightly-power
+nightly-power:
+	@[ -x $(VENV)/bin/python ] || { echo "make nightly-power: run 'make setup' first" >&2; exit 1; }
+	$(VENV)/bin/python tests/nightly_power.py --scratch $(POWER_SCRATCH) $(POWER_ARGS)
 
 ## install-nightly: systemd user service + timer running `make nightly` every night
 ## (no root; UNIT_DIR, NIGHTLY_ROOT and ON_CALENDAR override the defaults)
