@@ -75,12 +75,12 @@ tiers:
     end_time: 8 s
     averaging: {discard: 3 s, batch_length: 0.5 s, n_batches: 10}
     write_interval: 0.5 s
-  nightly:   # a twentieth of release, on the smoke tier's thin slice (2 h budget)
+  nightly:   # a twentieth of release, on the smoke tier's thin slice (2 h budget); the ramp in 0.5 s, eight 0.25 s batches after 0.75 s
     comparable_with_experiment: false
     end_time: 2.75 s
-    averaging: {discard: 0.25 s, batch_length: 0.5 s, n_batches: 5}
+    averaging: {discard: 0.75 s, batch_length: 0.25 s, n_batches: 8}
     write_interval: 0.25 s
-    reduce: {Lz: 2.75 mm}
+    reduce: {Lz: 2.75 mm, schedule_scale: 0.25}
   smoke:     # pipeline check only: a 2.75 mm thin slice, 50 ms, the ramp in 40 ms
     comparable_with_experiment: false
     end_time: 0.05 s
@@ -95,7 +95,7 @@ notes:
   - "Initial bed: the report's 9144 particles (experiment: 9240) on the sites of one particle per cell of its cubic 1.375 mm mesh (with its 0.5 mm offset in z) where the sphere lies inside the bed, up to 49 dx = 67.375 mm (32 x 6 x 49 = 9408 sites), filled layer by layer from the bottom: 47 full layers of 192, then 120 spread evenly over the 48th (20 in each row of 32), so the lattice reaches 47.5 dx instead of 49 dx. The report does not say which sites its model left empty (9144 is not a whole number of layers or rows); the count sets the bed weight, and the loose lattice (solids fraction 0.35) collapses in the first tenths of a second anyway."
   - "Monitor boxes follow the report's rule (2dx x 2dx, full depth, mesh-edge elevations), not the experiment's MRI voxels."
   - "k_n is computed from tau_coll = 1e-4 s and e = 0.95 with the reduced mass m/2 of a particle pair (report eq. 2): about 447 N/m against the printed 440 N/m."
-  - "The nightly tier does not reach the U = 0.9 m/s plateau of the ramp (it starts at 2 s): it checks the pipeline and regressions, not the physics."
+  - "Nightly tier: the inlet ramp runs 4 x faster (reduce.schedule_scale 0.25: 0.4 -> 0.6 m/s at 0.25 s, -> 0.9 m/s at 0.5 s), and the averaging starts at 0.75 s, 0.25 s after the last ramp point, with eight 0.25 s batches to 2.75 s. On the spec's ramp (U0.9 reaches 0.9 m/s at 2 s) only one of its five 0.5 s batches after 0.25 s lay after the ramp, so the regression refused every U0.9 quantity (fewer than 3 batches after the ramp, harness/regression/batch_test.py) and the nightly could not see a change of Müller's physics at 0.9 m/s (issue 21). It checks the pipeline and regressions, not the physics."
   - "Smoke tier: the inlet ramp runs 50 x faster (reduce.schedule_scale 0.02: 0.4 -> 0.6 m/s over 0-20 ms, -> 0.9 m/s at 40 ms), so that U0.6 and U0.9 differ inside the 50 ms run (on the spec's ramp both are still near 0.4 m/s and their results were identical, issue 21). A pipeline check of the ramp, not its physics."
   - "Smoke tier: the bed is a 2.75 mm thin slice (Lz 10 -> 2.75 mm, one lattice layer in depth, every site of the reduced bed: 1568 particles), 50 ms long, monitors sampled at 500 Hz so that each of the 3 batches holds samples."
   - "Nightly tier: the smoke tier's 2.75 mm thin slice (1568 particles) for 2.75 s, a twentieth of release, so that the whole nightly tier fits 2 hours on 2 cores."
