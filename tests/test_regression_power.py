@@ -215,8 +215,10 @@ def test_ramp_ends_come_from_the_case_specs() -> None:
     nightly = json.loads((REPO_ROOT / "cases" / "baselines" / "nightly" / "results.json").read_text())
     facts = spec_facts(nightly, REPO_ROOT)
     assert not facts.notes
-    assert facts.inlet_ramp_end[("muller", "U0.6")] == 1.0  # 0.4 -> 0.6 m/s at 1 s, where U0.6 stops
-    assert facts.inlet_ramp_end[("muller", "U0.9")] == 2.0
+    # the nightly tier's ramp, 4 x faster (reduce.schedule_scale 0.25): 0.4 -> 0.6 m/s at
+    # 0.25 s, where U0.6 stops, -> 0.9 m/s at 0.5 s
+    assert facts.inlet_ramp_end[("muller", "U0.6")] == 0.25
+    assert facts.inlet_ramp_end[("muller", "U0.9")] == 0.5
     assert facts.inlet_ramp_end[("goldschmidt", "X1_0.25_seed1")] == 2.0
     assert facts.inlet_ramp_end[("link", "B1")] == 0.0
     assert facts.headline_quantities["muller"] == ["void_fraction"]
@@ -225,8 +227,10 @@ def test_ramp_ends_come_from_the_case_specs() -> None:
 def test_compare_reads_the_specs_and_prints_the_test_and_the_headline_mdd(
         tmp_path: Path, capsys: pytest.CaptureFixture[str]) -> None:
     # The committed nightly baseline against itself, as `harness compare` runs it (the
-    # spec context of harness/commands/compare.py, then run_compare): the specs are read,
-    # Müller U0.9 (window 0.25-2.75 s, ramp to 2 s) is refused with its line.
+    # spec context of harness/commands/compare.py, then run_compare): the specs are read;
+    # Müller U0.9 (window 0.75-2.75 s, ramp to 0.5 s) is tested, no quantity refused. (With
+    # the nightly baseline before 2026-12-25, window 0.25-2.75 s and the ramp to 2 s, its
+    # 11 quantities were refused: 1 of 5 batches after the ramp.)
     from harness.commands.compare import spec_context
     from harness.regression.baseline import run_compare
 
@@ -237,10 +241,12 @@ def test_compare_reads_the_specs_and_prints_the_test_and_the_headline_mdd(
     comparison, _ = run_compare(campaign_dir, baseline, None, spec_context(campaign_dir))
     out = capsys.readouterr().out
     assert "test: Welch t on the batch means after the inlet ramp" in out
-    assert "muller/U0.9 11 quantities (void_fraction_y16.5, ...): the baseline's averaging window starts at 0.25 s, " \
-           "before the inlet ramp ends at 2 s" in out
+    assert "averaging window starts at" not in out
     assert "link/B1 particle_vertical_velocity_y15: " in out and "median of 14 points" in out
-    assert comparison["n_refused"] == 11 and comparison["passed"] is True
+    assert comparison["n_refused"] == 0 and comparison["passed"] is True
+    muller_u09 = [q for q in comparison["quantities"] if (q["case"], q["run_id"]) == ("muller", "U0.9")]
+    assert muller_u09 and all(q["method"] == "welch-holm" and q["n_tested"] > 0 for q in muller_u09
+                              if q["name"].startswith("void_fraction")), muller_u09
     assert json.loads((campaign_dir / "comparison.json").read_text())["headline_mdd"]
 
 
