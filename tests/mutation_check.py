@@ -264,6 +264,22 @@ def markdown_table(rows: list[dict[str, object]]) -> list[str]:
     return table
 
 
+def write_outputs(scratch: Path, stem: str, rows: list[dict[str, object]], table: list[str]) -> None:
+    """The run's table (Markdown) and rows (JSON) into the scratch folder, the table printed."""
+    (scratch / f"{stem}.md").write_text("\n".join(table) + "\n")
+    (scratch / f"{stem}.json").write_text(json.dumps(rows, indent=2) + "\n")
+    print("\n".join(table))
+
+
+def write_record(record: Path, title: str, commit: str, result: str, table: list[str]) -> None:
+    """The committed record of the last full run: title, commit, date, result, table."""
+    record.write_text(
+        f"# {title}\n\n"
+        f"- commit: {commit}\n- date (UTC): {datetime.datetime.now(datetime.timezone.utc):%Y-%m-%d %H:%M}\n"
+        f"- result: {result}\n\n" + "\n".join(table) + "\n")
+    print(f"{record.stem.lower().replace('_', '-')}: wrote {record}")
+
+
 def main(argv: list[str] | None = None) -> int:
     parser = argparse.ArgumentParser(description=__doc__.splitlines()[0])
     parser.add_argument("--only", nargs="+", help="run only these mutations (names)")
@@ -323,18 +339,12 @@ def main(argv: list[str] | None = None) -> int:
         _run(["coupling/Allwmake"], copy, env, log)  # leave the copy as it was
 
     table = markdown_table(rows)
-    (scratch / "mutation-check.md").write_text("\n".join(table) + "\n")
-    (scratch / "mutation-check.json").write_text(json.dumps(rows, indent=2) + "\n")
-    print("\n".join(table))
+    write_outputs(scratch, "mutation-check", rows, table)
     all_caught = all(r["verdict"] == "caught" for r in rows)
     if not args.only:
         # the record of the last full run (commit it): table, commit, date
-        RECORD.write_text(
-            "# Last full mutation check (`make mutation-check`)\n\n"
-            f"- commit: {_commit()}\n- date (UTC): {datetime.datetime.now(datetime.timezone.utc):%Y-%m-%d %H:%M}\n"
-            f"- result: {'every mutation caught' if all_caught else 'NOT every mutation caught'}\n\n"
-            + "\n".join(table) + "\n")
-        print(f"mutation-check: wrote {RECORD}")
+        write_record(RECORD, "Last full mutation check (`make mutation-check`)", _commit(),
+                     "every mutation caught" if all_caught else "NOT every mutation caught", table)
     if not args.keep and all_caught and args.scratch is None:
         shutil.rmtree(scratch, ignore_errors=True)
     print(f"mutation-check: {'every mutation caught' if all_caught else 'NOT every mutation caught'}")

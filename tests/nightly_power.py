@@ -28,7 +28,6 @@ Usage:  .venv/bin/python tests/nightly_power.py [--only NAME ...] [--scratch DIR
 from __future__ import annotations
 
 import argparse
-import datetime
 import json
 import os
 import subprocess
@@ -38,7 +37,7 @@ from dataclasses import dataclass
 from pathlib import Path
 from typing import Any
 
-from mutation_check import MUTATIONS, Edit
+from mutation_check import MUTATIONS, Edit, _run, write_outputs, write_record
 
 REPO_ROOT = Path(__file__).resolve().parent.parent
 RECORD = REPO_ROOT / "tests" / "NIGHTLY_POWER.md"
@@ -130,13 +129,6 @@ def markdown_table(rows: list[dict[str, Any]]) -> list[str]:
     return table
 
 
-def _run(cmd: list[str], cwd: Path, env: dict[str, str], log: Path) -> int:
-    with log.open("a") as out:
-        out.write(f"\n$ {' '.join(cmd)}\n")
-        out.flush()
-        return subprocess.run(cmd, cwd=cwd, env=env, stdout=out, stderr=subprocess.STDOUT, check=False).returncode
-
-
 def _git(tree: Path, *args: str) -> str:
     return subprocess.run(["git", *args], cwd=tree, capture_output=True, text=True, check=True).stdout.strip()
 
@@ -204,17 +196,11 @@ def main(argv: list[str] | None = None) -> int:
     _git(tree, "checkout", "--quiet", "--detach", base_commit)
 
     table = markdown_table(rows)
-    (scratch / "nightly-power.md").write_text("\n".join(table) + "\n")
-    (scratch / "nightly-power.json").write_text(json.dumps(rows, indent=2) + "\n")
-    print("\n".join(table))
+    write_outputs(scratch, "nightly-power", rows, table)
     good = all(r["verdict"] in ("green", "caught") for r in rows)
     if not args.only:
-        RECORD.write_text(
-            "# Measured power of the nightly regression (`tests/nightly_power.py`)\n\n"
-            f"- commit: {base_commit[:10]}\n- date (UTC): {datetime.datetime.now(datetime.timezone.utc):%Y-%m-%d %H:%M}\n"
-            f"- result: {'unchanged nights green, every change caught' if good else 'NOT as it should be'}\n\n"
-            + "\n".join(table) + "\n")
-        print(f"nightly-power: wrote {RECORD}")
+        write_record(RECORD, "Measured power of the nightly regression (`tests/nightly_power.py`)", base_commit[:10],
+                     "unchanged nights green, every change caught" if good else "NOT as it should be", table)
     return 0 if good else 1
 
 
