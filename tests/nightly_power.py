@@ -18,11 +18,18 @@ The verdict of each night is read from its history line (harness/pipeline/histor
 the runs, verification, results and regression verdicts) and its comparison.json (the
 flagged quantities): an unchanged night must be green; a changed one is *caught* when
 `make nightly` exited non-zero and at least one stage failed, and the table names the
-stages and the first flagged quantities. A full run (no --only) writes the table, with
-the commit and the date, to tests/NIGHTLY_POWER.md, to be committed; README.md's
-"Measured power" quotes it.
+stages and the first flagged quantities.
 
-Usage:  .venv/bin/python tests/nightly_power.py [--only NAME ...] [--scratch DIR]
+Six nights take six hours or more, longer than a working session: the record is kept
+night by night. After each night its row goes into tests/NIGHTLY_POWER.json (rows by
+night, with the base commit they were measured at) and the table into
+tests/NIGHTLY_POWER.md, marked *partial* until every night has a row at that commit;
+both are to be committed as they grow, and README.md's "Measured power" quotes the table.
+A later call with the same base commit (``--base``, default this checkout's HEAD) skips
+the nights already recorded (``--again`` reruns them), so a run cut off by the end of a
+session, or lost with its machine, goes on from the last finished night.
+
+Usage:  .venv/bin/python tests/nightly_power.py [--only NAME ...] [--base COMMIT] [--again] --scratch DIR
 """
 
 from __future__ import annotations
@@ -41,6 +48,7 @@ from mutation_check import MUTATIONS, Edit, _run, write_outputs, write_record
 
 REPO_ROOT = Path(__file__).resolve().parent.parent
 RECORD = REPO_ROOT / "tests" / "NIGHTLY_POWER.md"
+RECORD_ROWS = REPO_ROOT / "tests" / "NIGHTLY_POWER.json"
 STAGES = ("runs", "verification", "results", "regression")
 
 
@@ -133,6 +141,32 @@ def _git(tree: Path, *args: str) -> str:
     return subprocess.run(["git", *args], cwd=tree, capture_output=True, text=True, check=True).stdout.strip()
 
 
+def recorded_rows(rows_file: Path, base_commit: str) -> dict[str, dict[str, Any]]:
+    """The nights already recorded at this base commit (none for another commit, or no file)."""
+    if not rows_file.is_file():
+        return {}
+    record = json.loads(rows_file.read_text())
+    return dict(record["nights"]) if record.get("base_commit") == base_commit else {}
+
+
+def record_result(rows: dict[str, dict[str, Any]]) -> str:
+    """The record's result line: complete or partial, and whether every night did what it should."""
+    left = [v.name for v in VARIANTS if v.name not in rows]
+    good = all(r["verdict"] in ("green", "caught") for r in rows.values())
+    judged = "unchanged nights green, every change caught" if good else "NOT as it should be"
+    if not left:
+        return judged
+    return f"partial: {len(rows)} of {len(VARIANTS)} nights run (left: {', '.join(left)}); so far {judged}"
+
+
+def write_night_record(rows: dict[str, dict[str, Any]], base_commit: str) -> None:
+    """Rows (JSON) and table (Markdown) of every night recorded at this base commit, in the order of VARIANTS."""
+    ordered = {v.name: rows[v.name] for v in VARIANTS if v.name in rows}
+    RECORD_ROWS.write_text(json.dumps({"base_commit": base_commit, "nights": ordered}, indent=2) + "\n")
+    write_record(RECORD, "Measured power of the nightly regression (`tests/nightly_power.py`)", base_commit[:10],
+                 record_result(ordered), markdown_table(list(ordered.values())))
+
+
 def _last_night(root: Path) -> tuple[dict[str, Any] | None, dict[str, Any] | None]:
     history = root / "history.jsonl"
     if not history.is_file() or not history.read_text().strip():
@@ -148,6 +182,8 @@ def main(argv: list[str] | None = None) -> int:
     parser.add_argument("--only", nargs="+", help="run only these nights (names)")
     parser.add_argument("--scratch", type=Path, required=True,
                         help="scratch folder outside the work tree (the worktree and the nights go there)")
+    parser.add_argument("--base", default="HEAD", help="the commit whose nights are measured (default: HEAD)")
+    parser.add_argument("--again", action="store_true", help="rerun nights already recorded at this commit")
     args = parser.parse_args(argv)
     variants = [v for v in VARIANTS if not args.only or v.name in args.only]
     if args.only and len(variants) != len(args.only):
@@ -158,7 +194,7 @@ def main(argv: list[str] | None = None) -> int:
     scratch = args.scratch.resolve()
     scratch.mkdir(parents=True, exist_ok=True)
     tree, log = scratch / "repo", scratch / "nightly-power.log"
-    base_commit = _git(REPO_ROOT, "rev-parse", "HEAD")
+    base_commit = _git(REPO_ROOT, "rev-parse", args.base)
     if not tree.exists():
         _git(REPO_ROOT, "worktree", "add", "--detach", str(tree), base_commit)
         (tree / ".cache").symlink_to((REPO_ROOT / ".cache").resolve())
@@ -169,9 +205,14 @@ def main(argv: list[str] | None = None) -> int:
         env["HARNESS_DATA_DIR"] = str(data.resolve())
     print(f"nightly-power: scratch worktree {tree} at {base_commit[:10]} (log {log})", flush=True)
 
+    recorded = recorded_rows(RECORD_ROWS, base_commit)
     rows: list[dict[str, Any]] = []
     binaries_mutated = True  # unknown state of a reused scratch tree: build once
     for v in variants:
+        if v.name in recorded and not args.again:
+            print(f"  {v.name}: recorded at {base_commit[:10]} ({recorded[v.name]['verdict']}); skipped", flush=True)
+            rows.append(recorded[v.name])
+            continue
         start = time.monotonic()
         _git(tree, "checkout", "--quiet", "--detach", base_commit)
         apply_edits(tree, v.edits)
@@ -193,14 +234,13 @@ def main(argv: list[str] | None = None) -> int:
                      "minutes": round((time.monotonic() - start) / 60, 1)})
         print(f"  {v.name}: {row['verdict']} (failed: {', '.join(row['failed']) or 'none'}; "
               f"{rows[-1]['minutes']} min)", flush=True)
+        recorded[v.name] = rows[-1]
+        write_night_record(recorded, base_commit)  # kept night by night: a session may end before the last
     _git(tree, "checkout", "--quiet", "--detach", base_commit)
 
     table = markdown_table(rows)
     write_outputs(scratch, "nightly-power", rows, table)
     good = all(r["verdict"] in ("green", "caught") for r in rows)
-    if not args.only:
-        write_record(RECORD, "Measured power of the nightly regression (`tests/nightly_power.py`)", base_commit[:10],
-                     "unchanged nights green, every change caught" if good else "NOT as it should be", table)
     return 0 if good else 1
 
 

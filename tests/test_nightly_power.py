@@ -76,3 +76,33 @@ def test_night_verdicts() -> None:
     assert POWER.night_verdict(None, None, 2, expect_red=True)["verdict"].startswith("no history line")
     table = POWER.markdown_table([{"night": "drag_K_x0.95", "what": "K x 0.95", "minutes": 41.0, **caught}])
     assert table[2].startswith("| drag_K_x0.95 | K x 0.95 | pass | pass | pass | fail | caught | muller/U0.9 eps_16mm |")
+
+
+def _row(night: str, verdict: str) -> dict[str, object]:
+    return {"night": night, "what": night, "stages": {s: "pass" for s in POWER.STAGES}, "failed": [],
+            "flagged": [], "exit": 0, "verdict": verdict, "minutes": 60.0}
+
+
+def test_the_record_is_kept_night_by_night(tmp_path: Path, monkeypatch: pytest.MonkeyPatch) -> None:
+    """A session that ends after two nights leaves a partial record; a later call at the same
+    base commit finds those nights, one at another commit finds none; the sixth night makes it whole."""
+    monkeypatch.setattr(POWER, "RECORD", tmp_path / "NIGHTLY_POWER.md")
+    monkeypatch.setattr(POWER, "RECORD_ROWS", tmp_path / "NIGHTLY_POWER.json")
+    names = [v.name for v in POWER.VARIANTS]
+    rows = {names[1]: _row(names[1], "green"), names[0]: _row(names[0], "green")}
+    POWER.write_night_record(rows, "a" * 40)
+    text = POWER.RECORD.read_text()
+    assert "- result: partial: 2 of 6 nights run (left: drag_K_x0.95, gunn_h_x0.9, muller_restitution_0.90, " \
+           "friction_halved); so far unchanged nights green, every change caught" in text
+    assert text.index("| unchanged_1 |") < text.index("| unchanged_2 |")  # the order of VARIANTS
+    assert list(POWER.recorded_rows(POWER.RECORD_ROWS, "a" * 40)) == ["unchanged_1", "unchanged_2"]
+    assert POWER.recorded_rows(POWER.RECORD_ROWS, "b" * 40) == {}
+    assert POWER.recorded_rows(tmp_path / "none.json", "a" * 40) == {}
+
+    rows.update({n: _row(n, "caught") for n in names[2:5]})
+    rows[names[5]] = _row(names[5], "NOT CAUGHT")
+    POWER.write_night_record(rows, "a" * 40)
+    assert "- result: NOT as it should be\n" in POWER.RECORD.read_text()
+    rows[names[5]] = _row(names[5], "caught")
+    POWER.write_night_record(rows, "a" * 40)
+    assert "- result: unchanged nights green, every change caught\n" in POWER.RECORD.read_text()
