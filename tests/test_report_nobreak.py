@@ -101,3 +101,8 @@ def test_no_token_is_set_on_two_lines_in_a_browser(rendered: Path, width: int) -
     layout = layout_at(rendered, width)
     assert int(layout["data-summary-nobr"]) > 10, layout
     assert layout["data-summary-broken-tokens"] == "", layout
+
+
+def test_the_minus_sign_is_set_not_dropped() -> None:
+    """U+2212 (bias = code − experiment) is not in pdflatex's utf8 inputenc: it must be mapped."""
+    assert "S $-$ D" in tex_escape("E = S − D") and "?" not in tex_escape("code − experiment")
