@@ -9,7 +9,8 @@ prediction (``cost_prediction.json``, the rows of ``harness cases --json``) and,
 the run finished, the measured cost (``cost_measured.json``), and a second code's
 comparison with the same experiment (``second_code.json``, written by ``python -m
 postproc.second_code``: both codes' agreement figures on a common range, and the second
-code's profiles, which the report draws as a simulation, never as data). The report reads these
+code's profiles, which the report draws as a simulation, never as data), and a parameter
+study with its V&V 20 budget (``study/``, report/study_evidence.py). The report reads these
 files only; every figure it shows says which file it came from.
 """
 
@@ -21,9 +22,12 @@ import re
 import shutil
 from dataclasses import dataclass, field
 from pathlib import Path
-from typing import Any
+from typing import TYPE_CHECKING, Any
 
 from report.paths import REPO_ROOT, data_dir
+
+if TYPE_CHECKING:
+    from report.study_evidence import StudyEvidence
 
 EVIDENCE_DIR = REPO_ROOT / "cases" / "baselines" / "validation"
 COST_PREDICTION = "cost_prediction.json"
@@ -288,6 +292,7 @@ class CaseEvidence:
     prediction: Prediction | None = None
     cost: CostEvidence | None = None
     second_code: SecondCodeEvidence | None = None
+    study: StudyEvidence | None = None
 
     @property
     def compared(self) -> bool:
@@ -448,5 +453,8 @@ def load_evidence(cases: list[str], out_dir: Path, root: Path | None = None) -> 
                     # the drawn figures hold the same committed profiles and points as the
                     # committed PNGs, and the second code: show them instead
                     ev.figures = ev.second_code.figures
+                from report.study_evidence import load_study  # it imports this module's types
+
+                ev.study = load_study(case, root / case, case_runs, out_dir)
         out[case] = ev
     return out

@@ -126,3 +126,65 @@ def _files_glob(files: list[str]) -> str:
     if len(files) > 1 and "/" in prefix and prefix.endswith("_"):
         return f"{prefix}*.csv ({len(files)} files)"
     return ", ".join(files)
+
+
+# The variants of a study: thin lines of their own colours, under the base's band.
+VARIANT_COLOURS = ("#d62728", "#2ca02c", "#9467bd", "#8c564b", "#e377c2", "#17becf", "#bcbd22")
+
+
+def study_figure(case: str, base_id: str, panels: list[tuple[dict[str, Any], list[tuple[str, dict[str, Any]]],
+                                                             dict[str, Any] | None]],
+                 provenance: Any, out_dir: Path) -> tuple[str, str, list[Any]]:
+    """One figure of a study: per profile (a panel) the base's committed mean with its 95 %
+    band, each finished variant's mean (a thin line), the experimental points, and the
+    second code's profile (dash-dot, on its common range) where there is one. ``panels``:
+    (base quantity, [(variant id, its quantity)], the profile's row of second_code.json or
+    None). Returns (file relative to the report folder, caption, the drawn axes)."""
+    n = len(panels)
+    cols = min(n, 3)
+    rows = (n + cols - 1) // cols
+    fig, axes = plt.subplots(rows, cols, figsize=(3.3 * cols, 2.6 * rows + 0.7), squeeze=False)
+    variant_ids = list(dict.fromkeys(vid for _, variants, _ in panels for vid, _ in variants))
+    colour = {vid: VARIANT_COLOURS[i % len(VARIANT_COLOURS)] for i, vid in enumerate(variant_ids)}
+    second_label = None
+    for ax, (q, variants, second_row) in zip(axes.flat, panels):
+        x, mean, ci = 1e3 * _array(q.get("x")), _array(q.get("mean")), _array(q.get("ci95"))
+        ax.plot(x, mean, color=SIM_COLOUR, lw=1.6, label=f"base {base_id}, mean", zorder=4)
+        if ci.size == mean.size and np.isfinite(ci).any():
+            ax.fill_between(x, mean - ci, mean + ci, color=SIM_COLOUR, alpha=0.2, lw=0, label=f"base: 95 % CI")
+        for vid, vq in variants:
+            ax.plot(1e3 * _array(vq.get("x")), _array(vq.get("mean")), color=colour[vid], lw=0.9, label=vid)
+        if second_row is not None:
+            second = second_row["second_code"]
+            lo, hi = second_row["range_m"]
+            sx, sv = _array(second["x"]), _array(second["value"])
+            on = (sx >= lo - 1e-9) & (sx <= hi + 1e-9)
+            name = str(second.get("label") or second.get("code"))
+            second_label = name if "second code" in name else f"{name} (second code)"
+            ax.plot(1e3 * sx[on], sv[on], label=second_label, **SECOND_CODE_STYLE)
+        exp = q.get("experiment") or {}
+        ax.plot(1e3 * _array(exp.get("x")), _array(exp.get("value")), label="experiment (MRI)", **EXP_STYLE)
+        unit = q.get("unit")
+        ax.set_title(f"{str(q.get('quantity')).replace('_', ' ')}, y = {1e3 * float(q.get('elevation') or 0):g} mm",
+                     fontsize=8.5)
+        ax.set_xlabel("x [mm]", fontsize=8)
+        ax.set_ylabel(f"[{unit}]" if unit and unit != "-" else "", fontsize=8)
+        ax.tick_params(labelsize=7)
+        ax.grid(alpha=0.3)
+    for ax in list(axes.flat)[n:]:
+        ax.axis("off")
+    legend: dict[str, Any] = {}
+    for ax in list(axes.flat)[:n]:
+        for h, lab in zip(*ax.get_legend_handles_labels()):
+            legend.setdefault(lab, h)
+    fig.legend(list(legend.values()), list(legend), loc="lower center", ncol=4, fontsize=7, frameon=False)
+    fig.suptitle(f"{case} {base_id}: the study's variants against the base, the experiment"
+                 + (" and a second code" if second_label else ""), fontsize=10)
+    fig.tight_layout(rect=(0, 0.14 if rows == 1 else 0.09, 1, 0.95))
+    rel = _save(fig, out_dir, f"evidence_{case}_study")
+    caption = (f"{case}: the base run {base_id} (line, shaded 95 % CI) and each finished variant of the study "
+               f"({', '.join(variant_ids) or 'none finished yet'}; thin lines), the experimental points (circles)"
+               + (f" and {second_label} (dash-dot, on its common range: another code's simulation, not data)"
+                  if second_label else "")
+               + f"; from {provenance.file}, {provenance.label}.")
+    return rel, caption, list(axes.flat)[:n]
