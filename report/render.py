@@ -114,7 +114,10 @@ def compile_pdf(tex: Path) -> tuple[Path | None, str]:
         commands = [["pdflatex", "-interaction=nonstopmode", "-halt-on-error", tex.name]] * 2
     for cmd in commands:
         try:
-            proc = subprocess.run(cmd, cwd=tex.parent, capture_output=True, text=True, timeout=LATEX_TIMEOUT_S)
+            # errors="replace": TeX echoes overfull lines in the font's encoding (T1 ü is byte 0xfc),
+            # not UTF-8; a strict decode turned such a warning into a crash of the whole report
+            proc = subprocess.run(cmd, cwd=tex.parent, capture_output=True, text=True, encoding="utf-8",
+                                  errors="replace", timeout=LATEX_TIMEOUT_S)
         except subprocess.TimeoutExpired:
             return None, f"{cmd[0]} took longer than {LATEX_TIMEOUT_S} s: PDF not written (see {tex.with_suffix('.log')})"
         if proc.returncode != 0:

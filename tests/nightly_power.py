@@ -127,13 +127,15 @@ def markdown_table(rows: list[dict[str, Any]]) -> list[str]:
     def cell(text: object) -> str:
         return str(text).replace("|", "\\|").replace("\n", " ")
 
-    table = ["| night | change | runs | verification | results | regression | verdict | flagged (first 3) | wall min |",
-             "|---|---|---|---|---|---|---|---|---|"]
+    table = ["| night | change | runs | verification | results | regression | exit | verdict | flagged (first 3) "
+             "| wall min |",
+             "|---|---|---|---|---|---|---|---|---|---|"]
     for r in rows:
         s = r["stages"]
         flagged = "; ".join(r["flagged"][:3]) + (f" (+{len(r['flagged']) - 3})" if len(r["flagged"]) > 3 else "")
+        # the exit status beside the stages: 2 is "the report could not be written" (driver.EXIT_NO_REPORT)
         table.append(f"| {r['night']} | {cell(r['what'])} | {s['runs']} | {s['verification']} | {s['results']} "
-                     f"| {s['regression']} | {r['verdict']} | {cell(flagged) or '-'} | {r['minutes']} |")
+                     f"| {s['regression']} | {r['exit']} | {r['verdict']} | {cell(flagged) or '-'} | {r['minutes']} |")
     return table
 
 

@@ -75,7 +75,7 @@ def test_night_verdicts() -> None:
         "RED on an unchanged tree"
     assert POWER.night_verdict(None, None, 2, expect_red=True)["verdict"].startswith("no history line")
     table = POWER.markdown_table([{"night": "drag_K_x0.95", "what": "K x 0.95", "minutes": 41.0, **caught}])
-    assert table[2].startswith("| drag_K_x0.95 | K x 0.95 | pass | pass | pass | fail | caught | muller/U0.9 eps_16mm |")
+    assert table[2].startswith("| drag_K_x0.95 | K x 0.95 | pass | pass | pass | fail | 1 | caught | muller/U0.9 eps_16mm |")
 
 
 def _row(night: str, verdict: str) -> dict[str, object]:
