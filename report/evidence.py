@@ -18,12 +18,12 @@ from __future__ import annotations
 
 import json
 import math
-import re
 import shutil
 from dataclasses import dataclass, field
 from pathlib import Path
 from typing import TYPE_CHECKING, Any
 
+from report.evidence_files import SECOND_CODE, EvidenceFigure, Provenance, relative_path, read_provenance
 from report.paths import REPO_ROOT, data_dir
 
 if TYPE_CHECKING:
@@ -32,46 +32,9 @@ if TYPE_CHECKING:
 EVIDENCE_DIR = REPO_ROOT / "cases" / "baselines" / "validation"
 COST_PREDICTION = "cost_prediction.json"
 COST_MEASURED = "cost_measured.json"
-SECOND_CODE = "second_code.json"
 PHASES = ("dem", "gas", "coupling")
 NO_DATA = "no experimental data in the data directory"
 NEVER_RUN = "never run as the experiment"
-
-_COMMIT = re.compile(r"\b(?:commit|main at|at)\s+([0-9a-f]{7,40})\b")
-_DATE = re.compile(r"\b(\d{4}-\d{2}-\d{2})\b")
-
-
-@dataclass(frozen=True)
-class Provenance:
-    """Where a piece of evidence came from: its file, and the commit and date its
-    ``command`` file names (the first commit, the latest date)."""
-
-    file: str  # relative to the repository when inside it
-    command: str  # the command file's text ("" when there is none)
-    commit: str | None
-    date: str | None
-
-    @property
-    def label(self) -> str:
-        parts = [f"commit {self.commit}" if self.commit else "commit not recorded",
-                 self.date or "date not recorded"]
-        return ", ".join(parts)
-
-
-def _rel(path: Path) -> str:
-    try:
-        return str(path.resolve().relative_to(REPO_ROOT))
-    except ValueError:
-        return str(path)
-
-
-def read_provenance(file: Path) -> Provenance:
-    command_file = file.parent / "command"
-    text = command_file.read_text() if command_file.is_file() else ""
-    commit = _COMMIT.search(text)
-    dates = sorted(_DATE.findall(text))
-    return Provenance(_rel(file), text.strip(), commit.group(1) if commit else None, dates[-1] if dates else None)
-
 
 def _finite(values: Any) -> list[float]:
     if values is None:
@@ -127,12 +90,6 @@ def headline_text(agreements: list[Agreement]) -> str:
         parts.append(f"{text} ({len(rows)} profile{'s' if len(rows) != 1 else ''})" if rows[0].unit != "K"
                      else f"{text} ({len(rows)} curve{'s' if len(rows) != 1 else ''})")
     return "; ".join(parts)
-
-
-@dataclass(frozen=True)
-class EvidenceFigure:
-    file: str  # relative to the report folder
-    caption: str
 
 
 @dataclass
@@ -336,7 +293,7 @@ def _copy_figures(folder: Path, case: str, out_dir: Path, provenance: Provenance
         shutil.copyfile(png, target)
         what = png.stem.removeprefix(f"{case}_").replace("_", " ")
         figures.append(EvidenceFigure(f"figures/evidence/{png.name}",
-                                      f"Committed validation figure {_rel(png)} ({what}): simulation with 95 % CIs "
+                                      f"Committed validation figure {relative_path(png)} ({what}): simulation with 95 % CIs "
                                       f"against the experimental points; from {provenance.file}, {provenance.label}."))
     return figures
 
@@ -413,8 +370,8 @@ def _cost(case: str, folder: Path) -> CostEvidence | None:
         phases = r.get("estimated_core_s_by_phase") or {}
         out.append(CostRow(str(r.get("run_id")), r.get("np"), {k: phases.get(k) for k in (*PHASES, "startup")},
                            r.get("estimated_cost_s"), r.get("estimated_wall_s"), measured.get(str(r.get("run_id")))))
-    return CostEvidence(case, _rel(folder / COST_PREDICTION),
-                        _rel(folder / COST_MEASURED) if measured_rows is not None else "",
+    return CostEvidence(case, relative_path(folder / COST_PREDICTION),
+                        relative_path(folder / COST_MEASURED) if measured_rows is not None else "",
                         read_provenance(folder / COST_PREDICTION), out)
 
 

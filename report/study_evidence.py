@@ -17,7 +17,7 @@ from dataclasses import dataclass, field
 from pathlib import Path
 from typing import Any
 
-from report.evidence import SECOND_CODE, EvidenceFigure, Provenance, read_provenance
+from report.evidence_files import SECOND_CODE, EvidenceFigure, Provenance, read_provenance
 from report.tables import Table
 
 STUDY_FOLDER = "study"
