@@ -163,7 +163,7 @@ def base_run_budgets(results: Mapping[str, Any], inputs: InputUncertaintyTable,
     return out
 
 
-def _harness_reader(data_root: Path | None) -> Any:
+def data_file_reader(data_root: Path | None) -> Any:
     """Read the data file of a quantity through the harness's data reading (agreement.py)."""
     from postproc import agreement
 
@@ -190,7 +190,7 @@ def main(argv: Sequence[str] | None = None) -> int:
     results = json.loads(args.results.read_text())
     budgets = base_run_budgets(results, load_input_uncertainty(args.case_dir / "input_uncertainty.yaml"),
                                load_experiment_uncertainty(args.case_dir / "experiment_uncertainty.yaml"),
-                               _harness_reader(data_dir()))
+                               data_file_reader(data_dir()))
     rows = [vb.summary_row(label, vb.profile_summary(b)) for label, b in budgets]
     if args.json:
         json.dump([{"profile": r, "points": vb.point_rows(b)} for r, (_, b) in zip(rows, budgets)], sys.stdout,

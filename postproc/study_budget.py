@@ -37,7 +37,14 @@ import yaml
 
 from contracts.results import RESULTS_JSON, to_json_safe, write_json_atomic
 from postproc import validation_budget as vb
-from postproc.profile_budget import ExperimentProfile, GridStudy, InputVariant, SimulatedProfile, profile_budget
+from postproc.profile_budget import (
+    ExperimentProfile,
+    GridStudy,
+    InputVariant,
+    SimulatedProfile,
+    data_file_reader,
+    profile_budget,
+)
 from postproc.uncertainty_tables import (
     ExperimentUncertaintyTable,
     InputUncertaintyTable,
@@ -220,17 +227,6 @@ def base_mesh_cells(case_dir: Path) -> list[int]:
     return cells
 
 
-def _harness_reader(data_root: Path | None) -> ExperimentReader:
-    from postproc import agreement
-
-    def read(run: Mapping[str, Any], q: Mapping[str, Any]) -> ExperimentProfile | None:
-        found = agreement.find_experiment(run["case"], q["quantity"], run["run_id"], run.get("conditions") or {},
-                                          q.get("elevation"), root=data_root)
-        return None if found is None else ExperimentProfile(found.x, found.value)
-
-    return read
-
-
 def write_study_budget(campaign: Path, case_dir: Path, base_results: Path | None = None,
                        read_experiment: ExperimentReader | None = None) -> dict[str, Any]:
     """Read the study campaign (and the base from ``base_results`` if given), write study_budget.json."""
@@ -278,7 +274,7 @@ def main(argv: Sequence[str] | None = None) -> int:
     from postproc.agreement import data_dir
 
     try:
-        result = write_study_budget(args.campaign, args.case_dir, args.base, _harness_reader(data_dir()))
+        result = write_study_budget(args.campaign, args.case_dir, args.base, data_file_reader(data_dir()))
     except (StudyBudgetError, ValueError) as err:
         print(f"study-budget: {err}", file=sys.stderr)
         return 2

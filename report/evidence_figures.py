@@ -61,6 +61,17 @@ SECOND_CODE_STYLE: dict[str, Any] = {"color": "#b35806", "ls": "-.", "lw": 1.6, 
 RANGE_STYLE: dict[str, Any] = {"color": "0.45", "ls": ":", "lw": 0.9}
 
 
+def _profile_axes(ax: Any, q: dict[str, Any]) -> None:
+    """Title (quantity, elevation), axis labels and grid of a profile panel."""
+    unit = q.get("unit")
+    ax.set_title(f"{str(q.get('quantity')).replace('_', ' ')}, y = {1e3 * float(q.get('elevation') or 0):g} mm",
+                 fontsize=8.5)
+    ax.set_xlabel("x [mm]", fontsize=8)
+    ax.set_ylabel(f"[{unit}]" if unit and unit != "-" else "", fontsize=8)
+    ax.tick_params(labelsize=7)
+    ax.grid(alpha=0.3)
+
+
 def code_comparison_figure(case: str, run_id: str, panels: list[tuple[dict[str, Any], dict[str, Any]]],
                            provenance: Any, second_provenance: Any, out_dir: Path) -> tuple[str, str, list[Any]]:
     """One figure per run: per profile (a panel) this project's committed mean with its 95 %
@@ -91,13 +102,7 @@ def code_comparison_figure(case: str, run_id: str, panels: list[tuple[dict[str, 
         ax.plot(1e3 * _array(exp.get("x")), _array(exp.get("value")), label="experiment (MRI)", **EXP_STYLE)
         for edge in (lo, hi):
             ax.axvline(1e3 * edge, **RANGE_STYLE)
-        unit = q.get("unit")
-        ax.set_title(f"{str(q.get('quantity')).replace('_', ' ')}, y = {1e3 * float(q.get('elevation') or 0):g} mm",
-                     fontsize=8.5)
-        ax.set_xlabel("x [mm]", fontsize=8)
-        ax.set_ylabel(f"[{unit}]" if unit and unit != "-" else "", fontsize=8)
-        ax.tick_params(labelsize=7)
-        ax.grid(alpha=0.3)
+        _profile_axes(ax, q)
     for ax in list(axes.flat)[n:]:
         ax.axis("off")
     handles, labels = axes.flat[0].get_legend_handles_labels()
@@ -164,13 +169,7 @@ def study_figure(case: str, base_id: str, panels: list[tuple[dict[str, Any], lis
             ax.plot(1e3 * sx[on], sv[on], label=second_label, **SECOND_CODE_STYLE)
         exp = q.get("experiment") or {}
         ax.plot(1e3 * _array(exp.get("x")), _array(exp.get("value")), label="experiment (MRI)", **EXP_STYLE)
-        unit = q.get("unit")
-        ax.set_title(f"{str(q.get('quantity')).replace('_', ' ')}, y = {1e3 * float(q.get('elevation') or 0):g} mm",
-                     fontsize=8.5)
-        ax.set_xlabel("x [mm]", fontsize=8)
-        ax.set_ylabel(f"[{unit}]" if unit and unit != "-" else "", fontsize=8)
-        ax.tick_params(labelsize=7)
-        ax.grid(alpha=0.3)
+        _profile_axes(ax, q)
     for ax in list(axes.flat)[n:]:
         ax.axis("off")
     legend: dict[str, Any] = {}

@@ -85,7 +85,7 @@ def test_baseline_budget_reads_the_data_files_like_the_harness() -> None:
     inputs = load_input_uncertainty(MULLER / "input_uncertainty.yaml")
     experiment = load_experiment_uncertainty(MULLER / "experiment_uncertainty.yaml")
     from_blocks = pb.base_run_budgets(results, inputs, experiment)
-    from_files = pb.base_run_budgets(results, inputs, experiment, pb._harness_reader(root))
+    from_files = pb.base_run_budgets(results, inputs, experiment, pb.data_file_reader(root))
     assert [lab for lab, _ in from_files] == [lab for lab, _ in from_blocks]
     for (_, a), (_, b) in zip(from_blocks, from_files):
         assert a.E == pytest.approx(b.E, rel=1e-12, abs=1e-15)
