@@ -111,29 +111,31 @@ def experiment_terms(exp: ExperimentProfile, u: QuantityExperimentUncertainty,
 def profile_budget(base: SimulatedProfile, exp: ExperimentProfile,
                    experiment_uncertainty: QuantityExperimentUncertainty | None, x_axis_span: float,
                    grid: GridStudy | None = None, inputs: Sequence[InputVariant] = (),
-                   inputs_without_variant: Sequence[str] = ()) -> vb.PointBudget:
-    """The budget at the experimental points inside the simulated range."""
+                   inputs_without_variant: Sequence[str] = (), missing: Sequence[str] = ()) -> vb.PointBudget:
+    """The budget at the experimental points inside the simulated range. ``missing``: terms
+    the caller could not compute, with its reasons (a grid term among them replaces the
+    bare "grid" named when ``grid`` is None)."""
     s_all = base.at(exp.x)
     keep = np.isfinite(s_all)
     x = exp.x[keep]
     terms: dict[str, FloatArray] = {vb.SAMPLING: base.at(x, base.standard_uncertainty())}
-    missing: list[str] = []
+    missing_terms: list[str] = []
     if grid is not None:
         gci = vb.grid_convergence_index(base.at(x), grid.coarse.at(x), grid.refinement_ratio, grid.order,
                                         grid.safety_factor)
         terms[vb.GRID] = vb.grid_standard_uncertainty(gci, grid.coverage_factor)
-    else:
-        missing.append(vb.GRID)
+    elif not any(m.startswith(vb.GRID) for m in missing):
+        missing_terms.append(vb.GRID)
     for iv in inputs:
         theta = vb.sensitivity_coefficient(iv.variant.at(x), base.at(x), iv.step)
         terms[f"input:{iv.name}"] = vb.input_standard_uncertainty(theta, iv.standard_uncertainty)
-    missing += [f"input:{name}" for name in inputs_without_variant]
+    missing_terms += [f"input:{name}" for name in inputs_without_variant]
     if experiment_uncertainty is not None:
         for name, t in experiment_terms(exp, experiment_uncertainty, x_axis_span).items():
             terms[name] = t[keep]
     else:
-        missing += [vb.VOXEL, vb.DIGITISATION]
-    return vb.point_budget(x, s_all[keep], exp.value[keep], terms, missing)
+        missing_terms += [vb.VOXEL, vb.DIGITISATION]
+    return vb.point_budget(x, s_all[keep], exp.value[keep], terms, [*missing_terms, *missing])
 
 
 def base_run_budgets(results: Mapping[str, Any], inputs: InputUncertaintyTable,

@@ -25,7 +25,6 @@ writes ``<campaign>/study_budget.json`` and prints the per-profile table.
 from __future__ import annotations
 
 import argparse
-import json
 import math
 import re
 import sys
@@ -45,6 +44,7 @@ from postproc.profile_budget import (
     data_file_reader,
     profile_budget,
 )
+from postproc.study_results import _read_json, _run_of, base_from_file
 from postproc.uncertainty_tables import (
     ExperimentUncertaintyTable,
     InputUncertaintyTable,
@@ -128,10 +128,6 @@ def budget_plan(variants: Sequence[Mapping[str, Any]], inputs: InputUncertaintyT
             "not_in_budget": other}
 
 
-def _run_of(runs: Sequence[Mapping[str, Any]], case: str, run_id: str) -> Mapping[str, Any] | None:
-    return next((r for r in runs if r.get("case") == case and r.get("run_id") == run_id), None)
-
-
 def _finished_quantity(run: Mapping[str, Any] | None, name: str) -> Mapping[str, Any] | None:
     if run is None or run.get("state") not in (None, "finished"):
         return None
@@ -179,9 +175,7 @@ def study_budgets(study: Mapping[str, Any], runs: Sequence[Mapping[str, Any]], b
             used[f"input:{name}"] = vid
         budget = profile_budget(SimulatedProfile.from_quantity(q), exp, experiment.quantities.get(q["quantity"]),
                                 experiment.x_axis_span, grid, input_variants,
-                                [f"{n} (no study variant)" for n in plan["inputs_without_variant"]])
-        budget = vb.point_budget(budget.x, budget.simulated, budget.measured, budget.terms,
-                                 (*[m for m in budget.missing if m != vb.GRID], *missing), budget.coverage_factor)
+                                [f"{n} (no study variant)" for n in plan["inputs_without_variant"]], missing)
         label = {"case": case, "run": base_run.get("run_id"), "quantity": q["name"],
                  "experiment_file": block.get("file"), "terms_from": used}
         profiles.append({"profile": vb.summary_row(label, vb.profile_summary(budget)),
@@ -209,15 +203,6 @@ def study_budgets(study: Mapping[str, Any], runs: Sequence[Mapping[str, Any]], b
 # --- files --------------------------------------------------------------------------
 
 
-def _read_json(path: Path) -> Any:
-    try:
-        return json.loads(path.read_text())
-    except FileNotFoundError:
-        raise StudyBudgetError(f"{path}: no such file") from None
-    except json.JSONDecodeError as err:
-        raise StudyBudgetError(f"{path}: not valid JSON: {err}") from None
-
-
 def base_mesh_cells(case_dir: Path) -> list[int]:
     """The case spec's mesh.cells (cases/<case>/spec.yaml): the fine grid of the study."""
     spec = yaml.safe_load((case_dir / "spec.yaml").read_text())
@@ -230,8 +215,6 @@ def base_mesh_cells(case_dir: Path) -> list[int]:
 def write_study_budget(campaign: Path, case_dir: Path, base_results: Path | None = None,
                        read_experiment: ExperimentReader | None = None) -> dict[str, Any]:
     """Read the study campaign (and the base from ``base_results`` if given), write study_budget.json."""
-    from postproc.study_results import base_from_file
-
     manifest = _read_json(campaign / "campaign.json")
     study = manifest.get("study") if isinstance(manifest, dict) else None
     if not isinstance(study, dict):
