@@ -16,14 +16,13 @@ files only; every figure it shows says which file it came from.
 
 from __future__ import annotations
 
-import json
 import math
 import shutil
 from dataclasses import dataclass, field
 from pathlib import Path
 from typing import TYPE_CHECKING, Any
 
-from report.evidence_files import SECOND_CODE, EvidenceFigure, Provenance, relative_path, read_provenance
+from report.evidence_files import SECOND_CODE, EvidenceFigure, Provenance, read_json, relative_path, read_provenance
 from report.paths import REPO_ROOT, data_dir
 
 if TYPE_CHECKING:
@@ -213,7 +212,7 @@ def _second_code(case: str, folder: Path, runs: list[dict[str, Any]], runs_prove
                  out_dir: Path) -> SecondCodeEvidence | None:
     """``<evidence>/<case>/second_code.json`` with the committed profiles it compares, drawn
     one figure per run; None when the case has none."""
-    data = _read(folder / SECOND_CODE)
+    data = read_json(folder / SECOND_CODE)
     if not isinstance(data, dict) or not data.get("comparisons"):
         return None
     from report.evidence_figures import code_comparison_figure  # matplotlib only when there is one
@@ -276,13 +275,6 @@ class CaseEvidence:
 
 def _results_files(root: Path) -> list[Path]:
     return [p for p in [root / "results.json", *sorted(root.glob("*/results.json"))] if p.is_file()]
-
-
-def _read(path: Path) -> Any:
-    try:
-        return json.loads(path.read_text())
-    except (OSError, ValueError):
-        return None
 
 
 def _copy_figures(folder: Path, case: str, out_dir: Path, provenance: Provenance) -> list[EvidenceFigure]:
@@ -358,10 +350,10 @@ def _prediction(case: str, runs: list[dict[str, Any]], provenance: Provenance, o
 
 
 def _cost(case: str, folder: Path) -> CostEvidence | None:
-    rows = _read(folder / COST_PREDICTION)
+    rows = read_json(folder / COST_PREDICTION)
     if not isinstance(rows, list):
         return None
-    measured_rows = _read(folder / COST_MEASURED) if (folder / COST_MEASURED).is_file() else None
+    measured_rows = read_json(folder / COST_MEASURED) if (folder / COST_MEASURED).is_file() else None
     measured = {str(m.get("run_id")): m for m in measured_rows or [] if isinstance(m, dict)}
     out = []
     for r in rows:
@@ -382,7 +374,7 @@ def load_evidence(cases: list[str], out_dir: Path, root: Path | None = None) -> 
     provenance: dict[str, Provenance] = {}
     folders: dict[str, Path] = {}
     for file in _results_files(root) if root.is_dir() else []:
-        data = _read(file)
+        data = read_json(file)
         if not isinstance(data, dict):
             continue
         for run in data.get("runs") or []:

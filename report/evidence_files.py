@@ -4,9 +4,11 @@ report/study_evidence.py."""
 
 from __future__ import annotations
 
+import json
 import re
 from dataclasses import dataclass
 from pathlib import Path
+from typing import Any
 
 from report.paths import REPO_ROOT
 
@@ -31,6 +33,14 @@ class Provenance:
         parts = [f"commit {self.commit}" if self.commit else "commit not recorded",
                  self.date or "date not recorded"]
         return ", ".join(parts)
+
+
+def read_json(path: Path) -> Any:
+    """A committed JSON file, or None when it is missing or does not parse (the report says so)."""
+    try:
+        return json.loads(path.read_text())
+    except (OSError, ValueError):
+        return None
 
 
 def relative_path(path: Path) -> str:

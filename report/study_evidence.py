@@ -11,26 +11,18 @@ every tier's report (the evidence comes before the campaign's own results).
 
 from __future__ import annotations
 
-import json
 import math
 from dataclasses import dataclass, field
 from pathlib import Path
 from typing import Any
 
-from report.evidence_files import SECOND_CODE, EvidenceFigure, Provenance, read_provenance
+from report.evidence_files import SECOND_CODE, EvidenceFigure, Provenance, read_json, read_provenance
 from report.tables import Table
 
 STUDY_FOLDER = "study"
 STUDY_RESULTS = "study_results.json"
 STUDY_BUDGET = "study_budget.json"
 DASH = "–"
-
-
-def _read(path: Path) -> Any:
-    try:
-        return json.loads(path.read_text())
-    except (OSError, ValueError):
-        return None
 
 
 def _signed(v: Any) -> str:
@@ -121,11 +113,11 @@ def load_study(case: str, folder: Path, evidence_runs: list[dict[str, Any]], out
     """``<evidence>/<case>/study/`` as StudyEvidence (with its figure), or None when the case has
     none; the second code's profiles (``<evidence>/<case>/second_code.json``) are drawn beside it."""
     study_dir = folder / STUDY_FOLDER
-    results = _read(study_dir / STUDY_RESULTS)
+    results = read_json(study_dir / STUDY_RESULTS)
     if not isinstance(results, dict):
         return None
-    budget = _read(study_dir / STUDY_BUDGET)
-    campaign = _read(study_dir / "results.json")
+    budget = read_json(study_dir / STUDY_BUDGET)
+    campaign = read_json(study_dir / "results.json")
     prov = read_provenance(study_dir / STUDY_RESULTS)
     base_id = str((results.get("base") or {}).get("id"))
     problems = [str(p) for p in results.get("problems") or []]
@@ -142,7 +134,7 @@ def load_study(case: str, folder: Path, evidence_runs: list[dict[str, Any]], out
         ev.problems.append(f"no results of the base run {base_id} in {STUDY_FOLDER}/results.json or the evidence")
         return ev
     finished = {str(r.get("run_id")): r for r in runs if r.get("state") == "finished" and r.get("run_id") != base_id}
-    second_code = _read(folder / SECOND_CODE)
+    second_code = read_json(folder / SECOND_CODE)
     second = {(str(r.get("run_id")), str(r.get("name"))): r
               for r in (second_code or {}).get("comparisons") or [] if isinstance(r, dict)}
     panels = []
